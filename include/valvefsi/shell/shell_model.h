@@ -1,0 +1,181 @@
+// Discrete Kirchhoff-Love shell on a Loop subdivision surface: residual, tangent, loads, supports.
+#ifndef valvefsi_shell_shell_model_h
+#define valvefsi_shell_shell_model_h
+
+#include <valvefsi/shell/loop_basis.h>
+#include <valvefsi/shell/material.h>
+#include <valvefsi/shell/surface_mesh.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    /// What a shell scene applies; all loads and prescribed displacements scale with the load
+    /// factor lambda of the solver.
+    struct ShellSettings
+    {
+      double       thickness = 1.;
+      unsigned int quadrature_points = 3; // 1, 3 or 6 per triangle
+      double       penalty_factor    = 1e4;
+      /// Follower pressure: force per unit current area along the current normal a3.
+      double          pressure   = 0.;
+      Eigen::Vector3d body_force = Eigen::Vector3d::Zero(); // per unit reference volume
+      /// Preferred material direction (projected on the tangent plane) and a rotation of it about
+      /// the normal, in degrees; used by anisotropic materials when the mesh has no fibers.
+      Eigen::Vector3d fiber_direction = Eigen::Vector3d::UnitX();
+      double          fiber_angle     = 0.;
+
+      struct Support
+      {
+        enum Kind
+        {
+          clamped,
+          pinned,
+          symmetry,
+          prescribed
+        };
+        int             boundary_id;
+        Kind            kind;
+        Eigen::Vector3d plane_normal = Eigen::Vector3d::Zero();
+        /// Prescribed displacement at lambda = 1 as a function of the reference position.
+        std::function<Eigen::Vector3d(const Eigen::Vector3d &)> displacement;
+      };
+      std::vector<Support> supports;
+
+      struct EdgeLoad
+      {
+        int             boundary_id;
+        Eigen::Vector3d force_per_length = Eigen::Vector3d::Zero(); // dead load, per ref length
+        double          moment_per_length = 0.; // about the edge tangent (counter-clockwise)
+      };
+      std::vector<EdgeLoad> edge_loads;
+
+      struct PointLoad
+      {
+        Eigen::Vector3d position; // applied at the limit point of the nearest vertex
+        Eigen::Vector3d force;
+      };
+      std::vector<PointLoad> point_loads;
+    };
+
+    /**
+     * Rotation-free Kirchhoff-Love shell (Cirak, Ortiz & Schröder 2000) with the membrane and
+     * bending strains of thesis eqs. 2.15-2.17 at large deformation. The unknowns are the
+     * displacements of all control vertices, ghost vertices included. Supports act on the limit
+     * surface along boundary edges, weakly by a penalty scaled with the material modulus
+     * (displacement: alpha E h / l, rotation: alpha E h^3 / (12 l)), so that clamping holds at the
+     * physical boundary for any mesh, curved or irregular.
+     *
+     * The energy at a quadrature point depends on the 15 components of a_1, a_2, a_11, a_22, a_12;
+     * its gradient and Hessian w.r.t. them come from hyper-dual numbers, which makes the tangent
+     * exact (quadratic Newton convergence) for every material.
+     */
+    class ShellModel
+    {
+    public:
+      ShellModel(const SurfaceMesh                &mesh_with_ghosts,
+                 std::shared_ptr<const Material>   material,
+                 const ShellSettings              &settings);
+
+      unsigned int n_dofs() const { return 3 * mesh.n_vertices(); }
+      const SurfaceMesh &get_mesh() const { return mesh; }
+      const ShellSettings &get_settings() const { return settings; }
+
+      /**
+       * Residual R(u, lambda) = F_int + F_penalty - lambda F_ext; optionally the tangent dR/du and
+       * dR/dlambda.
+       */
+      void assemble(const Eigen::VectorXd      &u,
+                    double                      lambda,
+                    Eigen::VectorXd            &residual,
+                    Eigen::SparseMatrix<double> *tangent,
+                    Eigen::VectorXd            *residual_lambda) const;
+
+      /// Record a converged state (the reference for unwrapping edge rotation angles).
+      void accept_state(const Eigen::VectorXd &u);
+
+      /// Elastic strain energy of the shell (penalties and loads excluded).
+      double strain_energy(const Eigen::VectorXd &u) const;
+
+      /// Reference area of the physical surface.
+      double reference_area() const;
+
+      /// Limit-surface point of control vertex v with displacement u (u may be empty).
+      Eigen::Vector3d limit_point(int v, const Eigen::VectorXd &u) const;
+
+      /// Physical vertex whose reference limit point is closest to x.
+      int nearest_vertex(const Eigen::Vector3d &x) const;
+
+      /// Strains and stress resultants at element centroids, Cartesian in the material frame.
+      struct ElementState
+      {
+        std::array<double, 3> membrane_strain; // E11, E22, E12
+        std::array<double, 3> bending_strain;  // K11, K22, K12
+        double                major_strain, minor_strain; // principal in-plane Green-Lagrange
+        std::array<double, 3> membrane_force;  // dW/dE (per unit reference length)
+        std::array<double, 3> bending_moment;  // dW/dK
+        Eigen::Vector3d       normal;          // current unit normal
+      };
+      std::vector<ElementState> element_states(const Eigen::VectorXd &u) const;
+
+      /// Indices of physical triangles in the order element_states() returns them.
+      const std::vector<int> &physical_triangles() const { return element_triangle; }
+
+      /// Shape functions of a physical triangle at parameter xi (for output and monitors).
+      ShapeValues shape_functions(int triangle, const Eigen::Vector2d &xi) const;
+
+    private:
+      struct QuadraturePoint
+      {
+        // per element vertex: N, N_1, N_2, N_11, N_22, N_12
+        std::vector<std::array<double, 6>> shape;
+        double                             weight; // parametric weight
+        double                             jxw;    // weight * |A1 x A2|
+        double                             metric[3];    // A11, A22, A12 (A_a . A_b)
+        double                             curvature[3]; // B11, B22, B12
+        double                             T[2][2];      // Cartesian from covariant
+        Eigen::Vector3d                    A3;
+      };
+      struct Element
+      {
+        int                          triangle;
+        std::vector<int>             vertices;
+        std::vector<QuadraturePoint> qp;
+      };
+      struct EdgePoint
+      {
+        std::vector<int>                   vertices;
+        std::vector<std::array<double, 3>> shape; // N, N_1, N_2
+        double                             weight; // ds of the reference boundary
+        Eigen::Vector3d                    X, A3, tangent;
+        double                             length_scale;
+        int                                support = -1, load = -1;
+        Eigen::Vector3d                    a3_accepted;
+        double                             theta_accepted = 0.;
+      };
+
+      void setup_elements();
+      void setup_edges();
+      QuadraturePoint make_quadrature_point(const Element &e, const ShapeValues &s, double w) const;
+
+      SurfaceMesh                     mesh;
+      std::shared_ptr<const Material> material;
+      ShellSettings                   settings;
+      std::vector<std::vector<int>>   v2t;
+      std::vector<Element>            elements;
+      std::vector<int>                element_triangle;
+      std::vector<EdgePoint>          edge_points;
+      std::vector<std::vector<std::pair<int, double>>> limit_stencil;
+      std::vector<std::pair<int, Eigen::Vector3d>>     point_forces; // dof-vertex, force
+    };
+  } // namespace shell
+} // namespace valvefsi
+
+#endif

@@ -1,0 +1,63 @@
+// Everything `subsection shell` of a scene describes, parsed and checked.
+#ifndef valvefsi_shell_shell_scene_h
+#define valvefsi_shell_shell_scene_h
+
+#include <valvefsi/shell/shell_model.h>
+#include <valvefsi/shell/static_solver.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    /// A named point whose limit-surface displacement goes into the CSV monitor.
+    struct MonitorPoint
+    {
+      std::string     name;
+      Eigen::Vector3d position;
+    };
+
+    /// An accuracy check: |value - expected| <= tolerance * |expected| at the end of the run.
+    struct Check
+    {
+      std::string monitor;   // monitor point name
+      int         component; // 0,1,2: ux,uy,uz; 3: |u|; 4: x, 5: y, 6: z (current position)
+      std::string component_name;
+      double      expected;
+      double      tolerance;
+    };
+
+    struct ShellScene
+    {
+      SurfaceMesh                     mesh; // with ghost layer
+      std::string                     mesh_description;
+      std::shared_ptr<const Material> material;
+      std::string                     material_name;
+      ShellSettings                   settings;
+      StaticSolverSettings            solver;
+      bool                            verbose_iterations = true;
+      std::vector<MonitorPoint>       monitors;
+      std::vector<Check>              checks;
+      unsigned int                    output_every        = 1;
+      unsigned int                    output_subdivisions = 1;
+    };
+
+    /// Declare `subsection shell` (mesh, material, boundary conditions, loads, monitor,
+    /// static solver, output, checks).
+    void declare_shell_parameters(dealii::ParameterHandler &prm);
+
+    /// Parse and check `subsection shell`; relative mesh file names are taken relative to
+    /// @p base_directory (the directory of the parameter file).
+    ShellScene parse_shell_scene(dealii::ParameterHandler &prm, const std::string &base_directory);
+  } // namespace shell
+} // namespace valvefsi
+
+#endif

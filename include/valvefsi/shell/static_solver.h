@@ -1,0 +1,75 @@
+// Newton's method with load stepping or arc-length continuation for static shell problems.
+#ifndef valvefsi_shell_static_solver_h
+#define valvefsi_shell_static_solver_h
+
+#include <valvefsi/shell/shell_model.h>
+
+#include <functional>
+#include <memory>
+#include <ostream>
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    struct StaticSolverSettings
+    {
+      /// Load factors to reach in turn (load control). Empty: n_steps equal increments to 1.
+      std::vector<double> load_factors;
+      unsigned int        n_steps        = 10;
+      unsigned int        max_iterations = 25;
+      /// Converged when |R| <= tolerance * max(|dR/dlambda|, |R_0|) and the update is small.
+      double tolerance = 1e-9;
+      /// Halve a load step that fails to converge, at most this many times in a row.
+      unsigned int max_cutbacks = 8;
+
+      bool   arc_length = false;
+      double arc_length_increment = 0.; // initial; 0: from the first load increment
+      double lambda_max           = 1.;
+      unsigned int max_arc_length_steps = 200;
+      unsigned int desired_iterations   = 6; // arc length adapts to this
+    };
+
+    struct StepInfo
+    {
+      unsigned int        step;
+      double              lambda;
+      unsigned int        iterations;
+      std::vector<double> residual_history;
+    };
+
+    /**
+     * Solves R(u, lambda) = 0 of a ShellModel along a load path. Load control: Newton at fixed
+     * lambda, with step cutting on divergence. Arc length: Riks' method with an updated normal
+     * plane (Crisfield 1991, ch. 9), which follows the path through limit points (snap-through).
+     * The sparse tangent is factorised with Eigen's SparseLU; its pattern is analysed once.
+     */
+    class StaticSolver
+    {
+    public:
+      StaticSolver(ShellModel &model, const StaticSolverSettings &settings, std::ostream &log,
+                   bool verbose_iterations);
+
+      /// Run to the end of the path; on_step is called after every converged step.
+      void run(Eigen::VectorXd                                                  &u,
+               const std::function<void(const StepInfo &, const Eigen::VectorXd &)> &on_step);
+
+    private:
+      bool newton(Eigen::VectorXd &u, double lambda, StepInfo &info);
+      bool riks_step(Eigen::VectorXd &u, double &lambda, double ds,
+                     Eigen::VectorXd &direction_u, double &direction_lambda, StepInfo &info);
+      void factorize(const Eigen::SparseMatrix<double> &K);
+      Eigen::VectorXd solve(const Eigen::VectorXd &b);
+
+      ShellModel                   &model;
+      StaticSolverSettings          settings;
+      std::ostream                 &log;
+      bool                          verbose;
+      struct Factorization;
+      std::shared_ptr<Factorization> lu;
+      double                         psi_squared = 0.; // weight of lambda in the arc length
+    };
+  } // namespace shell
+} // namespace valvefsi
+
+#endif

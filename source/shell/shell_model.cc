@@ -1,0 +1,660 @@
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/shell/shell_model.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    namespace
+    {
+      using HD15 = HyperDual<15>;
+      using HD9  = HyperDual<9>;
+
+      // quadrature on the parameter triangle {xi1, xi2 >= 0, xi1 + xi2 <= 1}, weights sum to 1/2
+      std::vector<std::pair<Eigen::Vector2d, double>>
+      triangle_rule(const unsigned int n)
+      {
+        std::vector<std::pair<Eigen::Vector2d, double>> r;
+        if (n == 1)
+          r.push_back({Eigen::Vector2d(1. / 3., 1. / 3.), 0.5});
+        else if (n == 3)
+          {
+            for (const auto &p : {Eigen::Vector2d(1. / 6., 1. / 6.), Eigen::Vector2d(2. / 3., 1. / 6.),
+                                  Eigen::Vector2d(1. / 6., 2. / 3.)})
+              r.push_back({p, 1. / 6.});
+          }
+        else if (n == 6)
+          {
+            // Dunavant degree 4
+            const double a = 0.445948490915965, wa = 0.223381589678011 / 2;
+            const double b = 0.091576213509771, wb = 0.109951743655322 / 2;
+            for (const auto &[c, w] : {std::make_pair(a, wa), std::make_pair(b, wb)})
+              {
+                r.push_back({Eigen::Vector2d(c, c), w});
+                r.push_back({Eigen::Vector2d(1 - 2 * c, c), w});
+                r.push_back({Eigen::Vector2d(c, 1 - 2 * c), w});
+              }
+          }
+        else
+          throw InputError("shell: 'quadrature points' must be 1, 3 or 6");
+        return r;
+      }
+
+      /**
+       * Membrane and bending strains in the Cartesian material frame of a quadrature point from
+       * the surface derivatives a[0..4] = a_1, a_2, a_11, a_22, a_12 (thesis eqs. 2.16, 2.17).
+       */
+      template <typename Number, typename QP>
+      std::array<Number, 6>
+      cartesian_strains(const Vec3<Number> a[5], const QP &q)
+      {
+        using std::sqrt;
+        const Number e11 = 0.5 * (dot(a[0], a[0]) - q.metric[0]);
+        const Number e22 = 0.5 * (dot(a[1], a[1]) - q.metric[1]);
+        const Number e12 = 0.5 * (dot(a[0], a[1]) - q.metric[2]);
+        const Vec3<Number> n   = cross(a[0], a[1]);
+        const Number       inv = 1. / sqrt(dot(n, n));
+        Vec3<Number>       a3;
+        for (int c = 0; c < 3; ++c)
+          a3[c] = n[c] * inv;
+        // bending strain K = B - b (curvature change), sign as in eq. 2.17
+        const Number k11 = q.curvature[0] - dot(a[2], a3);
+        const Number k22 = q.curvature[1] - dot(a[3], a3);
+        const Number k12 = q.curvature[2] - dot(a[4], a3);
+        const auto  &T   = q.T;
+        auto         rotate = [&](const Number &x11, const Number &x22, const Number &x12,
+                          Number *out) {
+          out[0] = (T[0][0] * T[0][0]) * x11 + (2 * T[0][0] * T[0][1]) * x12 +
+                   (T[0][1] * T[0][1]) * x22;
+          out[1] = (T[1][0] * T[1][0]) * x11 + (2 * T[1][0] * T[1][1]) * x12 +
+                   (T[1][1] * T[1][1]) * x22;
+          out[2] = (T[0][0] * T[1][0]) * x11 + (T[0][0] * T[1][1] + T[0][1] * T[1][0]) * x12 +
+                   (T[0][1] * T[1][1]) * x22;
+        };
+        std::array<Number, 6> s;
+        rotate(e11, e22, e12, &s[0]);
+        rotate(k11, k22, k12, &s[3]);
+        return s;
+      }
+
+      Eigen::Vector3d
+      unit_normal(const Eigen::Vector3d &a1, const Eigen::Vector3d &a2)
+      {
+        return a1.cross(a2).normalized();
+      }
+    } // namespace
+
+    ShellModel::ShellModel(const SurfaceMesh               &mesh_with_ghosts,
+                           std::shared_ptr<const Material>  material,
+                           const ShellSettings             &settings)
+      : mesh(mesh_with_ghosts)
+      , material(std::move(material))
+      , settings(settings)
+    {
+      if (!(settings.thickness > 0.))
+        throw InputError("shell: 'thickness' must be > 0");
+      v2t           = vertex_triangles(mesh);
+      limit_stencil = limit_position_stencils(mesh, v2t);
+      setup_elements();
+      setup_edges();
+      for (const auto &p : settings.point_loads)
+        point_forces.emplace_back(nearest_vertex(p.position), p.force);
+    }
+
+    ShapeValues
+    ShellModel::shape_functions(const int triangle, const Eigen::Vector2d &xi) const
+    {
+      return loop_shape_functions(mesh, v2t, triangle, xi);
+    }
+
+    ShellModel::QuadraturePoint
+    ShellModel::make_quadrature_point(const Element &e, const ShapeValues &s, const double w) const
+    {
+      QuadraturePoint q;
+      q.weight = w;
+      q.shape.assign(e.vertices.size(), {{0, 0, 0, 0, 0, 0}});
+      Eigen::Vector3d A[5] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero()};
+      for (unsigned int k = 0; k < s.size(); ++k)
+        {
+          const int  local = std::find(e.vertices.begin(), e.vertices.end(), s.vertices[k]) -
+                            e.vertices.begin();
+          auto      &d = q.shape[local];
+          d = {{s.value[k], s.gradient[k][0], s.gradient[k][1], s.hessian[k][0], s.hessian[k][1],
+                s.hessian[k][2]}};
+          const auto &X = mesh.vertices[s.vertices[k]];
+          for (int j = 0; j < 5; ++j)
+            A[j] += d[j + 1] * X;
+        }
+      const Eigen::Vector3d n = A[0].cross(A[1]);
+      if (n.norm() < 1e-14 * A[0].norm() * A[1].norm())
+        {
+          std::ostringstream msg;
+          msg << "shell: the limit surface of triangle " << e.triangle
+              << " is degenerate (zero tangent-plane area)";
+          throw InputError(msg.str());
+        }
+      q.A3           = n.normalized();
+      q.jxw          = w * n.norm();
+      q.metric[0]    = A[0].dot(A[0]);
+      q.metric[1]    = A[1].dot(A[1]);
+      q.metric[2]    = A[0].dot(A[1]);
+      q.curvature[0] = A[2].dot(q.A3);
+      q.curvature[1] = A[3].dot(q.A3);
+      q.curvature[2] = A[4].dot(q.A3);
+
+      // local Cartesian material frame
+      Eigen::Vector3d e1;
+      const Eigen::Vector3d fiber = mesh.fiber_direction.empty() ?
+                                      settings.fiber_direction :
+                                      mesh.fiber_direction[e.triangle];
+      if (material->is_anisotropic() || !mesh.fiber_direction.empty())
+        {
+          e1 = fiber - fiber.dot(q.A3) * q.A3;
+          if (e1.norm() < 1e-8 * std::max(1., fiber.norm()))
+            {
+              std::ostringstream msg;
+              msg << "shell: the fiber direction is normal to the surface at triangle "
+                  << e.triangle << "; choose a 'fiber direction' that lies in the surface";
+              throw InputError(msg.str());
+            }
+          e1.normalize();
+          const double angle = settings.fiber_angle * M_PI / 180.;
+          e1 = std::cos(angle) * e1 + std::sin(angle) * q.A3.cross(e1);
+        }
+      else
+        e1 = A[0].normalized();
+      const Eigen::Vector3d e2 = q.A3.cross(e1);
+      // contravariant base vectors G^a = G^{ab} A_b
+      Eigen::Matrix2d G;
+      G << q.metric[0], q.metric[2], q.metric[2], q.metric[1];
+      const Eigen::Matrix2d Ginv = G.inverse();
+      const Eigen::Vector3d G1   = Ginv(0, 0) * A[0] + Ginv(0, 1) * A[1];
+      const Eigen::Vector3d G2   = Ginv(1, 0) * A[0] + Ginv(1, 1) * A[1];
+      q.T[0][0]                  = e1.dot(G1);
+      q.T[0][1]                  = e1.dot(G2);
+      q.T[1][0]                  = e2.dot(G1);
+      q.T[1][1]                  = e2.dot(G2);
+      return q;
+    }
+
+    void
+    ShellModel::setup_elements()
+    {
+      const auto rule = triangle_rule(settings.quadrature_points);
+      for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+        {
+          if (!mesh.ghost_triangle.empty() && mesh.ghost_triangle[t])
+            continue;
+          Element                  e;
+          e.triangle = t;
+          std::vector<ShapeValues> shapes;
+          for (const auto &[xi, w] : rule)
+            {
+              shapes.push_back(shape_functions(t, xi));
+              for (const int v : shapes.back().vertices)
+                if (std::find(e.vertices.begin(), e.vertices.end(), v) == e.vertices.end())
+                  e.vertices.push_back(v);
+            }
+          for (unsigned int k = 0; k < rule.size(); ++k)
+            e.qp.push_back(make_quadrature_point(e, shapes[k], rule[k].second));
+          elements.push_back(std::move(e));
+          element_triangle.push_back(t);
+        }
+    }
+
+    void
+    ShellModel::setup_edges()
+    {
+      std::map<int, int> support_of, load_of;
+      for (unsigned int k = 0; k < settings.supports.size(); ++k)
+        if (!support_of.emplace(settings.supports[k].boundary_id, k).second)
+          throw InputError("shell/boundary conditions: boundary id " +
+                           std::to_string(settings.supports[k].boundary_id) +
+                           " has more than one support");
+      for (unsigned int k = 0; k < settings.edge_loads.size(); ++k)
+        if (!load_of.emplace(settings.edge_loads[k].boundary_id, k).second)
+          throw InputError("shell/loads: boundary id " +
+                           std::to_string(settings.edge_loads[k].boundary_id) +
+                           " has more than one edge load");
+      std::set<int> known_ids;
+      for (const auto &b : mesh.boundary_edges)
+        known_ids.insert(b.boundary_id);
+      for (const auto &[id, k] : support_of)
+        if (!known_ids.count(id))
+          throw InputError("shell/boundary conditions: the mesh has no boundary with id " +
+                           std::to_string(id));
+      for (const auto &[id, k] : load_of)
+        if (!known_ids.count(id))
+          throw InputError("shell/loads: the mesh has no boundary with id " + std::to_string(id));
+
+      const double gauss[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
+      const double weight[3] = {5. / 18., 8. / 18., 5. / 18.};
+      for (const auto &b : mesh.boundary_edges)
+        {
+          const int support = support_of.count(b.boundary_id) ? support_of[b.boundary_id] : -1;
+          const int load    = load_of.count(b.boundary_id) ? load_of[b.boundary_id] : -1;
+          if (support < 0 && load < 0)
+            continue;
+          const auto &t = mesh.triangles[b.triangle];
+          int         k = 0;
+          while (t[k] != b.a)
+            ++k;
+          for (int g = 0; g < 3; ++g)
+            {
+              const double    s = gauss[g];
+              Eigen::Vector2d xi;
+              Eigen::Vector2d dxi_ds;
+              if (k == 0)
+                xi = {s, 0.}, dxi_ds = {1., 0.};
+              else if (k == 1)
+                xi = {1. - s, s}, dxi_ds = {-1., 1.};
+              else
+                xi = {0., 1. - s}, dxi_ds = {0., -1.};
+              const ShapeValues sv = shape_functions(b.triangle, xi);
+              EdgePoint         p;
+              p.vertices = sv.vertices;
+              p.X.setZero();
+              Eigen::Vector3d A1 = Eigen::Vector3d::Zero(), A2 = Eigen::Vector3d::Zero();
+              for (unsigned int i = 0; i < sv.size(); ++i)
+                {
+                  p.shape.push_back({{sv.value[i], sv.gradient[i][0], sv.gradient[i][1]}});
+                  p.X += sv.value[i] * mesh.vertices[sv.vertices[i]];
+                  A1 += sv.gradient[i][0] * mesh.vertices[sv.vertices[i]];
+                  A2 += sv.gradient[i][1] * mesh.vertices[sv.vertices[i]];
+                }
+              const Eigen::Vector3d dX = dxi_ds[0] * A1 + dxi_ds[1] * A2;
+              p.weight                 = weight[g] * dX.norm();
+              p.tangent                = dX.normalized();
+              p.A3                     = unit_normal(A1, A2);
+              p.a3_accepted            = p.A3;
+              p.length_scale           = (mesh.vertices[b.a] - mesh.vertices[b.b]).norm();
+              p.support                = support;
+              p.load                   = load;
+              edge_points.push_back(std::move(p));
+            }
+        }
+    }
+
+    void
+    ShellModel::assemble(const Eigen::VectorXd       &u,
+                         const double                 lambda,
+                         Eigen::VectorXd             &R,
+                         Eigen::SparseMatrix<double> *K,
+                         Eigen::VectorXd             *R_lambda) const
+    {
+      R.setZero(n_dofs());
+      if (R_lambda)
+        R_lambda->setZero(n_dofs());
+      std::vector<Eigen::Triplet<double>> triplets;
+      if (K)
+        triplets.reserve(elements.size() * 1400 + edge_points.size() * 400);
+      const double h = settings.thickness;
+      auto position = [&](const int v) -> Eigen::Vector3d {
+        return mesh.vertices[v] + u.segment<3>(3 * v);
+      };
+
+      for (const auto &e : elements)
+        {
+          const unsigned int n = e.vertices.size();
+          Eigen::VectorXd    re = Eigen::VectorXd::Zero(3 * n);
+          Eigen::MatrixXd    ke;
+          if (K)
+            ke.setZero(3 * n, 3 * n);
+          for (const auto &q : e.qp)
+            {
+              Eigen::Vector3d a[5];
+              for (auto &x : a)
+                x.setZero();
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  const Eigen::Vector3d x = position(e.vertices[i]);
+                  for (int j = 0; j < 5; ++j)
+                    a[j] += q.shape[i][j + 1] * x;
+                }
+              // strains as functions of the 15 surface derivatives
+              Vec3<HD15> ad[5];
+              for (int j = 0; j < 5; ++j)
+                for (int c = 0; c < 3; ++c)
+                  ad[j][c] = HD15::variable(3 * j + c, a[j][c]);
+              const std::array<HD15, 6> s = cartesian_strains(ad, q);
+              std::array<Material::Number, 6> m;
+              for (int i = 0; i < 6; ++i)
+                m[i] = Material::Number::variable(i, s[i].v);
+              const Material::Number W = material->energy(m, h);
+              // chain rule: dW/da = S^T g, d2W/da2 = S^T H S + sum_i g_i d2s_i/da2
+              Eigen::Matrix<double, 6, 15> S;
+              for (int i = 0; i < 6; ++i)
+                S.row(i) = s[i].g.transpose();
+              const Eigen::Matrix<double, 15, 1> grad = S.transpose() * W.g;
+              for (unsigned int i = 0; i < n; ++i)
+                for (int j = 0; j < 5; ++j)
+                  re.segment<3>(3 * i) += (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
+
+              // follower pressure p a3 da = p (a1 x a2) dxi
+              const Eigen::Vector3d n12 = a[0].cross(a[1]);
+              if (settings.pressure != 0.)
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    const Eigen::Vector3d f = (q.weight * settings.pressure * q.shape[i][0]) * n12;
+                    re.segment<3>(3 * i) -= lambda * f;
+                    if (R_lambda)
+                      R_lambda->segment<3>(3 * e.vertices[i]) -= f;
+                  }
+              if (settings.body_force.squaredNorm() > 0.)
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    const Eigen::Vector3d f = (q.jxw * h * q.shape[i][0]) * settings.body_force;
+                    re.segment<3>(3 * i) -= lambda * f;
+                    if (R_lambda)
+                      R_lambda->segment<3>(3 * e.vertices[i]) -= f;
+                  }
+
+              if (!K)
+                continue;
+              Eigen::Matrix<double, 15, 15> H = S.transpose() * W.h * S;
+              for (int i = 0; i < 6; ++i)
+                H += W.g[i] * s[i].h;
+              H *= q.jxw;
+              // M_J = sum_t D_Jt H(:, 3t..3t+2)
+              std::vector<Eigen::Matrix<double, 15, 3>> M(n);
+              for (unsigned int J = 0; J < n; ++J)
+                {
+                  M[J].setZero();
+                  for (int t = 0; t < 5; ++t)
+                    M[J] += q.shape[J][t + 1] * H.block<15, 3>(0, 3 * t);
+                }
+              for (unsigned int I = 0; I < n; ++I)
+                for (unsigned int J = 0; J < n; ++J)
+                  {
+                    Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+                    for (int t = 0; t < 5; ++t)
+                      k += q.shape[I][t + 1] * M[J].block<3, 3>(3 * t, 0);
+                    ke.block<3, 3>(3 * I, 3 * J) += k;
+                  }
+              if (settings.pressure != 0.)
+                {
+                  // d(a1 x a2) = da1 x a2 + a1 x da2; [v]_x w = v x w
+                  auto skew = [](const Eigen::Vector3d &v) {
+                    Eigen::Matrix3d m;
+                    m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
+                    return m;
+                  };
+                  const Eigen::Matrix3d S1 = -skew(a[1]); // da1 x a2 = -[a2]_x da1
+                  const Eigen::Matrix3d S2 = skew(a[0]);  // a1 x da2 = [a1]_x da2
+                  const double          c  = lambda * q.weight * settings.pressure;
+                  for (unsigned int I = 0; I < n; ++I)
+                    for (unsigned int J = 0; J < n; ++J)
+                      ke.block<3, 3>(3 * I, 3 * J) -=
+                        (c * q.shape[I][0]) * (q.shape[J][1] * S1 + q.shape[J][2] * S2);
+                }
+            }
+          for (unsigned int i = 0; i < n; ++i)
+            R.segment<3>(3 * e.vertices[i]) += re.segment<3>(3 * i);
+          if (K)
+            for (unsigned int I = 0; I < n; ++I)
+              for (unsigned int J = 0; J < n; ++J)
+                for (int c = 0; c < 3; ++c)
+                  for (int d = 0; d < 3; ++d)
+                    triplets.emplace_back(3 * e.vertices[I] + c, 3 * e.vertices[J] + d,
+                                          ke(3 * I + c, 3 * J + d));
+        }
+
+      // boundary edges: penalty supports and edge loads, energies of x, a1, a2 at edge points
+      const double modulus = material->reference_modulus();
+      for (const auto &p : edge_points)
+        {
+          const unsigned int n = p.vertices.size();
+          // the displacement U (not the position) is the variable: no cancellation in U - target
+          Eigen::Vector3d    x = Eigen::Vector3d::Zero(), a1 = x, a2 = x;
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              const Eigen::Vector3d xi = position(p.vertices[i]);
+              x += p.shape[i][0] * u.segment<3>(3 * p.vertices[i]);
+              a1 += p.shape[i][1] * xi;
+              a2 += p.shape[i][2] * xi;
+            }
+          Vec3<HD9> X, A1, A2;
+          for (int c = 0; c < 3; ++c)
+            {
+              X[c]  = HD9::variable(c, x[c]);
+              A1[c] = HD9::variable(3 + c, a1[c]);
+              A2[c] = HD9::variable(6 + c, a2[c]);
+            }
+          const Vec3<HD9> nn  = cross(A1, A2);
+          const HD9       inv = 1. / sqrt(dot(nn, nn));
+          Vec3<HD9>       a3;
+          for (int c = 0; c < 3; ++c)
+            a3[c] = nn[c] * inv;
+
+          HD9             energy(0.);
+          Eigen::Matrix<double, 9, 1> energy_lambda = Eigen::Matrix<double, 9, 1>::Zero();
+          if (p.support >= 0)
+            {
+              const auto  &sup  = settings.supports[p.support];
+              const double beta_u = settings.penalty_factor * modulus * h / p.length_scale;
+              const double beta_t =
+                settings.penalty_factor * modulus * h * h * h / (12. * p.length_scale);
+              Eigen::Vector3d target = Eigen::Vector3d::Zero(); // prescribed displacement at 1
+              if (sup.kind == ShellSettings::Support::prescribed)
+                target = sup.displacement(p.X);
+              if (sup.kind == ShellSettings::Support::symmetry)
+                {
+                  const Eigen::Vector3d &np = sup.plane_normal;
+                  const HD9 gap = dot(X, np);
+                  const HD9 rot = dot(a3, np) - p.A3.dot(np);
+                  energy += (0.5 * beta_u) * gap * gap + (0.5 * beta_t) * rot * rot;
+                }
+              else
+                {
+                  for (int c = 0; c < 3; ++c)
+                    {
+                      const HD9 d = X[c] - lambda * target[c];
+                      energy += (0.5 * beta_u) * d * d;
+                      // d/dlambda of dE/dx_c = -beta_u target_c
+                      energy_lambda[c] += -beta_u * target[c];
+                    }
+                  if (sup.kind == ShellSettings::Support::clamped)
+                    for (int c = 0; c < 3; ++c)
+                      {
+                        const HD9 d = a3[c] - p.A3[c];
+                        energy += (0.5 * beta_t) * d * d;
+                      }
+                }
+            }
+          if (p.load >= 0)
+            {
+              const auto &load = settings.edge_loads[p.load];
+              for (int c = 0; c < 3; ++c)
+                {
+                  energy += (-lambda * load.force_per_length[c]) * X[c];
+                  energy_lambda[c] += -load.force_per_length[c];
+                }
+              if (load.moment_per_length != 0.)
+                {
+                  // rotation of the normal about the reference edge tangent, unwrapped from the
+                  // last accepted state so that it can exceed pi
+                  const Vec3<HD9> ref = {{p.a3_accepted[0], p.a3_accepted[1], p.a3_accepted[2]}};
+                  Vec3<HD9>       rc  = cross(ref, a3);
+                  const HD9       sn  = dot(rc, p.tangent);
+                  const HD9       cs  = dot(ref, a3);
+                  const HD9       theta = p.theta_accepted + atan2(sn, cs);
+                  energy += (-lambda * load.moment_per_length) * theta;
+                  energy_lambda += -load.moment_per_length * theta.g;
+                }
+            }
+          energy *= p.weight;
+          energy_lambda *= p.weight;
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              const int v = p.vertices[i];
+              for (int j = 0; j < 3; ++j)
+                {
+                  R.segment<3>(3 * v) += p.shape[i][j] * energy.g.segment<3>(3 * j);
+                  if (R_lambda)
+                    R_lambda->segment<3>(3 * v) += p.shape[i][j] * energy_lambda.segment<3>(3 * j);
+                }
+            }
+          if (K)
+            for (unsigned int I = 0; I < n; ++I)
+              for (unsigned int J = 0; J < n; ++J)
+                {
+                  Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+                  for (int s = 0; s < 3; ++s)
+                    for (int t = 0; t < 3; ++t)
+                      k += (p.shape[I][s] * p.shape[J][t]) * energy.h.block<3, 3>(3 * s, 3 * t);
+                  for (int c = 0; c < 3; ++c)
+                    for (int d = 0; d < 3; ++d)
+                      triplets.emplace_back(3 * p.vertices[I] + c, 3 * p.vertices[J] + d, k(c, d));
+                }
+        }
+
+      for (const auto &[v, f] : point_forces)
+        for (const auto &[w, weight] : limit_stencil[v])
+          {
+            R.segment<3>(3 * w) -= lambda * weight * f;
+            if (R_lambda)
+              R_lambda->segment<3>(3 * w) -= weight * f;
+          }
+
+      if (K)
+        {
+          K->resize(n_dofs(), n_dofs());
+          K->setFromTriplets(triplets.begin(), triplets.end());
+        }
+    }
+
+    void
+    ShellModel::accept_state(const Eigen::VectorXd &u)
+    {
+      for (auto &p : edge_points)
+        {
+          if (p.load < 0 || settings.edge_loads[p.load].moment_per_length == 0.)
+            continue;
+          Eigen::Vector3d a1 = Eigen::Vector3d::Zero(), a2 = a1;
+          for (unsigned int i = 0; i < p.vertices.size(); ++i)
+            {
+              const Eigen::Vector3d x =
+                mesh.vertices[p.vertices[i]] + u.segment<3>(3 * p.vertices[i]);
+              a1 += p.shape[i][1] * x;
+              a2 += p.shape[i][2] * x;
+            }
+          const Eigen::Vector3d a3 = unit_normal(a1, a2);
+          p.theta_accepted +=
+            std::atan2(p.a3_accepted.cross(a3).dot(p.tangent), p.a3_accepted.dot(a3));
+          p.a3_accepted = a3;
+        }
+    }
+
+    double
+    ShellModel::strain_energy(const Eigen::VectorXd &u) const
+    {
+      double total = 0.;
+      for (const auto &e : elements)
+        for (const auto &q : e.qp)
+          {
+            Vec3<double> a[5];
+            for (auto &x : a)
+              x = {{0, 0, 0}};
+            for (unsigned int i = 0; i < e.vertices.size(); ++i)
+              for (int j = 0; j < 5; ++j)
+                for (int c = 0; c < 3; ++c)
+                  a[j][c] += q.shape[i][j + 1] *
+                             (mesh.vertices[e.vertices[i]][c] + u[3 * e.vertices[i] + c]);
+            const auto                      s = cartesian_strains(a, q);
+            std::array<Material::Number, 6> m;
+            for (int i = 0; i < 6; ++i)
+              m[i] = Material::Number(s[i]);
+            total += q.jxw * material->energy(m, settings.thickness).v;
+          }
+      return total;
+    }
+
+    double
+    ShellModel::reference_area() const
+    {
+      double area = 0.;
+      for (const auto &e : elements)
+        for (const auto &q : e.qp)
+          area += q.jxw;
+      return area;
+    }
+
+    Eigen::Vector3d
+    ShellModel::limit_point(const int v, const Eigen::VectorXd &u) const
+    {
+      Eigen::Vector3d x = Eigen::Vector3d::Zero();
+      for (const auto &[w, weight] : limit_stencil[v])
+        x += weight * (mesh.vertices[w] + (u.size() ? Eigen::Vector3d(u.segment<3>(3 * w)) :
+                                                      Eigen::Vector3d::Zero()));
+      return x;
+    }
+
+    int
+    ShellModel::nearest_vertex(const Eigen::Vector3d &x) const
+    {
+      int    best = -1;
+      double d    = std::numeric_limits<double>::max();
+      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+        {
+          if (!mesh.ghost_vertex.empty() && mesh.ghost_vertex[v])
+            continue;
+          const double dv = (limit_point(v, Eigen::VectorXd()) - x).norm();
+          if (dv < d)
+            d = dv, best = v;
+        }
+      return best;
+    }
+
+    std::vector<ShellModel::ElementState>
+    ShellModel::element_states(const Eigen::VectorXd &u) const
+    {
+      std::vector<ElementState> states;
+      for (const auto &e : elements)
+        {
+          // centroid: re-evaluate the basis there (the quadrature points may not include it)
+          const ShapeValues sv = shape_functions(e.triangle, Eigen::Vector2d(1. / 3., 1. / 3.));
+          Element           tmp;
+          tmp.triangle = e.triangle;
+          tmp.vertices = sv.vertices;
+          const QuadraturePoint q = make_quadrature_point(tmp, sv, 0.5);
+          Vec3<double>          a[5];
+          for (auto &x : a)
+            x = {{0, 0, 0}};
+          for (unsigned int i = 0; i < sv.size(); ++i)
+            for (int j = 0; j < 5; ++j)
+              for (int c = 0; c < 3; ++c)
+                a[j][c] +=
+                  q.shape[i][j + 1] * (mesh.vertices[sv.vertices[i]][c] + u[3 * sv.vertices[i] + c]);
+          const auto s = cartesian_strains(a, q);
+          std::array<Material::Number, 6> m;
+          for (int i = 0; i < 6; ++i)
+            m[i] = Material::Number::variable(i, s[i]);
+          const Material::Number W = material->energy(m, settings.thickness);
+          ElementState           st;
+          for (int i = 0; i < 3; ++i)
+            {
+              st.membrane_strain[i] = s[i];
+              st.bending_strain[i]  = s[3 + i];
+              st.membrane_force[i]  = W.g[i];
+              st.bending_moment[i]  = W.g[3 + i];
+            }
+          const double mean = 0.5 * (s[0] + s[1]);
+          const double rad  = std::sqrt(0.25 * (s[0] - s[1]) * (s[0] - s[1]) + s[2] * s[2]);
+          st.major_strain   = mean + rad;
+          st.minor_strain   = mean - rad;
+          const Eigen::Vector3d a1(a[0][0], a[0][1], a[0][2]), a2(a[1][0], a[1][1], a[1][2]);
+          st.normal = unit_normal(a1, a2);
+          states.push_back(st);
+        }
+      return states;
+    }
+  } // namespace shell
+} // namespace valvefsi

@@ -1,0 +1,416 @@
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/parameters.h>
+#include <valvefsi/core/problem.h>
+#include <valvefsi/shell/mesh_generators.h>
+#include <valvefsi/shell/mesh_io.h>
+#include <valvefsi/shell/shell_scene.h>
+
+#include <deal.II/base/parsed_function.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <filesystem>
+#include <sstream>
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    using dealii::Patterns::Anything;
+    using dealii::Patterns::Bool;
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    using dealii::Patterns::Selection;
+
+    void
+    declare_shell_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("shell");
+      prm.declare_entry("thickness", "1", Double(0.), "Shell thickness h (m).");
+      prm.declare_entry("quadrature points", "3", Selection("1|3|6"),
+                        "Quadrature points per triangle: 1 (the thesis' barycentre rule), 3 "
+                        "(degree 2) or 6 (degree 4).");
+      prm.declare_entry("penalty factor", "1e4", Double(1.),
+                        "alpha of the boundary penalties: alpha E h / l for displacements, alpha E "
+                        "h^3/(12 l) for rotations, l the boundary edge length.");
+
+      prm.enter_subsection("mesh");
+      prm.declare_entry("generator", "rectangle",
+                        Selection("rectangle|cylinder|spherical zone|sphere|disk|file"),
+                        "Control net: a built-in generator or a file (OBJ, STL, gmsh .msh, VTK). "
+                        "A ghost layer is added around every boundary (thesis 2.2.5).");
+      prm.declare_entry("file name", "", Anything(),
+                        "Mesh file for generator = file, relative to the parameter file.");
+      prm.declare_entry("refinements", "0", Integer(0, 8),
+                        "Uniform midpoint refinements of the generated or read net.");
+      prm.enter_subsection("rectangle");
+      prm.declare_entry("length x", "1", Double(0.), "Side along x (m).");
+      prm.declare_entry("length y", "1", Double(0.), "Side along y (m).");
+      prm.declare_entry("subdivisions x", "8", Integer(1), "Intervals along x.");
+      prm.declare_entry("subdivisions y", "8", Integer(1), "Intervals along y.");
+      prm.declare_entry("pattern", "regular", Selection("regular|union jack"),
+                        "regular: all diagonals alike, valence 6; union jack: alternating "
+                        "diagonals, valence 4 and 8 (tests extraordinary vertices).");
+      prm.leave_subsection();
+      prm.enter_subsection("cylinder");
+      prm.declare_entry("radius", "1", Double(0.), "Radius (m); axis along z.");
+      prm.declare_entry("length", "1", Double(0.), "Length along z (m).");
+      prm.declare_entry("start angle", "0", Double(-360, 360), "Azimuth where the sector starts (degrees).");
+      prm.declare_entry("end angle", "360", Double(-360, 720),
+                        "Azimuth where the sector ends (degrees); start + 360 closes the cylinder.");
+      prm.declare_entry("subdivisions around", "16", Integer(1), "Intervals in azimuth.");
+      prm.declare_entry("subdivisions along", "8", Integer(1), "Intervals along the axis.");
+      prm.leave_subsection();
+      prm.enter_subsection("spherical zone");
+      prm.declare_entry("radius", "1", Double(0.), "Radius (m), centre at the origin.");
+      prm.declare_entry("start polar angle", "18", Double(0, 180),
+                        "Polar angle from +z where the zone starts (degrees), > 0.");
+      prm.declare_entry("end polar angle", "90", Double(0, 180),
+                        "Polar angle where the zone ends (degrees), < 180; 90 is the equator.");
+      prm.declare_entry("start azimuth", "0", Double(-360, 360), "Azimuth start (degrees).");
+      prm.declare_entry("end azimuth", "360", Double(-360, 720), "Azimuth end (degrees).");
+      prm.declare_entry("subdivisions azimuthal", "16", Integer(1), "Intervals in azimuth.");
+      prm.declare_entry("subdivisions polar", "8", Integer(1), "Intervals in polar angle.");
+      prm.leave_subsection();
+      prm.enter_subsection("sphere");
+      prm.declare_entry("radius", "1", Double(0.), "Radius (m).");
+      prm.declare_entry("refinements", "2", Integer(0, 7), "Refinements of the icosahedron.");
+      prm.leave_subsection();
+      prm.enter_subsection("disk");
+      prm.declare_entry("radius", "1", Double(0.), "Radius (m), in the plane z = 0.");
+      prm.declare_entry("refinements", "3", Integer(0, 8), "Refinements of the hexagon.");
+      prm.leave_subsection();
+      prm.leave_subsection(); // mesh
+
+      prm.enter_subsection("material");
+      MaterialRegistry::instance().declare(prm, "model", "st venant-kirchhoff", "shell material");
+      prm.declare_entry("fiber direction", "1, 0, 0", Anything(),
+                        "Preferred fiber direction, projected on the tangent plane of each element "
+                        "(anisotropic materials).");
+      prm.declare_entry("fiber angle", "0", Double(-360, 360),
+                        "Rotation of the projected fiber direction about the normal (degrees).");
+      prm.leave_subsection();
+
+      prm.enter_subsection("boundary conditions");
+      prm.declare_entry("clamped", "", Anything(),
+                        "Boundary ids (comma-separated) where displacement and normal rotation of "
+                        "the limit surface vanish.");
+      prm.declare_entry("pinned", "", Anything(),
+                        "Boundary ids where the displacement vanishes and rotation is free "
+                        "(simple support).");
+      prm.declare_entry("symmetry", "", Anything(),
+                        "Symmetry planes: 'id : nx, ny, nz ; ...' (plane normal); the normal "
+                        "displacement and the normal rotation vanish there.");
+      prm.declare_entry("prescribed", "", Anything(),
+                        "Boundary ids whose displacement is the function of subsection "
+                        "'prescribed displacement' times the load factor.");
+      prm.enter_subsection("prescribed displacement");
+      dealii::Functions::ParsedFunction<3>::declare_parameters(prm, 3);
+      prm.leave_subsection();
+      prm.leave_subsection();
+
+      prm.enter_subsection("loads");
+      prm.declare_entry("pressure", "0", Double(), 
+                        "Follower pressure at load factor 1: force per unit current area along the "
+                        "current normal (Pa; negative pushes against the normal).");
+      prm.declare_entry("body force", "0, 0, 0", Anything(),
+                        "Dead body force per unit reference volume at load factor 1 (N/m^3), e.g. "
+                        "density times gravity.");
+      prm.declare_entry("point loads", "", Anything(),
+                        "'x, y, z : fx, fy, fz ; ...': forces (N) at the limit points of the "
+                        "vertices nearest to the given reference points.");
+      prm.declare_entry("edge forces", "", Anything(),
+                        "'id : fx, fy, fz ; ...': dead forces per unit reference length (N/m) on "
+                        "the boundary with that id.");
+      prm.declare_entry("edge moments", "", Anything(),
+                        "'id : m ; ...': bending moments per unit length (N m/m) about the "
+                        "boundary tangent (positive turns the normal counter-clockwise about the "
+                        "tangent, which runs with the boundary orientation).");
+      prm.leave_subsection();
+
+      prm.enter_subsection("monitor");
+      prm.declare_entry("points", "", Anything(),
+                        "'name : x, y, z ; ...': reference points (snapped to the nearest vertex "
+                        "limit point) whose displacements go into monitor.csv.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("checks");
+      prm.declare_entry("final values", "", Anything(),
+                        "'point : component : expected : relative tolerance ; ...' checked at the "
+                        "end of the run (component ux, uy, uz, |u|, x, y or z); the run exits with "
+                        "status 4 if one fails. Used by benchmark scenes and tests.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("static solver");
+      prm.declare_entry("load steps", "10", Integer(1), "Equal load increments to load factor 1.");
+      prm.declare_entry("load factors", "", Anything(),
+                        "Explicit comma-separated load factors (overrides load steps).");
+      prm.declare_entry("max iterations", "25", Integer(1), "Newton iterations per step.");
+      prm.declare_entry("tolerance", "1e-9", Double(0.),
+                        "Relative residual tolerance (|R| <= tol * |dR/dlambda|).");
+      prm.declare_entry("arc length", "false", Bool(),
+                        "Riks arc-length continuation instead of load control (snap-through).");
+      prm.declare_entry("maximum load factor", "1", Double(0.),
+                        "Arc length: stop when the load factor reaches this value.");
+      prm.declare_entry("maximum steps", "200", Integer(1), "Arc length: at most this many steps.");
+      prm.declare_entry("verbose iterations", "true", Bool(),
+                        "Print the residual norm of every Newton iteration.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("output");
+      prm.declare_entry("every", "1", Integer(0),
+                        "Write the limit surface every n converged steps (0: only the last).");
+      prm.declare_entry("subdivisions", "1", Integer(0, 4),
+                        "Each element is drawn as 4^n triangles of exact limit-surface points.");
+      prm.leave_subsection();
+      prm.leave_subsection(); // shell
+    }
+
+    namespace
+    {
+      const bool shell_parameters_registered =
+        ModuleParameters::add("shell", declare_shell_parameters);
+
+      SurfaceMesh
+      make_mesh(dealii::ParameterHandler &prm, const std::string &base, std::string &description)
+      {
+        prm.enter_subsection("mesh");
+        const std::string generator = prm.get("generator");
+        SurfaceMesh       mesh;
+        std::ostringstream d;
+        if (generator == "rectangle")
+          {
+            prm.enter_subsection("rectangle");
+            mesh = generators::rectangle(prm.get_double("length x"), prm.get_double("length y"),
+                                         prm.get_integer("subdivisions x"),
+                                         prm.get_integer("subdivisions y"), prm.get("pattern"));
+            d << "rectangle " << prm.get("length x") << " x " << prm.get("length y") << ", "
+              << prm.get("subdivisions x") << " x " << prm.get("subdivisions y") << " ("
+              << prm.get("pattern") << ")";
+            prm.leave_subsection();
+          }
+        else if (generator == "cylinder")
+          {
+            prm.enter_subsection("cylinder");
+            mesh = generators::cylinder(prm.get_double("radius"), prm.get_double("length"),
+                                        prm.get_double("start angle"), prm.get_double("end angle"),
+                                        prm.get_integer("subdivisions around"),
+                                        prm.get_integer("subdivisions along"));
+            d << "cylinder R = " << prm.get("radius") << ", L = " << prm.get("length");
+            prm.leave_subsection();
+          }
+        else if (generator == "spherical zone")
+          {
+            prm.enter_subsection("spherical zone");
+            mesh = generators::spherical_zone(prm.get_double("radius"),
+                                              prm.get_double("start polar angle"),
+                                              prm.get_double("end polar angle"),
+                                              prm.get_double("start azimuth"),
+                                              prm.get_double("end azimuth"),
+                                              prm.get_integer("subdivisions azimuthal"),
+                                              prm.get_integer("subdivisions polar"));
+            d << "spherical zone R = " << prm.get("radius");
+            prm.leave_subsection();
+          }
+        else if (generator == "sphere")
+          {
+            prm.enter_subsection("sphere");
+            mesh = generators::sphere(prm.get_double("radius"), prm.get_integer("refinements"));
+            d << "sphere R = " << prm.get("radius");
+            prm.leave_subsection();
+          }
+        else if (generator == "disk")
+          {
+            prm.enter_subsection("disk");
+            mesh = generators::disk(prm.get_double("radius"), prm.get_integer("refinements"));
+            d << "disk R = " << prm.get("radius");
+            prm.leave_subsection();
+          }
+        else
+          {
+            std::string file = prm.get("file name");
+            if (file.empty())
+              throw InputError("shell/mesh: generator = file needs a 'file name'");
+            if (std::filesystem::path(file).is_relative())
+              file = (std::filesystem::path(base) / file).string();
+            mesh = read_surface_mesh(file);
+            d << "file " << std::filesystem::path(file).filename().string();
+          }
+        for (int k = 0; k < prm.get_integer("refinements"); ++k)
+          {
+            // keep boundary ids: they follow the parent edge's id via the midpoint's side
+            const auto old_edges = mesh.boundary_edges;
+            const auto old_mesh  = mesh;
+            mesh                 = generators::refine_uniformly(mesh);
+            std::map<std::pair<int, int>, int> id_of;
+            for (const auto &e : old_edges)
+              id_of[{std::min(e.a, e.b), std::max(e.a, e.b)}] = e.boundary_id;
+            // refine_uniformly keeps old vertex numbers; new boundary edges have one old end
+            for (auto &e : mesh.boundary_edges)
+              {
+                const int old_end = e.a < static_cast<int>(old_mesh.n_vertices()) ? e.a : e.b;
+                const int mid     = old_end == e.a ? e.b : e.a;
+                for (const auto &oe : old_edges)
+                  if ((oe.a == old_end || oe.b == old_end) &&
+                      (0.5 * (old_mesh.vertices[oe.a] + old_mesh.vertices[oe.b]) -
+                       mesh.vertices[mid])
+                          .norm() < 1e-12 * (1. + mesh.vertices[mid].norm()))
+                    e.boundary_id = oe.boundary_id;
+              }
+          }
+        if (prm.get_integer("refinements") > 0)
+          d << ", refined " << prm.get("refinements") << " times";
+        prm.leave_subsection();
+        mesh.validate("shell/mesh (" + generator + ")");
+        mesh.add_ghost_layer();
+        description = d.str();
+        return mesh;
+      }
+
+      int
+      component_index(const std::string &name, const std::string &key)
+      {
+        const std::vector<std::string> names = {"ux", "uy", "uz", "|u|", "x", "y", "z"};
+        for (unsigned int i = 0; i < names.size(); ++i)
+          if (names[i] == name)
+            return i;
+        throw InputError("parameter '" + key + "': unknown component '" + name +
+                         "' (use ux, uy, uz, |u|, x, y or z)");
+      }
+    } // namespace
+
+    ShellScene
+    parse_shell_scene(dealii::ParameterHandler &prm, const std::string &base)
+    {
+      (void)shell_parameters_registered;
+      ShellScene scene;
+      prm.enter_subsection("shell");
+      ShellSettings &s    = scene.settings;
+      s.thickness         = prm.get_double("thickness");
+      s.quadrature_points = prm.get_integer("quadrature points");
+      s.penalty_factor    = prm.get_double("penalty factor");
+
+      scene.mesh = make_mesh(prm, base, scene.mesh_description);
+
+      prm.enter_subsection("material");
+      scene.material_name = prm.get("model");
+      scene.material      = MaterialRegistry::instance().create(prm, "model");
+      s.fiber_direction   = parse_vector(prm.get("fiber direction"), "shell/material/fiber direction");
+      s.fiber_angle       = prm.get_double("fiber angle");
+      prm.leave_subsection();
+
+      prm.enter_subsection("boundary conditions");
+      using Support = ShellSettings::Support;
+      for (const int id : parse_ids(prm.get("clamped"), "shell/boundary conditions/clamped"))
+        s.supports.push_back({id, Support::clamped});
+      for (const int id : parse_ids(prm.get("pinned"), "shell/boundary conditions/pinned"))
+        s.supports.push_back({id, Support::pinned});
+      for (const auto &[id, normal] :
+           parse_pairs(prm.get("symmetry"), "shell/boundary conditions/symmetry"))
+        {
+          Support sup{parse_ids(id, "shell/boundary conditions/symmetry").at(0), Support::symmetry};
+          sup.plane_normal = parse_vector(normal, "shell/boundary conditions/symmetry");
+          if (sup.plane_normal.norm() == 0.)
+            throw InputError("shell/boundary conditions/symmetry: zero plane normal");
+          sup.plane_normal.normalize();
+          s.supports.push_back(sup);
+        }
+      const auto prescribed = parse_ids(prm.get("prescribed"), "shell/boundary conditions/prescribed");
+      if (!prescribed.empty())
+        {
+          prm.enter_subsection("prescribed displacement");
+          auto f = std::make_shared<dealii::Functions::ParsedFunction<3>>(3);
+          f->parse_parameters(prm);
+          prm.leave_subsection();
+          for (const int id : prescribed)
+            {
+              Support sup{id, Support::prescribed};
+              sup.displacement = [f](const Eigen::Vector3d &X) {
+                const dealii::Point<3> p(X[0], X[1], X[2]);
+                return Eigen::Vector3d(f->value(p, 0), f->value(p, 1), f->value(p, 2));
+              };
+              s.supports.push_back(sup);
+            }
+        }
+      prm.leave_subsection();
+
+      prm.enter_subsection("loads");
+      s.pressure   = prm.get_double("pressure");
+      s.body_force = parse_vector(prm.get("body force"), "shell/loads/body force");
+      for (const auto &[x, f] : parse_pairs(prm.get("point loads"), "shell/loads/point loads"))
+        s.point_loads.push_back({parse_vector(x, "shell/loads/point loads"),
+                                 parse_vector(f, "shell/loads/point loads")});
+      for (const auto &[id, f] : parse_pairs(prm.get("edge forces"), "shell/loads/edge forces"))
+        {
+          ShellSettings::EdgeLoad load;
+          load.boundary_id      = parse_ids(id, "shell/loads/edge forces").at(0);
+          load.force_per_length = parse_vector(f, "shell/loads/edge forces");
+          s.edge_loads.push_back(load);
+        }
+      for (const auto &[id, m] : parse_pairs(prm.get("edge moments"), "shell/loads/edge moments"))
+        {
+          const int bid   = parse_ids(id, "shell/loads/edge moments").at(0);
+          const double mv = parse_double(m, "shell/loads/edge moments");
+          auto it = std::find_if(s.edge_loads.begin(), s.edge_loads.end(),
+                                 [&](const auto &l) { return l.boundary_id == bid; });
+          if (it == s.edge_loads.end())
+            {
+              ShellSettings::EdgeLoad load;
+              load.boundary_id = bid;
+              s.edge_loads.push_back(load);
+              it = s.edge_loads.end() - 1;
+            }
+          it->moment_per_length = mv;
+        }
+      prm.leave_subsection();
+
+      prm.enter_subsection("monitor");
+      for (const auto &[name, x] : parse_pairs(prm.get("points"), "shell/monitor/points"))
+        scene.monitors.push_back({name, parse_vector(x, "shell/monitor/points")});
+      prm.leave_subsection();
+
+      prm.enter_subsection("checks");
+      for (const auto &item : split(prm.get("final values"), ';'))
+        {
+          const auto parts = split(item, ':');
+          const std::string key = "shell/checks/final values";
+          if (parts.size() != 4)
+            throw InputError("parameter '" + key + "': entry '" + item +
+                             "' must read 'point : component : expected : tolerance'");
+          Check c;
+          c.monitor        = parts[0];
+          c.component_name = parts[1];
+          c.component      = component_index(parts[1], key);
+          c.expected       = parse_double(parts[2], key);
+          c.tolerance      = parse_double(parts[3], key);
+          if (std::none_of(scene.monitors.begin(), scene.monitors.end(),
+                           [&](const auto &m) { return m.name == c.monitor; }))
+            throw InputError("parameter '" + key + "': no monitor point named '" + c.monitor +
+                             "' in shell/monitor/points");
+          scene.checks.push_back(c);
+        }
+      prm.leave_subsection();
+
+      prm.enter_subsection("static solver");
+      scene.solver.n_steps        = prm.get_integer("load steps");
+      scene.solver.max_iterations = prm.get_integer("max iterations");
+      scene.solver.tolerance      = prm.get_double("tolerance");
+      for (const auto &f : split(prm.get("load factors"), ','))
+        scene.solver.load_factors.push_back(parse_double(f, "shell/static solver/load factors"));
+      for (unsigned int k = 1; k < scene.solver.load_factors.size(); ++k)
+        if (!(scene.solver.load_factors[k] > scene.solver.load_factors[k - 1]))
+          throw InputError("shell/static solver/load factors: must increase");
+      scene.solver.arc_length           = prm.get_bool("arc length");
+      scene.solver.lambda_max           = prm.get_double("maximum load factor");
+      scene.solver.max_arc_length_steps = prm.get_integer("maximum steps");
+      scene.verbose_iterations          = prm.get_bool("verbose iterations");
+      prm.leave_subsection();
+
+      prm.enter_subsection("output");
+      scene.output_every        = prm.get_integer("every");
+      scene.output_subdivisions = prm.get_integer("subdivisions");
+      prm.leave_subsection();
+      prm.leave_subsection(); // shell
+      return scene;
+    }
+  } // namespace shell
+} // namespace valvefsi

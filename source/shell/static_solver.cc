@@ -1,0 +1,267 @@
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/shell/static_solver.h>
+
+#include <Eigen/SparseLU>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    struct StaticSolver::Factorization
+    {
+      Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+      bool                                                                      analyzed = false;
+    };
+
+    StaticSolver::StaticSolver(ShellModel                 &model,
+                               const StaticSolverSettings &settings,
+                               std::ostream               &log,
+                               const bool                  verbose_iterations)
+      : model(model)
+      , settings(settings)
+      , log(log)
+      , verbose(verbose_iterations)
+      , lu(std::make_shared<Factorization>())
+    {}
+
+    void
+    StaticSolver::factorize(const Eigen::SparseMatrix<double> &K)
+    {
+      if (!lu->analyzed)
+        {
+          lu->lu.analyzePattern(K);
+          lu->analyzed = true;
+        }
+      lu->lu.factorize(K);
+      if (lu->lu.info() != Eigen::Success)
+        throw SolverError("shell static solver: the tangent matrix is singular (is the shell "
+                          "supported against rigid-body motion?)");
+    }
+
+    Eigen::VectorXd
+    StaticSolver::solve(const Eigen::VectorXd &b)
+    {
+      return lu->lu.solve(b);
+    }
+
+    bool
+    StaticSolver::newton(Eigen::VectorXd &u, const double lambda, StepInfo &info)
+    {
+      Eigen::VectorXd             R, q;
+      Eigen::SparseMatrix<double> K;
+      info.residual_history.clear();
+      double scale = 0.;
+      for (unsigned int it = 0; it <= settings.max_iterations; ++it)
+        {
+          model.assemble(u, lambda, R, &K, &q);
+          const double r = R.norm();
+          if (it == 0)
+            scale = std::max({q.norm(), r, 1e-300});
+          info.residual_history.push_back(r);
+          if (verbose)
+            log << "      newton " << std::setw(2) << it << "  |R| = " << std::scientific
+                << std::setprecision(3) << r << std::defaultfloat << std::endl;
+          if (!std::isfinite(r))
+            return false;
+          if (r <= settings.tolerance * scale)
+            {
+              info.iterations = it;
+              return true;
+            }
+          if (it == settings.max_iterations)
+            break;
+          factorize(K);
+          const Eigen::VectorXd du = solve(-R);
+          if (!du.allFinite())
+            return false;
+          u += du;
+          // round-off floor: a Newton correction at machine precision of u ends the iteration
+          if (it > 0 && du.norm() <= 1e-13 * std::max(u.norm(), 1e-300))
+            {
+              model.assemble(u, lambda, R, nullptr, nullptr);
+              info.residual_history.push_back(R.norm());
+              info.iterations = it + 1;
+              if (verbose)
+                log << "      newton " << std::setw(2) << it + 1 << "  |R| = " << std::scientific
+                    << std::setprecision(3) << R.norm() << std::defaultfloat
+                    << "  (update at round-off level)" << std::endl;
+              return std::isfinite(R.norm());
+            }
+        }
+      return false;
+    }
+
+    bool
+    StaticSolver::riks_step(Eigen::VectorXd &u,
+                            double          &lambda,
+                            const double     ds,
+                            Eigen::VectorXd &direction_u,
+                            double          &direction_lambda,
+                            StepInfo        &info)
+    {
+      Eigen::VectorXd             R, q;
+      Eigen::SparseMatrix<double> K;
+      model.assemble(u, lambda, R, &K, &q);
+      factorize(K);
+      const Eigen::VectorXd t = solve(-q); // du/dlambda along the path
+      const double          psi2 = psi_squared > 0 ? psi_squared : (psi_squared = t.squaredNorm());
+      double dl = ds / std::sqrt(t.squaredNorm() + psi2);
+      if (t.dot(direction_u) + psi2 * direction_lambda < 0.)
+        dl = -dl;
+      Eigen::VectorXd Du = dl * t;
+      double          Dl = dl;
+      Eigen::VectorXd x  = u + Du;
+      double          l  = lambda + Dl;
+      info.residual_history.clear();
+      const double scale = std::max(q.norm(), 1e-300);
+      for (unsigned int it = 0; it <= settings.max_iterations; ++it)
+        {
+          model.assemble(x, l, R, &K, &q);
+          const double r = R.norm();
+          info.residual_history.push_back(r);
+          if (verbose)
+            log << "      riks " << std::setw(2) << it << "  lambda = " << std::setprecision(6)
+                << l << "  |R| = " << std::scientific << std::setprecision(3) << r
+                << std::defaultfloat << std::endl;
+          if (!std::isfinite(r))
+            return false;
+          if (r <= settings.tolerance * scale)
+            {
+              info.iterations  = it;
+              direction_u      = Du;
+              direction_lambda = Dl;
+              u                = x;
+              lambda           = l;
+              return true;
+            }
+          if (it == settings.max_iterations)
+            break;
+          factorize(K);
+          const Eigen::VectorXd a = solve(-R), b = solve(-q);
+          // updated normal plane: (Du, Dl) . (du, dl) = 0 in the psi-weighted metric
+          const double dlam = -Du.dot(a) / (Du.dot(b) + psi2 * Dl);
+          const Eigen::VectorXd du = a + dlam * b;
+          Du += du;
+          Dl += dlam;
+          x += du;
+          l += dlam;
+        }
+      return false;
+    }
+
+    void
+    StaticSolver::run(Eigen::VectorXd                                                   &u,
+                      const std::function<void(const StepInfo &, const Eigen::VectorXd &)> &on_step)
+    {
+      if (u.size() != model.n_dofs())
+        u = Eigen::VectorXd::Zero(model.n_dofs());
+      std::vector<double> targets = settings.load_factors;
+      if (targets.empty())
+        for (unsigned int k = 1; k <= settings.n_steps; ++k)
+          targets.push_back(double(k) / settings.n_steps);
+      unsigned int step   = 0;
+      double       lambda = 0.;
+
+      auto load_control_to = [&](const double target) {
+        double       increment = target - lambda;
+        unsigned int cutbacks  = 0;
+        while (std::abs(target - lambda) > 1e-14 * std::max(1., std::abs(target)))
+          {
+            const double    next = std::abs(increment) > std::abs(target - lambda) ? target :
+                                                                                      lambda + increment;
+            Eigen::VectorXd trial = u;
+            StepInfo        info;
+            if (newton(trial, next, info))
+              {
+                u      = trial;
+                lambda = next;
+                model.accept_state(u);
+                info.step   = ++step;
+                info.lambda = lambda;
+                on_step(info, u);
+                cutbacks = 0;
+              }
+            else
+              {
+                if (++cutbacks > settings.max_cutbacks)
+                  {
+                    std::ostringstream msg;
+                    msg << "shell static solver: Newton did not converge at load factor " << next
+                        << " after " << settings.max_cutbacks
+                        << " step cuts; the last converged load factor is " << lambda;
+                    throw SolverError(msg.str());
+                  }
+                increment *= 0.5;
+                log << "    step cut: load increment halved to " << increment << std::endl;
+              }
+          }
+      };
+
+      if (!settings.arc_length)
+        {
+          for (const double target : targets)
+            load_control_to(target);
+          return;
+        }
+
+      // arc length: the first increment sets the arc-length scale
+      double          ds = settings.arc_length_increment;
+      Eigen::VectorXd direction_u = Eigen::VectorXd::Zero(u.size());
+      double          direction_lambda = 1.;
+      psi_squared                      = 0.;
+      if (ds <= 0.)
+        {
+          Eigen::VectorXd             R, q;
+          Eigen::SparseMatrix<double> K;
+          model.assemble(u, 0., R, &K, &q);
+          factorize(K);
+          const Eigen::VectorXd t = solve(-q);
+          psi_squared             = t.squaredNorm();
+          ds = targets.front() * std::sqrt(t.squaredNorm() + psi_squared);
+        }
+      unsigned int cutbacks = 0;
+      while (lambda < settings.lambda_max * (1. - 1e-12) && step < settings.max_arc_length_steps)
+        {
+          Eigen::VectorXd x = u;
+          double          l = lambda;
+          Eigen::VectorXd du = direction_u;
+          double          dl = direction_lambda;
+          StepInfo        info;
+          if (riks_step(x, l, ds, du, dl, info))
+            {
+              if (l > settings.lambda_max)
+                {
+                  // finish exactly at the requested load with load control
+                  load_control_to(settings.lambda_max);
+                  break;
+                }
+              u = x, lambda = l, direction_u = du, direction_lambda = dl;
+              model.accept_state(u);
+              info.step   = ++step;
+              info.lambda = lambda;
+              on_step(info, u);
+              cutbacks = 0;
+              const double ratio =
+                std::sqrt(double(settings.desired_iterations) / std::max(1u, info.iterations));
+              ds *= std::min(2., std::max(0.5, ratio));
+            }
+          else
+            {
+              if (++cutbacks > settings.max_cutbacks)
+                {
+                  std::ostringstream msg;
+                  msg << "shell arc-length solver: no convergence after " << settings.max_cutbacks
+                      << " reductions of the arc length; last converged load factor " << lambda;
+                  throw SolverError(msg.str());
+                }
+              ds *= 0.5;
+              log << "    arc length halved to " << ds << std::endl;
+            }
+        }
+    }
+  } // namespace shell
+} // namespace valvefsi

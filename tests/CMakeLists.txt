@@ -1,0 +1,6 @@
+# deal.II-style tests: *.cc unit tests write "output"; *.prm scenes run with the valvefsi
+# executable and their screen output is compared. numdiff compares against *.output.
+set(TEST_LIBRARIES valvefsi_lib)
+set(TEST_TARGET valvefsi)
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+deal_ii_pickup_tests()
