@@ -506,6 +506,23 @@ namespace valvefsi
       return result;
     }
 
+    SurfaceMesh
+    loop_subdivide(const SurfaceMesh &mesh, std::vector<std::array<int, 4>> &child)
+    {
+      LocalMesh m;
+      m.W.resize(mesh.n_vertices(), 3);
+      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+        m.W.row(v) = mesh.vertices[v].transpose();
+      m.valid.assign(mesh.n_vertices(), true);
+      m.tri = mesh.triangles;
+      const LocalMesh fine = subdivide(m, child);
+      SurfaceMesh     result;
+      for (unsigned int v = 0; v < fine.n_vertices(); ++v)
+        result.vertices.emplace_back(fine.W.row(v).transpose());
+      result.triangles = fine.tri;
+      return result;
+    }
+
     std::vector<std::vector<std::pair<int, double>>>
     limit_position_stencils(const SurfaceMesh &mesh, const std::vector<std::vector<int>> &v2t)
     {

@@ -62,6 +62,14 @@ namespace valvefsi
     std::pair<double, double> loop_limit_weights(const unsigned int valence);
 
     /**
+     * One step of Loop subdivision of a whole net (positions only). child[t] lists the four
+     * children of triangle t: (p0,m01,m02), (m01,p1,m12), (m02,m12,p2), (m12,m02,m01), where
+     * m_ij is the new vertex on edge (p_i, p_j). Vertices whose stencil is incomplete (open
+     * boundary without ghosts) are averaged linearly; the result has no boundary information.
+     */
+    SurfaceMesh loop_subdivide(const SurfaceMesh &mesh, std::vector<std::array<int, 4>> &child);
+
+    /**
      * Limit-surface position of every vertex with a closed one-ring as a linear combination of
      * control vertices: rows[v] = {(vertex, weight), ...}. Vertices without a closed ring (ghost
      * vertices on the outside) get their own position with weight 1.
