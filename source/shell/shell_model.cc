@@ -103,6 +103,7 @@ namespace valvefsi
       limit_stencil = limit_position_stencils(mesh, v2t);
       setup_elements();
       setup_edges();
+      setup_constraints();
       for (const auto &p : settings.point_loads)
         point_forces.emplace_back(nearest_vertex(p.position), p.force);
     }
@@ -235,52 +236,102 @@ namespace valvefsi
         if (!known_ids.count(id))
           throw InputError("shell/loads: the mesh has no boundary with id " + std::to_string(id));
 
-      const double gauss[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
-      const double weight[3] = {5. / 18., 8. / 18., 5. / 18.};
+      // Penalty points per boundary edge, by support kind. The boundary trace of the limit
+      // surface has about one coefficient per edge (plus a few per side); too many point
+      // conditions over-constrain the rows next to a corner and lock, too few leave trace modes
+      // free. Measured on the clamped / simply supported square plate (doc/shell-benchmarks.md)
+      // (pinned 2, clamped and symmetry 1 for displacement and 1 for the normal rotation).
+      // Prescribed displacements are strong constraints on the control net instead.
+      auto gauss_rule = [](const int n) -> std::vector<std::pair<double, double>> {
+        if (n == 1)
+          return {{0.5, 1.}};
+        if (n == 2)
+          return {{0.5 - 0.5 / std::sqrt(3.), 0.5}, {0.5 + 0.5 / std::sqrt(3.), 0.5}};
+        return {{0.5 - 0.5 * std::sqrt(0.6), 5. / 18.}, {0.5, 8. / 18.}, {0.5 + 0.5 * std::sqrt(0.6), 5. / 18.}};
+      };
+      auto displacement_points = [](const ShellSettings::Support::Kind kind) {
+        return kind == ShellSettings::Support::pinned ? 2 : 1;
+      };
+      const std::vector<std::pair<double, double>> load_rule    = {
+        {0.5 - 0.5 * std::sqrt(0.6), 5. / 18.}, {0.5, 8. / 18.}, {0.5 + 0.5 * std::sqrt(0.6), 5. / 18.}};
       for (const auto &b : mesh.boundary_edges)
         {
           const int support = support_of.count(b.boundary_id) ? support_of[b.boundary_id] : -1;
           const int load    = load_of.count(b.boundary_id) ? load_of[b.boundary_id] : -1;
-          if (support < 0 && load < 0)
-            continue;
           const auto &t = mesh.triangles[b.triangle];
           int         k = 0;
           while (t[k] != b.a)
             ++k;
-          for (int g = 0; g < 3; ++g)
+          auto add_points = [&](const std::vector<std::pair<double, double>> &rule,
+                                const int point_support, const int point_load, const int terms) {
+            for (const auto &[s, w] : rule)
+              {
+                Eigen::Vector2d xi, dxi_ds;
+                if (k == 0)
+                  xi = {s, 0.}, dxi_ds = {1., 0.};
+                else if (k == 1)
+                  xi = {1. - s, s}, dxi_ds = {-1., 1.};
+                else
+                  xi = {0., 1. - s}, dxi_ds = {0., -1.};
+                const ShapeValues sv = shape_functions(b.triangle, xi);
+                EdgePoint         p;
+                p.vertices = sv.vertices;
+                p.X.setZero();
+                Eigen::Vector3d A1 = Eigen::Vector3d::Zero(), A2 = Eigen::Vector3d::Zero();
+                for (unsigned int i = 0; i < sv.size(); ++i)
+                  {
+                    p.shape.push_back({{sv.value[i], sv.gradient[i][0], sv.gradient[i][1]}});
+                    p.X += sv.value[i] * mesh.vertices[sv.vertices[i]];
+                    A1 += sv.gradient[i][0] * mesh.vertices[sv.vertices[i]];
+                    A2 += sv.gradient[i][1] * mesh.vertices[sv.vertices[i]];
+                  }
+                const Eigen::Vector3d dX = dxi_ds[0] * A1 + dxi_ds[1] * A2;
+                p.weight                 = w * dX.norm();
+                p.tangent                = dX.normalized();
+                p.A3                     = unit_normal(A1, A2);
+                p.a3_accepted            = p.A3;
+                p.length_scale           = (mesh.vertices[b.a] - mesh.vertices[b.b]).norm();
+                p.support                = point_support;
+                p.load                   = point_load;
+                p.terms                  = terms;
+                edge_points.push_back(std::move(p));
+              }
+          };
+          if (support >= 0 && settings.supports[support].kind == ShellSettings::Support::prescribed)
+            continue; // imposed strongly on the control net, see setup_constraints()
+          if (support >= 0)
             {
-              const double    s = gauss[g];
-              Eigen::Vector2d xi;
-              Eigen::Vector2d dxi_ds;
-              if (k == 0)
-                xi = {s, 0.}, dxi_ds = {1., 0.};
-              else if (k == 1)
-                xi = {1. - s, s}, dxi_ds = {-1., 1.};
-              else
-                xi = {0., 1. - s}, dxi_ds = {0., -1.};
-              const ShapeValues sv = shape_functions(b.triangle, xi);
-              EdgePoint         p;
-              p.vertices = sv.vertices;
-              p.X.setZero();
-              Eigen::Vector3d A1 = Eigen::Vector3d::Zero(), A2 = Eigen::Vector3d::Zero();
-              for (unsigned int i = 0; i < sv.size(); ++i)
-                {
-                  p.shape.push_back({{sv.value[i], sv.gradient[i][0], sv.gradient[i][1]}});
-                  p.X += sv.value[i] * mesh.vertices[sv.vertices[i]];
-                  A1 += sv.gradient[i][0] * mesh.vertices[sv.vertices[i]];
-                  A2 += sv.gradient[i][1] * mesh.vertices[sv.vertices[i]];
-                }
-              const Eigen::Vector3d dX = dxi_ds[0] * A1 + dxi_ds[1] * A2;
-              p.weight                 = weight[g] * dX.norm();
-              p.tangent                = dX.normalized();
-              p.A3                     = unit_normal(A1, A2);
-              p.a3_accepted            = p.A3;
-              p.length_scale           = (mesh.vertices[b.a] - mesh.vertices[b.b]).norm();
-              p.support                = support;
-              p.load                   = load;
-              edge_points.push_back(std::move(p));
+              const auto kind = settings.supports[support].kind;
+              add_points(gauss_rule(displacement_points(kind)), support, -1, 1);
+              if (kind == ShellSettings::Support::clamped || kind == ShellSettings::Support::symmetry)
+                add_points(gauss_rule(1), support, -1, 2);
             }
+          if (load >= 0)
+            add_points(load_rule, -1, load, 0);
         }
+    }
+
+    void
+    ShellModel::setup_constraints()
+    {
+      // Prescribed displacement g(X): the control vertices whose basis functions reach past
+      // the boundary edges with that id (the edge vertices, their ghost vertices and the first
+      // interior row: the one-rings of the edge vertices) move by lambda g(X_vertex). Loop
+      // subdivision reproduces linear fields and the elements near the boundary then carry
+      // exactly the interpolated state, so a linear g gives the exact homogeneous solution (the
+      // membrane patch test); a curved g is matched to O(h^2).
+      std::map<int, Eigen::Vector3d> value_of;
+      for (const auto &b : mesh.boundary_edges)
+        for (const auto &sup : settings.supports)
+          if (sup.kind == ShellSettings::Support::prescribed && sup.boundary_id == b.boundary_id)
+            for (const int v : {b.a, b.b})
+              for (const int t : v2t[v])
+                for (const int w : mesh.triangles[t])
+                  if (!value_of.count(w))
+                    value_of[w] = sup.displacement(mesh.vertices[w]);
+      for (const auto &[v, g] : value_of)
+        for (int c = 0; c < 3; ++c)
+          constraints.emplace_back(3 * v + c, g[c]);
     }
 
     void
@@ -288,9 +339,16 @@ namespace valvefsi
                          const double                 lambda,
                          Eigen::VectorXd             &R,
                          Eigen::SparseMatrix<double> *K,
-                         Eigen::VectorXd             *R_lambda) const
+                         Eigen::VectorXd             *R_lambda,
+                         double                      *force_scale) const
     {
       R.setZero(n_dofs());
+      Eigen::VectorXd internal, loads; // only for force_scale
+      if (force_scale)
+        {
+          internal.setZero(n_dofs());
+          loads.setZero(n_dofs());
+        }
       if (R_lambda)
         R_lambda->setZero(n_dofs());
       std::vector<Eigen::Triplet<double>> triplets;
@@ -336,7 +394,12 @@ namespace valvefsi
               const Eigen::Matrix<double, 15, 1> grad = S.transpose() * W.g;
               for (unsigned int i = 0; i < n; ++i)
                 for (int j = 0; j < 5; ++j)
-                  re.segment<3>(3 * i) += (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
+                  {
+                    re.segment<3>(3 * i) += (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
+                    if (force_scale)
+                      internal.segment<3>(3 * e.vertices[i]) +=
+                        (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
+                  }
 
               // follower pressure p a3 da = p (a1 x a2) dxi
               const Eigen::Vector3d n12 = a[0].cross(a[1]);
@@ -345,6 +408,8 @@ namespace valvefsi
                   {
                     const Eigen::Vector3d f = (q.weight * settings.pressure * q.shape[i][0]) * n12;
                     re.segment<3>(3 * i) -= lambda * f;
+                    if (force_scale)
+                      loads.segment<3>(3 * e.vertices[i]) += lambda * f;
                     if (R_lambda)
                       R_lambda->segment<3>(3 * e.vertices[i]) -= f;
                   }
@@ -353,6 +418,8 @@ namespace valvefsi
                   {
                     const Eigen::Vector3d f = (q.jxw * h * q.shape[i][0]) * settings.body_force;
                     re.segment<3>(3 * i) -= lambda * f;
+                    if (force_scale)
+                      loads.segment<3>(3 * e.vertices[i]) += lambda * f;
                     if (R_lambda)
                       R_lambda->segment<3>(3 * e.vertices[i]) -= f;
                   }
@@ -438,36 +505,17 @@ namespace valvefsi
           Eigen::Matrix<double, 9, 1> energy_lambda = Eigen::Matrix<double, 9, 1>::Zero();
           if (p.support >= 0)
             {
-              const auto  &sup  = settings.supports[p.support];
-              const double beta_u = settings.penalty_factor * modulus * h / p.length_scale;
-              const double beta_t =
-                settings.penalty_factor * modulus * h * h * h / (12. * p.length_scale);
-              Eigen::Vector3d target = Eigen::Vector3d::Zero(); // prescribed displacement at 1
-              if (sup.kind == ShellSettings::Support::prescribed)
-                target = sup.displacement(p.X);
-              if (sup.kind == ShellSettings::Support::symmetry)
-                {
-                  const Eigen::Vector3d &np = sup.plane_normal;
-                  const HD9 gap = dot(X, np);
-                  const HD9 rot = dot(a3, np) - p.A3.dot(np);
-                  energy += (0.5 * beta_u) * gap * gap + (0.5 * beta_t) * rot * rot;
-                }
-              else
-                {
-                  for (int c = 0; c < 3; ++c)
-                    {
-                      const HD9 d = X[c] - lambda * target[c];
-                      energy += (0.5 * beta_u) * d * d;
-                      // d/dlambda of dE/dx_c = -beta_u target_c
-                      energy_lambda[c] += -beta_u * target[c];
-                    }
-                  if (sup.kind == ShellSettings::Support::clamped)
-                    for (int c = 0; c < 3; ++c)
-                      {
-                        const HD9 d = a3[c] - p.A3[c];
-                        energy += (0.5 * beta_t) * d * d;
-                      }
-                }
+              // penalty beta/2 g^2 for every constraint gap g
+              std::vector<HD9> g;
+              double           beta;
+              Eigen::Vector3d  target;
+              support_gaps(p, X, a3, lambda, g, beta, target);
+              for (unsigned int k = 0; k < g.size(); ++k)
+                energy += (0.5 * beta) * g[k] * g[k];
+              // prescribed displacement: g_c = U_c - lambda t_c, so d(dE/dU_c)/dlambda = -beta t_c
+              if (p.terms == 1 && settings.supports[p.support].kind != ShellSettings::Support::symmetry)
+                for (int c = 0; c < 3; ++c)
+                  energy_lambda[c] += -beta * target[c];
             }
           if (p.load >= 0)
             {
@@ -492,6 +540,11 @@ namespace valvefsi
             }
           energy *= p.weight;
           energy_lambda *= p.weight;
+          if (force_scale && p.load >= 0)
+            for (unsigned int i = 0; i < n; ++i)
+              for (int j = 0; j < 3; ++j)
+                loads.segment<3>(3 * p.vertices[i]) -=
+                  lambda * p.shape[i][j] * energy_lambda.segment<3>(3 * j);
           for (unsigned int i = 0; i < n; ++i)
             {
               const int v = p.vertices[i];
@@ -520,14 +573,57 @@ namespace valvefsi
         for (const auto &[w, weight] : limit_stencil[v])
           {
             R.segment<3>(3 * w) -= lambda * weight * f;
+            if (force_scale)
+              loads.segment<3>(3 * w) += lambda * weight * f;
             if (R_lambda)
               R_lambda->segment<3>(3 * w) -= weight * f;
           }
 
+      if (force_scale)
+        *force_scale = std::max(internal.norm(), loads.norm());
       if (K)
         {
           K->resize(n_dofs(), n_dofs());
           K->setFromTriplets(triplets.begin(), triplets.end());
+        }
+    }
+
+    template <typename Number>
+    void
+    ShellModel::support_gaps(const EdgePoint    &p,
+                             const Vec3<Number> &U,
+                             const Vec3<Number> &a3,
+                             const double        lambda,
+                             std::vector<Number> &g,
+                             double             &beta,
+                             Eigen::Vector3d    &target) const
+    {
+      const auto  &sup     = settings.supports[p.support];
+      const double modulus = material->reference_modulus(), h = settings.thickness;
+      target.setZero();
+      g.clear();
+      if (p.terms == 1) // displacement
+        {
+          beta = settings.penalty_factor * modulus * h / p.length_scale;
+          if (sup.kind == ShellSettings::Support::symmetry)
+            g.push_back(dot(U, sup.plane_normal));
+          else
+            {
+              if (sup.kind == ShellSettings::Support::prescribed)
+                target = sup.displacement(p.X);
+              for (int c = 0; c < 3; ++c)
+                g.push_back(U[c] - lambda * target[c]);
+            }
+        }
+      else // rotation
+        {
+          beta = settings.penalty_factor * modulus * h * h * h / (12. * p.length_scale);
+          if (sup.kind == ShellSettings::Support::symmetry)
+            g.push_back(dot(a3, sup.plane_normal) - p.A3.dot(sup.plane_normal));
+          else
+            // rotation about the edge tangent only (a3 along the in-plane edge normal); the twist
+            // about that normal follows from the displacement trace, constraining it twice locks
+            g.push_back(dot(a3, Eigen::Vector3d(p.A3.cross(p.tangent))));
         }
     }
 

@@ -29,7 +29,7 @@ namespace valvefsi
       prm.declare_entry("quadrature points", "3", Selection("1|3|6"),
                         "Quadrature points per triangle: 1 (the thesis' barycentre rule), 3 "
                         "(degree 2) or 6 (degree 4).");
-      prm.declare_entry("penalty factor", "1e4", Double(1.),
+      prm.declare_entry("penalty factor", "1e6", Double(1.),
                         "alpha of the boundary penalties: alpha E h / l for displacements, alpha E "
                         "h^3/(12 l) for rotations, l the boundary edge length.");
 
@@ -146,7 +146,7 @@ namespace valvefsi
                         "Explicit comma-separated load factors (overrides load steps).");
       prm.declare_entry("max iterations", "25", Integer(1), "Newton iterations per step.");
       prm.declare_entry("tolerance", "1e-9", Double(0.),
-                        "Relative residual tolerance (|R| <= tol * |dR/dlambda|).");
+                        "Newton tolerance: |R| <= tol * max(|internal forces|, |applied loads|).");
       prm.declare_entry("arc length", "false", Bool(),
                         "Riks arc-length continuation instead of load control (snap-through).");
       prm.declare_entry("maximum load factor", "1", Double(0.),

@@ -29,6 +29,24 @@ namespace valvefsi
     {}
 
     void
+    StaticSolver::constrain(Eigen::SparseMatrix<double> &K, Eigen::VectorXd &R) const
+    {
+      const auto &c = model.constrained_dofs();
+      if (c.empty())
+        return;
+      std::vector<bool> fixed(K.rows(), false);
+      for (const auto &[dof, value] : c)
+        {
+          fixed[dof] = true;
+          R[dof]     = 0.;
+        }
+      for (int col = 0; col < K.outerSize(); ++col)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it)
+          if (fixed[it.row()] || fixed[it.col()])
+            it.valueRef() = it.row() == it.col() ? 1. : 0.;
+    }
+
+    void
     StaticSolver::factorize(const Eigen::SparseMatrix<double> &K)
     {
       if (!lu->analyzed)
@@ -54,13 +72,26 @@ namespace valvefsi
       Eigen::VectorXd             R, q;
       Eigen::SparseMatrix<double> K;
       info.residual_history.clear();
-      double scale = 0.;
+      for (const auto &[dof, value] : model.constrained_dofs())
+        u[dof] = lambda * value;
+      double scale = 0., force = 0.;
       for (unsigned int it = 0; it <= settings.max_iterations; ++it)
         {
-          model.assemble(u, lambda, R, &K, &q);
+          try
+            {
+              model.assemble(u, lambda, R, &K, &q, &force);
+              constrain(K, R);
+            }
+          catch (const SolverError &e)
+            {
+              // an inverted element or a material out of range: this iterate is unusable
+              if (verbose)
+                log << "      newton " << std::setw(2) << it << "  " << e.what() << std::endl;
+              return false;
+            }
           const double r = R.norm();
-          if (it == 0)
-            scale = std::max({q.norm(), r, 1e-300});
+          // physical force scale: internal or applied forces, not penalty forces
+          scale = std::max(force, 1e-300);
           info.residual_history.push_back(r);
           if (verbose)
             log << "      newton " << std::setw(2) << it << "  |R| = " << std::scientific
@@ -70,6 +101,15 @@ namespace valvefsi
           if (r <= settings.tolerance * scale)
             {
               info.iterations = it;
+              return true;
+            }
+          // round-off floor: the residual has stopped decreasing many orders below its start
+          const auto &hist = info.residual_history;
+          if (it >= 2 && r > 0.3 * hist[it - 1] && r < 1e-6 * scale)
+            {
+              info.iterations = it;
+              if (verbose)
+                log << "      (residual at its round-off floor)" << std::endl;
               return true;
             }
           if (it == settings.max_iterations)
@@ -83,6 +123,8 @@ namespace valvefsi
           if (it > 0 && du.norm() <= 1e-13 * std::max(u.norm(), 1e-300))
             {
               model.assemble(u, lambda, R, nullptr, nullptr);
+              for (const auto &[dof, value] : model.constrained_dofs())
+                R[dof] = 0.;
               info.residual_history.push_back(R.norm());
               info.iterations = it + 1;
               if (verbose)
@@ -117,10 +159,19 @@ namespace valvefsi
       Eigen::VectorXd x  = u + Du;
       double          l  = lambda + Dl;
       info.residual_history.clear();
-      const double scale = std::max(q.norm(), 1e-300);
+      double force = 0.;
       for (unsigned int it = 0; it <= settings.max_iterations; ++it)
         {
-          model.assemble(x, l, R, &K, &q);
+          try
+            {
+              model.assemble(x, l, R, &K, &q, &force);
+            }
+          catch (const SolverError &e)
+            {
+              if (verbose)
+                log << "      riks " << std::setw(2) << it << "  " << e.what() << std::endl;
+              return false;
+            }
           const double r = R.norm();
           info.residual_history.push_back(r);
           if (verbose)
@@ -129,7 +180,7 @@ namespace valvefsi
                 << std::defaultfloat << std::endl;
           if (!std::isfinite(r))
             return false;
-          if (r <= settings.tolerance * scale)
+          if (r <= settings.tolerance * std::max(force, 1e-300))
             {
               info.iterations  = it;
               direction_u      = Du;
@@ -167,15 +218,34 @@ namespace valvefsi
       double       lambda = 0.;
 
       auto load_control_to = [&](const double target) {
+        const double start     = lambda;
         double       increment = target - lambda;
         unsigned int cutbacks  = 0;
         while (std::abs(target - lambda) > 1e-14 * std::max(1., std::abs(target)))
           {
             const double    next = std::abs(increment) > std::abs(target - lambda) ? target :
                                                                                       lambda + increment;
+            // tangent predictor u + dlambda du/dlambda (K du/dlambda = -dR/dlambda); if Newton
+            // fails from there, start again from the last converged state before cutting
             Eigen::VectorXd trial = u;
-            StepInfo        info;
-            if (newton(trial, next, info))
+            {
+              Eigen::VectorXd             R, q;
+              Eigen::SparseMatrix<double> K;
+              model.assemble(u, lambda, R, &K, &q);
+              constrain(K, q); // constrained dofs are set by newton()
+              factorize(K);
+              const Eigen::VectorXd t = solve(-q);
+              if (t.allFinite())
+                trial += (next - lambda) * t;
+            }
+            StepInfo info;
+            bool     converged = newton(trial, next, info);
+            if (!converged)
+              {
+                trial     = u;
+                converged = newton(trial, next, info);
+              }
+            if (converged)
               {
                 u      = trial;
                 lambda = next;
@@ -183,7 +253,8 @@ namespace valvefsi
                 info.step   = ++step;
                 info.lambda = lambda;
                 on_step(info, u);
-                cutbacks = 0;
+                cutbacks  = 0;
+                increment = std::min(2. * increment, target - start);
               }
             else
               {
@@ -201,6 +272,9 @@ namespace valvefsi
           }
       };
 
+      if (settings.arc_length && !model.constrained_dofs().empty())
+        throw InputError("shell/static solver: arc length does not support prescribed "
+                         "displacements; use load control");
       if (!settings.arc_length)
         {
           for (const double target : targets)

@@ -23,7 +23,7 @@ namespace valvefsi
     {
       double       thickness = 1.;
       unsigned int quadrature_points = 3; // 1, 3 or 6 per triangle
-      double       penalty_factor    = 1e4;
+      double       penalty_factor    = 1e6;
       /// Follower pressure: force per unit current area along the current normal a3.
       double          pressure   = 0.;
       Eigen::Vector3d body_force = Eigen::Vector3d::Zero(); // per unit reference volume
@@ -89,14 +89,19 @@ namespace valvefsi
       const ShellSettings &get_settings() const { return settings; }
 
       /**
-       * Residual R(u, lambda) = F_int + F_penalty - lambda F_ext; optionally the tangent dR/du and
-       * dR/dlambda.
+       * Residual R(u, lambda) = F_int + F_penalty - lambda F_ext; optionally the tangent dR/du,
+       * dR/dlambda, and a force scale max(|F_int|, |lambda F_ext|) for convergence tests
+       * (penalty forces excluded: they can be orders of magnitude larger than the physics).
        */
       void assemble(const Eigen::VectorXd      &u,
                     double                      lambda,
                     Eigen::VectorXd            &residual,
                     Eigen::SparseMatrix<double> *tangent,
-                    Eigen::VectorXd            *residual_lambda) const;
+                    Eigen::VectorXd            *residual_lambda,
+                    double                     *force_scale = nullptr) const;
+
+      /// Strongly prescribed degrees of freedom: (dof, value at load factor 1).
+      const std::vector<std::pair<int, double>> &constrained_dofs() const { return constraints; }
 
       /// Record a converged state (the reference for unwrapping edge rotation angles).
       void accept_state(const Eigen::VectorXd &u);
@@ -157,11 +162,17 @@ namespace valvefsi
         Eigen::Vector3d                    X, A3, tangent;
         double                             length_scale;
         int                                support = -1, load = -1;
+        int                                terms   = 0; // support: 1 displacement, 2 rotation
         Eigen::Vector3d                    a3_accepted;
         double                             theta_accepted = 0.;
       };
 
+      template <typename Number>
+      void support_gaps(const EdgePoint &p, const Vec3<Number> &U, const Vec3<Number> &a3,
+                        double lambda, std::vector<Number> &g, double &beta,
+                        Eigen::Vector3d &target) const;
       void setup_elements();
+      void setup_constraints();
       void setup_edges();
       QuadraturePoint make_quadrature_point(const Element &e, const ShapeValues &s, double w) const;
 
@@ -174,6 +185,7 @@ namespace valvefsi
       std::vector<EdgePoint>          edge_points;
       std::vector<std::vector<std::pair<int, double>>> limit_stencil;
       std::vector<std::pair<int, Eigen::Vector3d>>     point_forces; // dof-vertex, force
+      std::vector<std::pair<int, double>>              constraints;
     };
   } // namespace shell
 } // namespace valvefsi

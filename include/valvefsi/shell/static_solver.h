@@ -18,7 +18,8 @@ namespace valvefsi
       std::vector<double> load_factors;
       unsigned int        n_steps        = 10;
       unsigned int        max_iterations = 25;
-      /// Converged when |R| <= tolerance * max(|dR/dlambda|, |R_0|) and the update is small.
+      /// Converged when |R| <= tolerance * max(|F_int|, |lambda F_ext|), or when the residual
+      /// stagnates at its round-off floor (below 1e-6 of that scale).
       double tolerance = 1e-9;
       /// Halve a load step that fails to converge, at most this many times in a row.
       unsigned int max_cutbacks = 8;
@@ -58,6 +59,8 @@ namespace valvefsi
       bool newton(Eigen::VectorXd &u, double lambda, StepInfo &info);
       bool riks_step(Eigen::VectorXd &u, double &lambda, double ds,
                      Eigen::VectorXd &direction_u, double &direction_lambda, StepInfo &info);
+      /// Identity rows and columns for strongly prescribed dofs (their update is zero).
+      void constrain(Eigen::SparseMatrix<double> &K, Eigen::VectorXd &R) const;
       void factorize(const Eigen::SparseMatrix<double> &K);
       Eigen::VectorXd solve(const Eigen::VectorXd &b);
 

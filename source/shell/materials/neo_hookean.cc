@@ -83,16 +83,22 @@ namespace valvefsi
       Number
       transverse_stretch(const Number &det) const
       {
-        double c = 1.;
-        for (int it = 0; it < 50; ++it)
+        // Newton on y = ln C33: g(y) = mu (e^y - 1) + lambda (ln det + y)/2 is increasing and
+        // convex, so the iteration cannot leave C33 > 0 (Newton on C33 itself can overshoot)
+        if (!(det.v > 0.))
+          throw SolverError("neo-hookean: no positive thickness stretch (element inverted)");
+        const double log_det = std::log(det.v);
+        double       y       = 0.;
+        for (int it = 0; it < 100; ++it)
           {
-            const double f  = mu * (c - 1.) + 0.5 * lambda * std::log(det.v * c);
-            const double df = mu + 0.5 * lambda / c;
-            const double dc = f / df;
-            c -= dc;
-            if (std::abs(dc) < 1e-15 * c)
+            const double g  = mu * (std::exp(y) - 1.) + 0.5 * lambda * (log_det + y);
+            const double dg = mu * std::exp(y) + 0.5 * lambda;
+            const double dy = g / dg;
+            y -= dy;
+            if (std::abs(dy) < 1e-15 * std::max(1., std::abs(y)))
               break;
           }
+        const double c = std::exp(y);
         // Newton steps in AD arithmetic carry the exact derivatives of the implicit solution
         Number cad(c);
         for (int it = 0; it < 2; ++it)
