@@ -97,6 +97,7 @@ main()
       ShellSettings settings;
       settings.thickness         = 0.02;
       settings.quadrature_points = 3;
+      settings.penalty_factor    = 1e3; // keeps the finite differences well conditioned
       settings.pressure          = name == "fung kim" ? 200. : 50.;
       settings.supports.push_back({2, ShellSettings::Support::clamped});
       ShellSettings::Support sym{0, ShellSettings::Support::symmetry};
@@ -133,6 +134,7 @@ main()
       const double lambda_error = (R2 - R - q).norm() / q.norm();
       dealii::deallog << name << ": assembled tangent vs FD " << (error < 1e-5 ? "< 1e-5" : "LARGE")
                       << ", dR/dlambda " << (lambda_error < 1e-10 ? "< 1e-10" : "LARGE") << std::endl;
+      std::cerr << name << ": tangent error " << error << ", lambda error " << lambda_error << std::endl;
       VALVEFSI_CHECK(error < 1e-5, name << ": the assembled tangent is not the derivative of R");
       VALVEFSI_CHECK(lambda_error < 1e-10, name << ": dR/dlambda is wrong");
     }
