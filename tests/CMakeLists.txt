@@ -3,4 +3,7 @@
 set(TEST_LIBRARIES valvefsi_lib)
 set(TEST_TARGET valvefsi)
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+
+# tests that drive the executable (bad input) find it here
+add_compile_definitions(VALVEFSI_EXECUTABLE="$<TARGET_FILE:valvefsi>")
 deal_ii_pickup_tests()

@@ -1,0 +1,123 @@
+// Bad input: every malformed scene must be rejected with exit status 2 (1 for command-line
+// misuse), one message naming the file and line or the parameter, and no output written.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "tests.h"
+
+namespace
+{
+  const std::string base_scene = R"(set dimension = 3
+set problem = shell static
+set output directory = bad_output
+subsection shell
+  subsection mesh
+    set generator = rectangle
+  end
+  subsection boundary conditions
+    set clamped = 0
+  end
+)";
+
+  void
+  write(const std::string &name, const std::string &text)
+  {
+    std::ofstream(name) << text;
+  }
+
+  // run valvefsi, return exit status and the first 150 characters of stderr on one line
+  std::pair<int, std::string>
+  run(const std::string &arguments)
+  {
+    const std::string command =
+      std::string(VALVEFSI_EXECUTABLE) + " " + arguments + " > stdout.txt 2> stderr.txt";
+    const int         status = std::system(command.c_str());
+    std::ifstream     in("stderr.txt");
+    std::stringstream s;
+    s << in.rdbuf();
+    std::string message = s.str();
+    // one line, runs of blanks collapsed (deal.II pads its messages)
+    std::string collapsed;
+    for (char c : message)
+      {
+        if (c == '\n' || c == '\t')
+          c = ' ';
+        if (!(c == ' ' && !collapsed.empty() && collapsed.back() == ' '))
+          collapsed += c;
+      }
+    message = collapsed;
+    while (!message.empty() && message.back() == ' ')
+      message.pop_back();
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, message.substr(0, 150)};
+  }
+
+  void
+  check(const std::string &what, const std::string &arguments, const int expected_status,
+        const std::string &expected_words)
+  {
+    std::filesystem::remove_all("bad_output");
+    const auto [status, message] = run(arguments);
+    dealii::deallog << what << ": exit " << status << ": " << message << std::endl;
+    VALVEFSI_CHECK(status == expected_status, what << ": wrong exit status " << status);
+    VALVEFSI_CHECK(message.find(expected_words) != std::string::npos,
+                   what << ": the message does not mention '" << expected_words << "'");
+    VALVEFSI_CHECK(!std::filesystem::exists("bad_output"),
+                   what << ": a rejected scene must not write output");
+  }
+} // namespace
+
+int
+main()
+{
+  initlog();
+  write("good.prm", base_scene + "end\n");
+  {
+    const auto [status, message] = run("--validate good.prm");
+    dealii::deallog << "good scene: exit " << status << std::endl;
+    VALVEFSI_CHECK(status == 0, "a valid scene must validate");
+  }
+
+  check("missing file", "does_not_exist.prm", 2, "does_not_exist.prm");
+  write("unknown_key.prm", base_scene + "  set thicknes = 1\nend\n");
+  check("unknown key", "unknown_key.prm", 2, "thicknes");
+  write("unknown_subsection.prm", base_scene + "  subsection meshes\n  end\nend\n");
+  check("unknown subsection", "unknown_subsection.prm", 2, "meshes");
+  write("wrong_type.prm", base_scene + "  set thickness = thick\nend\n");
+  check("wrong type", "wrong_type.prm", 2, "thickness");
+  write("out_of_range.prm", base_scene + "  set thickness = -0.1\nend\n");
+  check("out of range", "out_of_range.prm", 2, "thickness");
+  write("bad_selection.prm",
+        base_scene + "  subsection material\n    set model = rubber\n  end\nend\n");
+  check("unknown model", "bad_selection.prm", 2, "rubber");
+  write("malformed.prm", base_scene + "  thickness 1\nend\n");
+  check("malformed line", "malformed.prm", 2, "Line <11>");
+  write("missing_mesh.prm", base_scene +
+                              "  subsection mesh\n    set generator = file\n    set file name = "
+                              "nowhere.obj\n  end\nend\n");
+  check("missing mesh file", "missing_mesh.prm", 2, "nowhere.obj");
+  write("fan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
+                   "f 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  write("nonmanifold_mesh.prm", base_scene +
+                                  "  subsection mesh\n    set generator = file\n    set file name "
+                                  "= fan.obj\n  end\nend\n");
+  check("non-manifold mesh", "nonmanifold_mesh.prm", 2, "non-manifold edge");
+  write("bad_list.prm",
+        base_scene + "  subsection loads\n    set point loads = 1, 2 : 0, 0, 1\n  end\nend\n");
+  check("malformed point load", "bad_list.prm", 2, "point loads");
+  write("bad_expression.prm",
+        base_scene + "  subsection boundary conditions\n    set prescribed = 1\n    subsection "
+                     "prescribed displacement\n      set Function expression = x; y*(; 0\n    "
+                     "end\n  end\nend\n");
+  check("bad function", "bad_expression.prm", 2, "error in the input");
+  write("bad_boundary.prm", base_scene +
+                              "  subsection boundary conditions\n    set pinned = 7\n  end\nend\n");
+  check("unknown boundary id", "bad_boundary.prm", 2, "boundary with id 7");
+  write("bad_material.prm",
+        base_scene + "  subsection material\n    subsection st venant-kirchhoff\n      set "
+                     "Poisson's ratio = 0.7\n    end\n  end\nend\n");
+  check("unphysical value", "bad_material.prm", 2, "Poisson's ratio");
+  check("unknown option", "--frobnicate good.prm", 1, "--frobnicate");
+}
