@@ -475,7 +475,6 @@ namespace valvefsi
         }
 
       // boundary edges: penalty supports and edge loads, energies of x, a1, a2 at edge points
-      const double modulus = material->reference_modulus();
       for (const auto &p : edge_points)
         {
           const unsigned int n = p.vertices.size();
@@ -508,14 +507,9 @@ namespace valvefsi
               // penalty beta/2 g^2 for every constraint gap g
               std::vector<HD9> g;
               double           beta;
-              Eigen::Vector3d  target;
-              support_gaps(p, X, a3, lambda, g, beta, target);
+              support_gaps(p, X, a3, g, beta);
               for (unsigned int k = 0; k < g.size(); ++k)
                 energy += (0.5 * beta) * g[k] * g[k];
-              // prescribed displacement: g_c = U_c - lambda t_c, so d(dE/dU_c)/dlambda = -beta t_c
-              if (p.terms == 1 && settings.supports[p.support].kind != ShellSettings::Support::symmetry)
-                for (int c = 0; c < 3; ++c)
-                  energy_lambda[c] += -beta * target[c];
             }
           if (p.load >= 0)
             {
@@ -590,17 +584,14 @@ namespace valvefsi
 
     template <typename Number>
     void
-    ShellModel::support_gaps(const EdgePoint    &p,
-                             const Vec3<Number> &U,
-                             const Vec3<Number> &a3,
-                             const double        lambda,
+    ShellModel::support_gaps(const EdgePoint     &p,
+                             const Vec3<Number>  &U,
+                             const Vec3<Number>  &a3,
                              std::vector<Number> &g,
-                             double             &beta,
-                             Eigen::Vector3d    &target) const
+                             double              &beta) const
     {
       const auto  &sup     = settings.supports[p.support];
       const double modulus = material->reference_modulus(), h = settings.thickness;
-      target.setZero();
       g.clear();
       if (p.terms == 1) // displacement
         {
@@ -608,12 +599,9 @@ namespace valvefsi
           if (sup.kind == ShellSettings::Support::symmetry)
             g.push_back(dot(U, sup.plane_normal));
           else
-            {
-              if (sup.kind == ShellSettings::Support::prescribed)
-                target = sup.displacement(p.X);
-              for (int c = 0; c < 3; ++c)
-                g.push_back(U[c] - lambda * target[c]);
-            }
+            for (int c = 0; c < 3; ++c)
+              if (sup.components[c])
+                g.push_back(U[c]);
         }
       else // rotation
         {

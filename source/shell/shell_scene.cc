@@ -97,6 +97,9 @@ namespace valvefsi
       prm.declare_entry("pinned", "", Anything(),
                         "Boundary ids where the displacement vanishes and rotation is free "
                         "(simple support).");
+      prm.declare_entry("fixed components", "", Anything(),
+                        "'id : x, z ; ...': only these displacement components vanish on that "
+                        "boundary, rotation free (e.g. a rigid end diaphragm).");
       prm.declare_entry("symmetry", "", Anything(),
                         "Symmetry planes: 'id : nx, ny, nz ; ...' (plane normal); the normal "
                         "displacement and the normal rotation vanish there.");
@@ -304,6 +307,21 @@ namespace valvefsi
         s.supports.push_back({id, Support::clamped});
       for (const int id : parse_ids(prm.get("pinned"), "shell/boundary conditions/pinned"))
         s.supports.push_back({id, Support::pinned});
+      for (const auto &[id, comps] :
+           parse_pairs(prm.get("fixed components"), "shell/boundary conditions/fixed components"))
+        {
+          Support sup{parse_ids(id, "shell/boundary conditions/fixed components").at(0),
+                      Support::pinned};
+          sup.components = {{false, false, false}};
+          for (const auto &c : split(comps, ','))
+            {
+              if (c != "x" && c != "y" && c != "z")
+                throw InputError("shell/boundary conditions/fixed components: component '" + c +
+                                 "' is not x, y or z");
+              sup.components[c[0] - 'x'] = true;
+            }
+          s.supports.push_back(sup);
+        }
       for (const auto &[id, normal] :
            parse_pairs(prm.get("symmetry"), "shell/boundary conditions/symmetry"))
         {

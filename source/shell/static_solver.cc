@@ -74,7 +74,7 @@ namespace valvefsi
       info.residual_history.clear();
       for (const auto &[dof, value] : model.constrained_dofs())
         u[dof] = lambda * value;
-      double scale = 0., force = 0.;
+      double scale = 0., force = 0., last_update = 0.;
       for (unsigned int it = 0; it <= settings.max_iterations; ++it)
         {
           try
@@ -105,7 +105,10 @@ namespace valvefsi
             }
           // round-off floor: the residual has stopped decreasing many orders below its start
           const auto &hist = info.residual_history;
-          if (it >= 2 && r > 0.3 * hist[it - 1] && r < 1e-6 * scale)
+          // (the floor is set by penalty stiffness times machine precision; the last update
+          // being negligible against u tells it from a stalled iteration)
+          if (it >= 2 && r > 0.3 * hist[it - 1] &&
+              (r < 1e-6 * scale || last_update <= 1e-9 * std::max(u.norm(), 1e-300)))
             {
               info.iterations = it;
               if (verbose)
@@ -119,6 +122,7 @@ namespace valvefsi
           if (!du.allFinite())
             return false;
           u += du;
+          last_update = du.norm();
           // round-off floor: a Newton correction at machine precision of u ends the iteration
           if (it > 0 && du.norm() <= 1e-13 * std::max(u.norm(), 1e-300))
             {

@@ -44,6 +44,9 @@ namespace valvefsi
         int             boundary_id;
         Kind            kind;
         Eigen::Vector3d plane_normal = Eigen::Vector3d::Zero();
+        /// Displacement components held by a pinned support (all by default); e.g. x and y
+        /// only for a rigid diaphragm normal to z.
+        std::array<bool, 3> components = {{true, true, true}};
         /// Prescribed displacement at lambda = 1 as a function of the reference position.
         std::function<Eigen::Vector3d(const Eigen::Vector3d &)> displacement;
       };
@@ -169,8 +172,7 @@ namespace valvefsi
 
       template <typename Number>
       void support_gaps(const EdgePoint &p, const Vec3<Number> &U, const Vec3<Number> &a3,
-                        double lambda, std::vector<Number> &g, double &beta,
-                        Eigen::Vector3d &target) const;
+                        std::vector<Number> &g, double &beta) const;
       void setup_elements();
       void setup_constraints();
       void setup_edges();
