@@ -60,7 +60,9 @@ namespace
   }
 
   int
-  run(const std::string &file, const bool validate_only, const bool is_root,
+  run(const std::string &file,
+      const bool         validate_only,
+      const bool         is_root,
       const unsigned int n_ranks)
   {
     if (!std::filesystem::exists(file))
@@ -83,13 +85,13 @@ namespace
     prm.parse_input(file);
 
     RunContext context;
-    context.parameter_file = file;
-    context.scene_name     = std::filesystem::path(file).stem().string();
-    context.dimension      = dimension;
-    context.test_mode      = prm.get_bool("test mode");
-    context.timer_output   = prm.get_bool("timer output") && !context.test_mode;
-    context.is_root        = is_root;
-    context.n_ranks        = n_ranks;
+    context.parameter_file   = file;
+    context.scene_name       = std::filesystem::path(file).stem().string();
+    context.dimension        = dimension;
+    context.test_mode        = prm.get_bool("test mode");
+    context.timer_output     = prm.get_bool("timer output") && !context.test_mode;
+    context.is_root          = is_root;
+    context.n_ranks          = n_ranks;
     context.output_directory = prm.get("output directory");
     if (context.output_directory.empty())
       context.output_directory = "output/" + context.scene_name;
@@ -121,7 +123,7 @@ int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const bool is_root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  const bool         is_root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   dealii::deal_II_exceptions::disable_abort_on_exception();
 

@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "tests.h"
+#include <sys/wait.h>
 
 namespace
 {
@@ -55,7 +55,9 @@ subsection shell
   }
 
   void
-  check(const std::string &what, const std::string &arguments, const int expected_status,
+  check(const std::string &what,
+        const std::string &arguments,
+        const int          expected_status,
         const std::string &expected_words)
   {
     std::filesystem::remove_all("bad_output");
@@ -94,15 +96,16 @@ main()
   check("unknown model", "bad_selection.prm", 2, "rubber");
   write("malformed.prm", base_scene + "  thickness 1\nend\n");
   check("malformed line", "malformed.prm", 2, "Line <11>");
-  write("missing_mesh.prm", base_scene +
-                              "  subsection mesh\n    set generator = file\n    set file name = "
-                              "nowhere.obj\n  end\nend\n");
+  write("missing_mesh.prm",
+        base_scene + "  subsection mesh\n    set generator = file\n    set file name = "
+                     "nowhere.obj\n  end\nend\n");
   check("missing mesh file", "missing_mesh.prm", 2, "nowhere.obj");
-  write("fan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
-                   "f 1 2 3\nf 2 1 4\nf 1 2 5\n");
-  write("nonmanifold_mesh.prm", base_scene +
-                                  "  subsection mesh\n    set generator = file\n    set file name "
-                                  "= fan.obj\n  end\nend\n");
+  write("fan.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
+        "f 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  write("nonmanifold_mesh.prm",
+        base_scene + "  subsection mesh\n    set generator = file\n    set file name "
+                     "= fan.obj\n  end\nend\n");
   check("non-manifold mesh", "nonmanifold_mesh.prm", 2, "non-manifold edge");
   write("bad_list.prm",
         base_scene + "  subsection loads\n    set point loads = 1, 2 : 0, 0, 1\n  end\nend\n");
@@ -112,8 +115,8 @@ main()
                      "prescribed displacement\n      set Function expression = x; y*(; 0\n    "
                      "end\n  end\nend\n");
   check("bad function", "bad_expression.prm", 2, "error in the input");
-  write("bad_boundary.prm", base_scene +
-                              "  subsection boundary conditions\n    set pinned = 7\n  end\nend\n");
+  write("bad_boundary.prm",
+        base_scene + "  subsection boundary conditions\n    set pinned = 7\n  end\nend\n");
   check("unknown boundary id", "bad_boundary.prm", 2, "boundary with id 7");
   write("bad_material.prm",
         base_scene + "  subsection material\n    subsection st venant-kirchhoff\n      set "

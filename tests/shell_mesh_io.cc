@@ -1,9 +1,8 @@
 // Read triangle surface meshes from OBJ, ASCII and binary STL, gmsh 2.2 and 4.1 and legacy VTK
 // files, write and re-read an OBJ file, and check the InputError messages for broken meshes.
 
-#include "tests.h"
-
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/mesh_io.h>
 #include <valvefsi/shell/surface_mesh.h>
 
@@ -13,6 +12,8 @@
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "tests.h"
 
 using namespace valvefsi;
 using namespace valvefsi::shell;
@@ -206,8 +207,6 @@ namespace
                                               "5\n"
                                               "5\n";
 } // namespace
-
-
 
 int
 main()

@@ -30,9 +30,10 @@ main()
   // the regular net is exact; on the union-jack net the piecewise-polynomial basis near the
   // extraordinary vertices is integrated inexactly, so the homogeneous state is not exactly in
   // equilibrium: the error is a quadrature error and falls with the rule's degree
-  for (const auto &[pattern, points, bound] : {std::make_tuple(std::string("regular"), 3u, 1e-10),
-                                               std::make_tuple(std::string("union jack"), 3u, 5e-4),
-                                               std::make_tuple(std::string("union jack"), 6u, 5e-4)})
+  for (const auto &[pattern, points, bound] :
+       {std::make_tuple(std::string("regular"), 3u, 1e-10),
+        std::make_tuple(std::string("union jack"), 3u, 5e-4),
+        std::make_tuple(std::string("union jack"), 6u, 5e-4)})
     {
       SurfaceMesh mesh = generators::rectangle(1, 1, 16, 16, pattern); // 289 vertices
       mesh.add_ghost_layer();
@@ -53,24 +54,28 @@ main()
       StaticSolver       solver(model, solver_settings, log, false);
       Eigen::VectorXd    u;
       unsigned int       newton = 0;
-      solver.run(u, [&](const StepInfo &info, const Eigen::VectorXd &) { newton += info.iterations; });
+      solver.run(u,
+                 [&](const StepInfo &info, const Eigen::VectorXd &) { newton += info.iterations; });
 
       double strain_error = 0, bending = 0;
       for (const auto &s : model.element_states(u))
         {
-          strain_error = std::max({strain_error, std::abs(s.membrane_strain[0] - 1.5) / 1.5,
+          strain_error = std::max({strain_error,
+                                   std::abs(s.membrane_strain[0] - 1.5) / 1.5,
                                    std::abs(s.membrane_strain[1] - 1.5) / 1.5,
                                    std::abs(s.membrane_strain[2]) / 1.5});
-          bending = std::max({bending, std::abs(s.bending_strain[0]), std::abs(s.bending_strain[1]),
-                              std::abs(s.bending_strain[2])});
+          bending      = std::max({bending,
+                                   std::abs(s.bending_strain[0]),
+                                   std::abs(s.bending_strain[1]),
+                                   std::abs(s.bending_strain[2])});
         }
       dealii::deallog << pattern << ", " << points << " points: " << mesh.n_physical_vertices()
                       << " vertices, " << model.element_states(u).size()
                       << " elements, max relative strain error < " << bound << ": "
                       << (strain_error < bound ? "yes" : "NO") << ", max bending strain "
                       << (bending < 1e-8 ? "< 1e-8" : "LARGE") << std::endl;
-      std::cerr << pattern << " (" << points << " points): strain error " << strain_error << ", bending " << bending
-                << ", newton iterations " << newton << std::endl;
+      std::cerr << pattern << " (" << points << " points): strain error " << strain_error
+                << ", bending " << bending << ", newton iterations " << newton << std::endl;
       VALVEFSI_CHECK(strain_error < bound, "patch test: the strain must be uniformly 1.5");
       VALVEFSI_CHECK(bending < 1e-8, "patch test: the stretched patch must stay flat");
     }

@@ -14,7 +14,8 @@ using namespace valvefsi::shell;
 namespace
 {
   std::shared_ptr<const Material>
-  make_material(const std::string &name, const std::vector<std::pair<std::string, std::string>> &values)
+  make_material(const std::string                                      &name,
+                const std::vector<std::pair<std::string, std::string>> &values)
   {
     dealii::ParameterHandler prm;
     MaterialRegistry::instance().declare(prm, "model", name, "material");
@@ -33,23 +34,24 @@ main()
   initlog();
   const std::vector<std::pair<std::string, std::shared_ptr<const Material>>> materials = {
     {"st venant-kirchhoff",
-     make_material("st venant-kirchhoff", {{"Young's modulus", "2e5"}, {"Poisson's ratio", "0.3"}})},
+     make_material("st venant-kirchhoff",
+                   {{"Young's modulus", "2e5"}, {"Poisson's ratio", "0.3"}})},
     {"neo-hookean compressible",
      make_material("neo-hookean", {{"Young's modulus", "2e5"}, {"Poisson's ratio", "0.3"}})},
     {"neo-hookean incompressible",
      make_material("neo-hookean", {{"Young's modulus", "2e5"}, {"incompressible", "true"}})},
     {"fung kim", make_material("fung kim", {})}};
 
-  const double                                h = 0.01;
-  const std::array<double, 6>                 strain = {{0.08, -0.03, 0.05, 2.0, -1.5, 0.7}};
+  const double                h      = 0.01;
+  const std::array<double, 6> strain = {{0.08, -0.03, 0.05, 2.0, -1.5, 0.7}};
   for (const auto &[name, material] : materials)
     {
       // gradient and Hessian of the energy vs finite differences
       std::array<Material::Number, 6> s;
       for (int i = 0; i < 6; ++i)
         s[i] = Material::Number::variable(i, strain[i]);
-      const Material::Number W = material->energy(s, h);
-      double grad_error = 0, hess_error = 0;
+      const Material::Number W          = material->energy(s, h);
+      double                 grad_error = 0, hess_error = 0;
       for (int i = 0; i < 6; ++i)
         {
           const double eps = 1e-6 * (i < 3 ? 1. : 100.);
@@ -60,13 +62,14 @@ main()
             return material->energy(t, h);
           };
           const Material::Number plus = at(eps), minus = at(-eps);
-          const double fd = (plus.v - minus.v) / (2 * eps);
-          grad_error      = std::max(grad_error, std::abs(fd - W.g[i]) / W.g.norm());
+          const double           fd = (plus.v - minus.v) / (2 * eps);
+          grad_error                = std::max(grad_error, std::abs(fd - W.g[i]) / W.g.norm());
           const Eigen::Matrix<double, 6, 1> fd_col = (plus.g - minus.g) / (2 * eps);
           hess_error = std::max(hess_error, (fd_col - W.h.col(i)).norm() / W.h.norm());
         }
       dealii::deallog << name << ": stress vs FD " << (grad_error < 1e-7 ? "< 1e-7" : "LARGE")
-                      << ", tangent vs FD " << (hess_error < 1e-6 ? "< 1e-6" : "LARGE") << std::endl;
+                      << ", tangent vs FD " << (hess_error < 1e-6 ? "< 1e-6" : "LARGE")
+                      << std::endl;
       VALVEFSI_CHECK(grad_error < 1e-7, name << " stress resultants disagree with dW/dE");
       VALVEFSI_CHECK(hess_error < 1e-6, name << " material tangent disagrees with d2W/dE2");
     }
@@ -76,7 +79,7 @@ main()
     std::array<Material::Number, 6> s;
     for (int i = 0; i < 6; ++i)
       s[i] = Material::Number::variable(i, strain[i]);
-    const auto   W  = materials[0].second->energy(s, h);
+    const auto   W = materials[0].second->energy(s, h);
     const double E = 2e5, nu = 0.3, f = E / (1 - nu * nu);
     const double n11 = h * f * (strain[0] + nu * strain[1]);
     const double n12 = h * f * (1 - nu) * strain[2] * 2.; // dW/dE12 = 2 S12
@@ -108,14 +111,14 @@ main()
       moment.force_per_length  = Eigen::Vector3d(0.5, 0, -1);
       settings.edge_loads.push_back(moment);
       settings.fiber_direction = Eigen::Vector3d(0, 0, 1);
-      ShellModel model(mesh, material, settings);
+      ShellModel      model(mesh, material, settings);
       Eigen::VectorXd u(model.n_dofs());
       for (int i = 0; i < u.size(); ++i)
         u[i] = 0.01 * std::sin(1.3 * i + 0.2);
       Eigen::VectorXd             R, Rp, Rm, q;
       Eigen::SparseMatrix<double> K;
       model.assemble(u, 0.7, R, &K, &q);
-      const Eigen::MatrixXd Kd = Eigen::MatrixXd(K);
+      const Eigen::MatrixXd Kd    = Eigen::MatrixXd(K);
       double                error = 0;
       for (int j = 0; j < u.size(); j += 7)
         {
@@ -126,15 +129,17 @@ main()
           model.assemble(up, 0.7, Rp, nullptr, nullptr);
           model.assemble(um, 0.7, Rm, nullptr, nullptr);
           const Eigen::VectorXd fd = (Rp - Rm) / (2 * eps);
-          error = std::max(error, (fd - Kd.col(j)).norm() / Kd.col(j).norm());
+          error                    = std::max(error, (fd - Kd.col(j)).norm() / Kd.col(j).norm());
         }
       // dR/dlambda: the residual is affine in lambda
       Eigen::VectorXd R2;
       model.assemble(u, 1.7, R2, nullptr, nullptr);
       const double lambda_error = (R2 - R - q).norm() / q.norm();
       dealii::deallog << name << ": assembled tangent vs FD " << (error < 1e-5 ? "< 1e-5" : "LARGE")
-                      << ", dR/dlambda " << (lambda_error < 1e-10 ? "< 1e-10" : "LARGE") << std::endl;
-      std::cerr << name << ": tangent error " << error << ", lambda error " << lambda_error << std::endl;
+                      << ", dR/dlambda " << (lambda_error < 1e-10 ? "< 1e-10" : "LARGE")
+                      << std::endl;
+      std::cerr << name << ": tangent error " << error << ", lambda error " << lambda_error
+                << std::endl;
       VALVEFSI_CHECK(error < 1e-5, name << ": the assembled tangent is not the derivative of R");
       VALVEFSI_CHECK(lambda_error < 1e-10, name << ": dR/dlambda is wrong");
     }

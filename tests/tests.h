@@ -43,7 +43,6 @@ initlog(const int precision = 8)
           dealii::deallog << "CHECK FAILED: " << what << std::endl;                  \
           std::exit(1);                                                              \
         }                                                                            \
-    }                                                                                \
-  while (false)
+  } while (false)
 
 #endif

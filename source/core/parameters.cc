@@ -50,7 +50,8 @@ namespace valvefsi
     if (pieces.size() != 3)
       throw InputError("parameter '" + key + "': expected three comma-separated numbers, got '" +
                        text + "'");
-    return {parse_double(pieces[0], key), parse_double(pieces[1], key),
+    return {parse_double(pieces[0], key),
+            parse_double(pieces[1], key),
             parse_double(pieces[2], key)};
   }
 
@@ -95,7 +96,7 @@ namespace valvefsi
   }
 
   bool
-  ModuleParameters::add(const std::string &module,
+  ModuleParameters::add(const std::string                              &module,
                         std::function<void(dealii::ParameterHandler &)> f)
   {
     list()[module] = std::move(f);
@@ -134,19 +135,27 @@ namespace valvefsi
   void
   declare_global_parameters(dealii::ParameterHandler &prm)
   {
-    prm.declare_entry("dimension", "3", dealii::Patterns::Integer(2, 3),
+    prm.declare_entry("dimension",
+                      "3",
+                      dealii::Patterns::Integer(2, 3),
                       "Space dimension of the scene (2 or 3). Shells live in 3D.");
-    prm.declare_entry("problem", "shell static",
+    prm.declare_entry("problem",
+                      "shell static",
                       dealii::Patterns::Selection(ProblemRegistry::instance().names()),
                       ProblemRegistry::instance().documentation("problem this scene solves"));
-    prm.declare_entry("output directory", "",
+    prm.declare_entry("output directory",
+                      "",
                       dealii::Patterns::Anything(),
                       "Where the run writes its files. Empty: output/<scene name>, the scene name "
                       "being the parameter file name without extension.");
-    prm.declare_entry("test mode", "false", dealii::Patterns::Bool(),
+    prm.declare_entry("test mode",
+                      "false",
+                      dealii::Patterns::Bool(),
                       "Deterministic screen output for the test suite: no timings, no paths, no "
                       "progress estimates.");
-    prm.declare_entry("timer output", "true", dealii::Patterns::Bool(),
+    prm.declare_entry("timer output",
+                      "true",
+                      dealii::Patterns::Bool(),
                       "Print a TimerOutput summary at the end of the run (off in test mode).");
   }
 } // namespace valvefsi

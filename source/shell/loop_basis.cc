@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/loop_basis.h>
 
 #include <cmath>
@@ -23,7 +24,11 @@ namespace valvefsi
         std::vector<bool>               valid;
         std::vector<std::array<int, 3>> tri;
 
-        unsigned int n_vertices() const { return W.rows(); }
+        unsigned int
+        n_vertices() const
+        {
+          return W.rows();
+        }
       };
 
       double
@@ -77,8 +82,7 @@ namespace valvefsi
             a = next_after(a);
             if (a < 0 || ring.size() > incident.size())
               return false;
-          }
-        while (a != first);
+        } while (a != first);
         return ring.size() == incident.size();
       }
 
@@ -87,8 +91,8 @@ namespace valvefsi
       LocalMesh
       subdivide(const LocalMesh &m, std::vector<std::array<int, 4>> &child)
       {
-        const unsigned int nv = m.n_vertices();
-        const auto         v2t = incidence(m);
+        const unsigned int                 nv  = m.n_vertices();
+        const auto                         v2t = incidence(m);
         std::map<std::pair<int, int>, int> edge_vertex;
         std::vector<std::pair<int, int>>   edges;
         for (const auto &t : m.tri)
@@ -141,7 +145,7 @@ namespace valvefsi
                 }
             if (opposite.size() != 2)
               {
-                r.W.row(ev)  = 0.5 * (m.W.row(a) + m.W.row(b));
+                r.W.row(ev) = 0.5 * (m.W.row(a) + m.W.row(b));
                 r.valid[ev] = false;
                 continue;
               }
@@ -152,7 +156,7 @@ namespace valvefsi
         child.resize(m.tri.size());
         for (unsigned int t = 0; t < m.tri.size(); ++t)
           {
-            const auto &p = m.tri[t];
+            const auto &p   = m.tri[t];
             auto        mid = [&](const int i, const int j) {
               return edge_vertex.at({std::min(p[i], p[j]), std::max(p[i], p[j])});
             };
@@ -189,7 +193,7 @@ namespace valvefsi
             std::array<int, 3> local;
             for (int k = 0; k < 3; ++k)
               {
-                auto it = renumber.emplace(m.tri[s][k], renumber.size()).first;
+                auto it  = renumber.emplace(m.tri[s][k], renumber.size()).first;
                 local[k] = it->second;
               }
             r.tri.push_back(local);
@@ -249,8 +253,8 @@ namespace valvefsi
       box_spline_coefficients()
       {
         static const auto coefficients = [] {
-          const int                    R = 5;
-          LocalMesh                    m;
+          const int                          R = 5;
+          LocalMesh                          m;
           std::map<std::pair<int, int>, int> index;
           for (int i = -R; i <= R; ++i)
             for (int j = -R; j <= R; ++j)
@@ -271,12 +275,11 @@ namespace valvefsi
                 if (has(i, j) && has(i + 1, j) && has(i, j + 1))
                   m.tri.push_back({{index[{i, j}], index[{i + 1, j}], index[{i, j + 1}]}});
                 if (has(i + 1, j) && has(i + 1, j + 1) && has(i, j + 1))
-                  m.tri.push_back(
-                    {{index[{i + 1, j}], index[{i + 1, j + 1}], index[{i, j + 1}]}});
+                  m.tri.push_back({{index[{i + 1, j}], index[{i + 1, j + 1}], index[{i, j + 1}]}});
               }
           std::vector<std::array<int, 4>> child;
-          const LocalMesh                 m2 = subdivide(subdivide(m, child), child);
-          const auto                      v2t = incidence(m2);
+          const LocalMesh                 m2      = subdivide(subdivide(m, child), child);
+          const auto                      v2t     = incidence(m2);
           const auto [centre_weight, ring_weight] = loop_limit_weights(6);
 
           Eigen::Matrix<double, n_monomials, n_monomials> A;
@@ -301,7 +304,7 @@ namespace valvefsi
             }
           if (row != n_monomials)
             throw std::logic_error("box spline fit: wrong number of sample points");
-          const Eigen::Matrix<double, n_monomials, 12> c = A.fullPivLu().solve(b);
+          const Eigen::Matrix<double, n_monomials, 12>    c = A.fullPivLu().solve(b);
           std::array<std::array<double, n_monomials>, 12> result;
           for (int f = 0; f < 12; ++f)
             for (int k = 0; k < n_monomials; ++k)
@@ -514,7 +517,7 @@ namespace valvefsi
       for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
         m.W.row(v) = mesh.vertices[v].transpose();
       m.valid.assign(mesh.n_vertices(), true);
-      m.tri = mesh.triangles;
+      m.tri                = mesh.triangles;
       const LocalMesh fine = subdivide(m, child);
       SurfaceMesh     result;
       for (unsigned int v = 0; v < fine.n_vertices(); ++v)

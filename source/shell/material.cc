@@ -18,9 +18,9 @@ namespace valvefsi
       weights.resize(n);
       for (unsigned int k = 0; k < n; ++k)
         {
-          points[k]  = 0.5 * eig.eigenvalues()[k];
+          points[k]      = 0.5 * eig.eigenvalues()[k];
           const double v = eig.eigenvectors()(0, k);
-          weights[k] = v * v; // weights on [-1,1] are 2 v^2; on [-1/2,1/2] half of that
+          weights[k]     = v * v; // weights on [-1,1] are 2 v^2; on [-1/2,1/2] half of that
         }
     }
   } // namespace shell

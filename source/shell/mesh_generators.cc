@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/mesh_generators.h>
 
 #include <cmath>
@@ -31,8 +32,8 @@ namespace valvefsi
         require(nx >= 1 && ny >= 1, "need at least one subdivision in each direction");
         require(!periodic_x || nx >= 3, "a closed direction needs at least 3 subdivisions");
         SurfaceMesh        mesh;
-        const unsigned int nxv = periodic_x ? nx : nx + 1;
-        auto index = [&](const unsigned int i, const unsigned int j) {
+        const unsigned int nxv   = periodic_x ? nx : nx + 1;
+        auto               index = [&](const unsigned int i, const unsigned int j) {
           return static_cast<int>((i % nxv) + nxv * j);
         };
         for (unsigned int j = 0; j <= ny; ++j)
@@ -87,10 +88,9 @@ namespace valvefsi
                     auto     &t0 = mesh.triangles[2 * (i + nx * j)];
                     auto     &t1 = mesh.triangles[2 * (i + nx * j) + 1];
                     const int a = t0[0], b = t0[1], d = t0[2], c = t1[1];
-                    t0          = {{a, b, c}};
-                    t1          = {{a, c, d}};
+                    t0 = {{a, b, c}};
+                    t1 = {{a, c, d}};
                   }
-            std::vector<SurfaceMesh::BoundaryEdge> old = mesh.boundary_edges;
             mesh.find_boundary_edges([&](const SurfaceMesh::Point &m) {
               const double tol = 1e-10 * (lx + ly);
               if (std::abs(m[0]) < tol)
@@ -103,8 +103,9 @@ namespace valvefsi
             });
           }
         else
-          require(pattern == "regular", "unknown triangulation pattern '" + pattern +
-                                          "' (use 'regular' or 'union jack')");
+          require(pattern == "regular",
+                  "unknown triangulation pattern '" + pattern +
+                    "' (use 'regular' or 'union jack')");
         return mesh;
       }
 
@@ -117,9 +118,10 @@ namespace valvefsi
                const unsigned int n_axial)
       {
         require(r > 0 && length > 0, "cylinder radius and length must be positive");
-        require(phi1 > phi0 && phi1 - phi0 <= 360. + 1e-12, "cylinder needs phi0 < phi1 <= phi0+360");
+        require(phi1 > phi0 && phi1 - phi0 <= 360. + 1e-12,
+                "cylinder needs phi0 < phi1 <= phi0+360");
         const bool closed = std::abs(phi1 - phi0 - 360.) < 1e-12;
-        auto map = [&](const double s, const double t) {
+        auto       map    = [&](const double s, const double t) {
           const double phi = (phi0 + s * (phi1 - phi0)) * degree;
           return SurfaceMesh::Point(r * std::cos(phi), r * std::sin(phi), t * length);
         };
@@ -139,7 +141,8 @@ namespace valvefsi
         require(0 < theta0 && theta0 < theta1 && theta1 < 180.,
                 "spherical zone needs 0 < theta0 < theta1 < 180 degrees (poles are singular; use "
                 "the 'sphere' generator for a closed sphere)");
-        require(phi1 > phi0 && phi1 - phi0 <= 360. + 1e-12, "spherical zone needs phi0 < phi1 <= phi0+360");
+        require(phi1 > phi0 && phi1 - phi0 <= 360. + 1e-12,
+                "spherical zone needs phi0 < phi1 <= phi0+360");
         const bool closed = std::abs(phi1 - phi0 - 360.) < 1e-12;
         // parameter s runs in azimuth, t in polar angle; (d/dphi x d/dtheta) points inwards, so
         // theta runs from theta1 down to theta0 to keep the normal outwards
@@ -191,18 +194,19 @@ namespace valvefsi
         require(r > 0, "sphere radius must be positive");
         const double phi = (1. + std::sqrt(5.)) / 2.;
         SurfaceMesh  mesh;
-        for (const auto &p : std::vector<std::array<double, 3>>{{-1, phi, 0},
-                                                               {1, phi, 0},
-                                                               {-1, -phi, 0},
-                                                               {1, -phi, 0},
-                                                               {0, -1, phi},
-                                                               {0, 1, phi},
-                                                               {0, -1, -phi},
-                                                               {0, 1, -phi},
-                                                               {phi, 0, -1},
-                                                               {phi, 0, 1},
-                                                               {-phi, 0, -1},
-                                                               {-phi, 0, 1}})
+        const double icosahedron[12][3] = {{-1, phi, 0},
+                                           {1, phi, 0},
+                                           {-1, -phi, 0},
+                                           {1, -phi, 0},
+                                           {0, -1, phi},
+                                           {0, 1, phi},
+                                           {0, -1, -phi},
+                                           {0, 1, -phi},
+                                           {phi, 0, -1},
+                                           {phi, 0, 1},
+                                           {-phi, 0, -1},
+                                           {-phi, 0, 1}};
+        for (const auto &p : icosahedron)
           mesh.vertices.emplace_back(p[0], p[1], p[2]);
         mesh.triangles = {{{0, 11, 5}}, {{0, 5, 1}},  {{0, 1, 7}},   {{0, 7, 10}}, {{0, 10, 11}},
                           {{1, 5, 9}},  {{5, 11, 4}}, {{11, 10, 2}}, {{10, 7, 6}}, {{7, 1, 8}},
@@ -232,9 +236,9 @@ namespace valvefsi
         // hexagon boundary) goes to radius rho*r
         for (auto &v : mesh.vertices)
           {
-            const double a = std::atan2(v[1], v[0]);
-            const double sector = std::floor((a + 1e-12) / (M_PI / 3));
-            const double local  = a - (sector + 0.5) * M_PI / 3; // angle from the edge normal
+            const double a          = std::atan2(v[1], v[0]);
+            const double sector     = std::floor((a + 1e-12) / (M_PI / 3));
+            const double local      = a - (sector + 0.5) * M_PI / 3; // angle from the edge normal
             const double hex_radius = std::cos(M_PI / 6) / std::cos(local);
             const double rho        = v.norm() / hex_radius;
             if (v.norm() > 0)

@@ -4,6 +4,7 @@
 // input and the message is all the user gets to fix it.
 
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/mesh_io.h>
 
 #include <algorithm>
@@ -103,7 +104,7 @@ namespace valvefsi
       {
       public:
         explicit LineReader(std::istream &in)
-            : in(in)
+          : in(in)
         {}
 
         bool
@@ -129,8 +130,8 @@ namespace valvefsi
       {
       public:
         TokenReader(LineReader &lines, const std::string &file_name)
-            : lines(lines)
-            , file_name(file_name)
+          : lines(lines)
+          , file_name(file_name)
         {}
 
         bool
@@ -305,8 +306,6 @@ namespace valvefsi
             {{new_index[triangle[0]], new_index[triangle[1]], new_index[triangle[2]]}});
       }
 
-
-
       SurfaceMesh
       read_obj(const std::string &file_name)
       {
@@ -396,8 +395,6 @@ namespace valvefsi
                         " vertices");
         return mesh;
       }
-
-
 
       std::uint32_t
       little_endian_uint32(const unsigned char *bytes)
@@ -620,23 +617,21 @@ namespace valvefsi
         buffer << in.rdbuf();
         const std::string data = buffer.str();
 
-        const std::vector<Point> corners = is_binary_stl(file_name, data) ?
-                                             read_binary_stl_corners(data) :
-                                             read_ascii_stl_corners(file_name, data);
+        const std::vector<Point> corners = is_binary_stl(file_name, data)
+                                             ? read_binary_stl_corners(data)
+                                             : read_ascii_stl_corners(file_name, data);
         SurfaceMesh              mesh;
         merge_corners(corners, mesh);
         return mesh;
       }
-
-
 
       // gmsh files are line oriented: every node, element and block header is one line.
       class MshReader
       {
       public:
         MshReader(std::istream &in, const std::string &file_name)
-            : lines(in)
-            , file_name(file_name)
+          : lines(in)
+          , file_name(file_name)
         {}
 
         // Next non-blank line, split into tokens; false at the end of the file.
@@ -873,9 +868,9 @@ namespace valvefsi
         if (triangle_tags.empty())
           throw InputError(
             file_name + ": no 3-node triangle elements (gmsh type 2)" +
-            (n_second_order_triangles > 0 ?
-               "; second-order triangles (type 9) are not supported, export a first-order mesh" :
-               ""));
+            (n_second_order_triangles > 0
+               ? "; second-order triangles (type 9) are not supported, export a first-order mesh"
+               : ""));
 
         std::vector<std::array<int, 3>> triangles;
         for (std::size_t t = 0; t < triangle_tags.size(); ++t)
@@ -897,8 +892,6 @@ namespace valvefsi
         keep_used_points(points, triangles, mesh);
         return mesh;
       }
-
-
 
       // Cells of a legacy VTK file (POLYGONS, CELLS, ...), each with the line it starts on.
       struct VtkCells
@@ -940,8 +933,8 @@ namespace valvefsi
               {
                 cells.ids.emplace_back(connectivity.begin() + offsets[c],
                                        connectivity.begin() + offsets[c + 1]);
-                cells.line.push_back(offsets[c] < size ? connectivity_line[offsets[c]] :
-                                                         tokens.line());
+                cells.line.push_back(offsets[c] < size ? connectivity_line[offsets[c]]
+                                                       : tokens.line());
               }
           }
         else
@@ -1098,8 +1091,6 @@ namespace valvefsi
       }
     } // namespace
 
-
-
     SurfaceMesh
     read_surface_mesh(const std::string &file_name)
     {
@@ -1115,8 +1106,8 @@ namespace valvefsi
         mesh = read_vtk(file_name);
       else
         throw InputError(file_name + ": " +
-                         (extension.empty() ? std::string("no file extension") :
-                                              "unknown mesh file extension '" + extension + "'") +
+                         (extension.empty() ? std::string("no file extension")
+                                            : "unknown mesh file extension '" + extension + "'") +
                          "; supported are .obj, .stl, .msh and .vtk");
 
       mesh.ghost_triangle.assign(mesh.triangles.size(), false);
@@ -1126,8 +1117,6 @@ namespace valvefsi
       mesh.find_boundary_edges();
       return mesh;
     }
-
-
 
     void
     write_obj(const SurfaceMesh &mesh, const std::string &file_name)

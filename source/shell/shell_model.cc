@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/shell_model.h>
 
 #include <cmath>
@@ -25,7 +26,8 @@ namespace valvefsi
           r.push_back({Eigen::Vector2d(1. / 3., 1. / 3.), 0.5});
         else if (n == 3)
           {
-            for (const auto &p : {Eigen::Vector2d(1. / 6., 1. / 6.), Eigen::Vector2d(2. / 3., 1. / 6.),
+            for (const auto &p : {Eigen::Vector2d(1. / 6., 1. / 6.),
+                                  Eigen::Vector2d(2. / 3., 1. / 6.),
                                   Eigen::Vector2d(1. / 6., 2. / 3.)})
               r.push_back({p, 1. / 6.});
           }
@@ -46,34 +48,76 @@ namespace valvefsi
         return r;
       }
 
+      template <typename Number>
+      Vec3<Number>
+      cross(const Eigen::Vector3d &a, const Vec3<Number> &b)
+      {
+        return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+      }
+      template <typename Number>
+      Vec3<Number>
+      cross(const Vec3<Number> &a, const Eigen::Vector3d &b)
+      {
+        return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+      }
+
+      /**
+       * Change of the unit normal, a3 - A3, from the tangent increments d1, d2 (a_i = A_i + d_i),
+       * without forming a3 and A3 separately: with N = A1 x A2, n = N + dn,
+       * a3 - A3 = dn/|n| - N (|n| - |N|) / (|n| |N|), |n| - |N| = (2 N.dn + dn.dn) / (|n| + |N|).
+       * Small strains on large coordinates keep their digits.
+       */
+      template <typename Number>
+      Vec3<Number>
+      normal_change(const Eigen::Vector3d &A1,
+                    const Eigen::Vector3d &A2,
+                    const Vec3<Number>    &d1,
+                    const Vec3<Number>    &d2)
+      {
+        using std::sqrt;
+        const Eigen::Vector3d N  = A1.cross(A2);
+        const double          s0 = N.norm();
+        const Vec3<Number>    c1 = cross(A1, d2), c2 = cross(d1, A2), c3 = cross(d1, d2);
+        Vec3<Number>          dn;
+        for (int c = 0; c < 3; ++c)
+          dn[c] = c1[c] + c2[c] + c3[c];
+        const Number ds2 = 2. * dot(dn, N) + dot(dn, dn);
+        const Number sn  = sqrt(s0 * s0 + ds2);
+        const Number k   = ds2 / ((sn + s0) * sn * s0);
+        const Number inv = 1. / sn;
+        Vec3<Number> r;
+        for (int c = 0; c < 3; ++c)
+          r[c] = dn[c] * inv - N[c] * k;
+        return r;
+      }
+
       /**
        * Membrane and bending strains in the Cartesian material frame of a quadrature point from
-       * the surface derivatives a[0..4] = a_1, a_2, a_11, a_22, a_12 (thesis eqs. 2.16, 2.17).
+       * the displacement derivatives d[0..4] = u_1, u_2, u_11, u_22, u_12 (thesis eqs. 2.16,
+       * 2.17), in increment form: E_ab = (A_a.d_b + d_a.A_b + d_a.d_b)/2 and
+       * K_ab = B_ab - b_ab = -(d_ab.a3 + A_ab.(a3 - A3)).
        */
       template <typename Number, typename QP>
       std::array<Number, 6>
-      cartesian_strains(const Vec3<Number> a[5], const QP &q)
+      cartesian_strains(const Vec3<Number> d[5], const QP &q)
       {
-        using std::sqrt;
-        const Number e11 = 0.5 * (dot(a[0], a[0]) - q.metric[0]);
-        const Number e22 = 0.5 * (dot(a[1], a[1]) - q.metric[1]);
-        const Number e12 = 0.5 * (dot(a[0], a[1]) - q.metric[2]);
-        const Vec3<Number> n   = cross(a[0], a[1]);
-        const Number       inv = 1. / sqrt(dot(n, n));
+        const auto        &A   = q.A;
+        const Number       e11 = dot(d[0], A[0]) + 0.5 * dot(d[0], d[0]);
+        const Number       e22 = dot(d[1], A[1]) + 0.5 * dot(d[1], d[1]);
+        const Number       e12 = 0.5 * (dot(d[0], A[1]) + dot(d[1], A[0]) + dot(d[0], d[1]));
+        const Vec3<Number> da3 = normal_change(A[0], A[1], d[0], d[1]);
         Vec3<Number>       a3;
         for (int c = 0; c < 3; ++c)
-          a3[c] = n[c] * inv;
-        // bending strain K = B - b (curvature change), sign as in eq. 2.17
-        const Number k11 = q.curvature[0] - dot(a[2], a3);
-        const Number k22 = q.curvature[1] - dot(a[3], a3);
-        const Number k12 = q.curvature[2] - dot(a[4], a3);
+          a3[c] = q.A3[c] + da3[c];
+        const Number k11 = -(dot(d[2], a3) + dot(da3, A[2]));
+        const Number k22 = -(dot(d[3], a3) + dot(da3, A[3]));
+        const Number k12 = -(dot(d[4], a3) + dot(da3, A[4]));
         const auto  &T   = q.T;
-        auto         rotate = [&](const Number &x11, const Number &x22, const Number &x12,
-                          Number *out) {
-          out[0] = (T[0][0] * T[0][0]) * x11 + (2 * T[0][0] * T[0][1]) * x12 +
-                   (T[0][1] * T[0][1]) * x22;
-          out[1] = (T[1][0] * T[1][0]) * x11 + (2 * T[1][0] * T[1][1]) * x12 +
-                   (T[1][1] * T[1][1]) * x22;
+        auto rotate = [&](const Number &x11, const Number &x22, const Number &x12, Number *out) {
+          out[0] =
+            (T[0][0] * T[0][0]) * x11 + (2 * T[0][0] * T[0][1]) * x12 + (T[0][1] * T[0][1]) * x22;
+          out[1] =
+            (T[1][0] * T[1][0]) * x11 + (2 * T[1][0] * T[1][1]) * x12 + (T[1][1] * T[1][1]) * x22;
           out[2] = (T[0][0] * T[1][0]) * x11 + (T[0][0] * T[1][1] + T[0][1] * T[1][0]) * x12 +
                    (T[0][1] * T[1][1]) * x22;
         };
@@ -90,9 +134,9 @@ namespace valvefsi
       }
     } // namespace
 
-    ShellModel::ShellModel(const SurfaceMesh               &mesh_with_ghosts,
-                           std::shared_ptr<const Material>  material,
-                           const ShellSettings             &settings)
+    ShellModel::ShellModel(const SurfaceMesh              &mesh_with_ghosts,
+                           std::shared_ptr<const Material> material,
+                           const ShellSettings            &settings)
       : mesh(mesh_with_ghosts)
       , material(std::move(material))
       , settings(settings)
@@ -120,16 +164,22 @@ namespace valvefsi
       QuadraturePoint q;
       q.weight = w;
       q.shape.assign(e.vertices.size(), {{0, 0, 0, 0, 0, 0}});
-      Eigen::Vector3d A[5] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                              Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+      Eigen::Vector3d A[5] = {Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(),
                               Eigen::Vector3d::Zero()};
       for (unsigned int k = 0; k < s.size(); ++k)
         {
-          const int  local = std::find(e.vertices.begin(), e.vertices.end(), s.vertices[k]) -
-                            e.vertices.begin();
-          auto      &d = q.shape[local];
-          d = {{s.value[k], s.gradient[k][0], s.gradient[k][1], s.hessian[k][0], s.hessian[k][1],
-                s.hessian[k][2]}};
+          const int local =
+            std::find(e.vertices.begin(), e.vertices.end(), s.vertices[k]) - e.vertices.begin();
+          auto &d       = q.shape[local];
+          d             = {{s.value[k],
+                            s.gradient[k][0],
+                            s.gradient[k][1],
+                            s.hessian[k][0],
+                            s.hessian[k][1],
+                            s.hessian[k][2]}};
           const auto &X = mesh.vertices[s.vertices[k]];
           for (int j = 0; j < 5; ++j)
             A[j] += d[j + 1] * X;
@@ -142,8 +192,10 @@ namespace valvefsi
               << " is degenerate (zero tangent-plane area)";
           throw InputError(msg.str());
         }
-      q.A3           = n.normalized();
-      q.jxw          = w * n.norm();
+      q.A3  = n.normalized();
+      q.jxw = w * n.norm();
+      for (int j = 0; j < 5; ++j)
+        q.A[j] = A[j];
       q.metric[0]    = A[0].dot(A[0]);
       q.metric[1]    = A[1].dot(A[1]);
       q.metric[2]    = A[0].dot(A[1]);
@@ -152,10 +204,9 @@ namespace valvefsi
       q.curvature[2] = A[4].dot(q.A3);
 
       // local Cartesian material frame
-      Eigen::Vector3d e1;
-      const Eigen::Vector3d fiber = mesh.fiber_direction.empty() ?
-                                      settings.fiber_direction :
-                                      mesh.fiber_direction[e.triangle];
+      Eigen::Vector3d       e1;
+      const Eigen::Vector3d fiber =
+        mesh.fiber_direction.empty() ? settings.fiber_direction : mesh.fiber_direction[e.triangle];
       if (material->is_anisotropic() || !mesh.fiber_direction.empty())
         {
           e1 = fiber - fiber.dot(q.A3) * q.A3;
@@ -168,7 +219,7 @@ namespace valvefsi
             }
           e1.normalize();
           const double angle = settings.fiber_angle * M_PI / 180.;
-          e1 = std::cos(angle) * e1 + std::sin(angle) * q.A3.cross(e1);
+          e1                 = std::cos(angle) * e1 + std::sin(angle) * q.A3.cross(e1);
         }
       else
         e1 = A[0].normalized();
@@ -194,7 +245,7 @@ namespace valvefsi
         {
           if (!mesh.ghost_triangle.empty() && mesh.ghost_triangle[t])
             continue;
-          Element                  e;
+          Element e;
           e.triangle = t;
           std::vector<ShapeValues> shapes;
           for (const auto &[xi, w] : rule)
@@ -247,23 +298,31 @@ namespace valvefsi
           return {{0.5, 1.}};
         if (n == 2)
           return {{0.5 - 0.5 / std::sqrt(3.), 0.5}, {0.5 + 0.5 / std::sqrt(3.), 0.5}};
-        return {{0.5 - 0.5 * std::sqrt(0.6), 5. / 18.}, {0.5, 8. / 18.}, {0.5 + 0.5 * std::sqrt(0.6), 5. / 18.}};
+        return {{0.5 - 0.5 * std::sqrt(0.6), 5. / 18.},
+                {0.5, 8. / 18.},
+                {0.5 + 0.5 * std::sqrt(0.6), 5. / 18.}};
       };
       auto displacement_points = [](const ShellSettings::Support::Kind kind) {
-        return kind == ShellSettings::Support::pinned ? 2 : 1;
+        return (kind == ShellSettings::Support::pinned || kind == ShellSettings::Support::symmetry)
+                 ? 2
+                 : 1;
       };
-      const std::vector<std::pair<double, double>> load_rule    = {
-        {0.5 - 0.5 * std::sqrt(0.6), 5. / 18.}, {0.5, 8. / 18.}, {0.5 + 0.5 * std::sqrt(0.6), 5. / 18.}};
+      const std::vector<std::pair<double, double>> load_rule = {
+        {0.5 - 0.5 * std::sqrt(0.6), 5. / 18.},
+        {0.5, 8. / 18.},
+        {0.5 + 0.5 * std::sqrt(0.6), 5. / 18.}};
       for (const auto &b : mesh.boundary_edges)
         {
-          const int support = support_of.count(b.boundary_id) ? support_of[b.boundary_id] : -1;
-          const int load    = load_of.count(b.boundary_id) ? load_of[b.boundary_id] : -1;
-          const auto &t = mesh.triangles[b.triangle];
-          int         k = 0;
+          const int   support = support_of.count(b.boundary_id) ? support_of[b.boundary_id] : -1;
+          const int   load    = load_of.count(b.boundary_id) ? load_of[b.boundary_id] : -1;
+          const auto &t       = mesh.triangles[b.triangle];
+          int         k       = 0;
           while (t[k] != b.a)
             ++k;
           auto add_points = [&](const std::vector<std::pair<double, double>> &rule,
-                                const int point_support, const int point_load, const int terms) {
+                                const int                                     point_support,
+                                const int                                     point_load,
+                                const int                                     terms) {
             for (const auto &[s, w] : rule)
               {
                 Eigen::Vector2d xi, dxi_ds;
@@ -289,6 +348,8 @@ namespace valvefsi
                 p.weight                 = w * dX.norm();
                 p.tangent                = dX.normalized();
                 p.A3                     = unit_normal(A1, A2);
+                p.A1                     = A1;
+                p.A2                     = A2;
                 p.a3_accepted            = p.A3;
                 p.length_scale           = (mesh.vertices[b.a] - mesh.vertices[b.b]).norm();
                 p.support                = point_support;
@@ -303,7 +364,8 @@ namespace valvefsi
             {
               const auto kind = settings.supports[support].kind;
               add_points(gauss_rule(displacement_points(kind)), support, -1, 1);
-              if (kind == ShellSettings::Support::clamped || kind == ShellSettings::Support::symmetry)
+              if (kind == ShellSettings::Support::clamped ||
+                  kind == ShellSettings::Support::symmetry)
                 add_points(gauss_rule(1), support, -1, 2);
             }
           if (load >= 0)
@@ -355,34 +417,34 @@ namespace valvefsi
       if (K)
         triplets.reserve(elements.size() * 1400 + edge_points.size() * 400);
       const double h = settings.thickness;
-      auto position = [&](const int v) -> Eigen::Vector3d {
-        return mesh.vertices[v] + u.segment<3>(3 * v);
-      };
 
       for (const auto &e : elements)
         {
-          const unsigned int n = e.vertices.size();
+          const unsigned int n  = e.vertices.size();
           Eigen::VectorXd    re = Eigen::VectorXd::Zero(3 * n);
           Eigen::MatrixXd    ke;
           if (K)
             ke.setZero(3 * n, 3 * n);
           for (const auto &q : e.qp)
             {
-              Eigen::Vector3d a[5];
-              for (auto &x : a)
+              // displacement derivatives d_j; current surface derivatives a_j = A_j + d_j
+              Eigen::Vector3d d[5], a[5];
+              for (auto &x : d)
                 x.setZero();
               for (unsigned int i = 0; i < n; ++i)
                 {
-                  const Eigen::Vector3d x = position(e.vertices[i]);
+                  const auto ui = u.segment<3>(3 * e.vertices[i]);
                   for (int j = 0; j < 5; ++j)
-                    a[j] += q.shape[i][j + 1] * x;
+                    d[j] += q.shape[i][j + 1] * ui;
                 }
+              for (int j = 0; j < 5; ++j)
+                a[j] = q.A[j] + d[j];
               // strains as functions of the 15 surface derivatives
               Vec3<HD15> ad[5];
               for (int j = 0; j < 5; ++j)
                 for (int c = 0; c < 3; ++c)
-                  ad[j][c] = HD15::variable(3 * j + c, a[j][c]);
-              const std::array<HD15, 6> s = cartesian_strains(ad, q);
+                  ad[j][c] = HD15::variable(3 * j + c, d[j][c]);
+              const std::array<HD15, 6>       s = cartesian_strains(ad, q);
               std::array<Material::Number, 6> m;
               for (int i = 0; i < 6; ++i)
                 m[i] = Material::Number::variable(i, s[i].v);
@@ -470,7 +532,8 @@ namespace valvefsi
               for (unsigned int J = 0; J < n; ++J)
                 for (int c = 0; c < 3; ++c)
                   for (int d = 0; d < 3; ++d)
-                    triplets.emplace_back(3 * e.vertices[I] + c, 3 * e.vertices[J] + d,
+                    triplets.emplace_back(3 * e.vertices[I] + c,
+                                          3 * e.vertices[J] + d,
                                           ke(3 * I + c, 3 * J + d));
         }
 
@@ -478,36 +541,36 @@ namespace valvefsi
       for (const auto &p : edge_points)
         {
           const unsigned int n = p.vertices.size();
-          // the displacement U (not the position) is the variable: no cancellation in U - target
-          Eigen::Vector3d    x = Eigen::Vector3d::Zero(), a1 = x, a2 = x;
+          // displacement U and tangent increments d1, d2 are the variables: no cancellation
+          // between reference and current quantities
+          Eigen::Vector3d x = Eigen::Vector3d::Zero(), d1 = x, d2 = x;
           for (unsigned int i = 0; i < n; ++i)
             {
-              const Eigen::Vector3d xi = position(p.vertices[i]);
-              x += p.shape[i][0] * u.segment<3>(3 * p.vertices[i]);
-              a1 += p.shape[i][1] * xi;
-              a2 += p.shape[i][2] * xi;
+              const auto ui = u.segment<3>(3 * p.vertices[i]);
+              x += p.shape[i][0] * ui;
+              d1 += p.shape[i][1] * ui;
+              d2 += p.shape[i][2] * ui;
             }
-          Vec3<HD9> X, A1, A2;
+          Vec3<HD9> X, D1, D2;
           for (int c = 0; c < 3; ++c)
             {
               X[c]  = HD9::variable(c, x[c]);
-              A1[c] = HD9::variable(3 + c, a1[c]);
-              A2[c] = HD9::variable(6 + c, a2[c]);
+              D1[c] = HD9::variable(3 + c, d1[c]);
+              D2[c] = HD9::variable(6 + c, d2[c]);
             }
-          const Vec3<HD9> nn  = cross(A1, A2);
-          const HD9       inv = 1. / sqrt(dot(nn, nn));
+          const Vec3<HD9> da3 = normal_change(p.A1, p.A2, D1, D2);
           Vec3<HD9>       a3;
           for (int c = 0; c < 3; ++c)
-            a3[c] = nn[c] * inv;
+            a3[c] = p.A3[c] + da3[c];
 
-          HD9             energy(0.);
+          HD9                         energy(0.);
           Eigen::Matrix<double, 9, 1> energy_lambda = Eigen::Matrix<double, 9, 1>::Zero();
           if (p.support >= 0)
             {
               // penalty beta/2 g^2 for every constraint gap g
               std::vector<HD9> g;
               double           beta;
-              support_gaps(p, X, a3, g, beta);
+              support_gaps(p, X, da3, g, beta);
               for (unsigned int k = 0; k < g.size(); ++k)
                 energy += (0.5 * beta) * g[k] * g[k];
             }
@@ -523,10 +586,10 @@ namespace valvefsi
                 {
                   // rotation of the normal about the reference edge tangent, unwrapped from the
                   // last accepted state so that it can exceed pi
-                  const Vec3<HD9> ref = {{p.a3_accepted[0], p.a3_accepted[1], p.a3_accepted[2]}};
-                  Vec3<HD9>       rc  = cross(ref, a3);
-                  const HD9       sn  = dot(rc, p.tangent);
-                  const HD9       cs  = dot(ref, a3);
+                  const Vec3<HD9> ref   = {{p.a3_accepted[0], p.a3_accepted[1], p.a3_accepted[2]}};
+                  Vec3<HD9>       rc    = cross(ref, a3);
+                  const HD9       sn    = dot(rc, p.tangent);
+                  const HD9       cs    = dot(ref, a3);
                   const HD9       theta = p.theta_accepted + atan2(sn, cs);
                   energy += (-lambda * load.moment_per_length) * theta;
                   energy_lambda += -load.moment_per_length * theta.g;
@@ -586,7 +649,7 @@ namespace valvefsi
     void
     ShellModel::support_gaps(const EdgePoint     &p,
                              const Vec3<Number>  &U,
-                             const Vec3<Number>  &a3,
+                             const Vec3<Number>  &da3,
                              std::vector<Number> &g,
                              double              &beta) const
     {
@@ -607,11 +670,12 @@ namespace valvefsi
         {
           beta = settings.penalty_factor * modulus * h * h * h / (12. * p.length_scale);
           if (sup.kind == ShellSettings::Support::symmetry)
-            g.push_back(dot(a3, sup.plane_normal) - p.A3.dot(sup.plane_normal));
+            g.push_back(dot(da3, sup.plane_normal));
           else
-            // rotation about the edge tangent only (a3 along the in-plane edge normal); the twist
-            // about that normal follows from the displacement trace, constraining it twice locks
-            g.push_back(dot(a3, Eigen::Vector3d(p.A3.cross(p.tangent))));
+            // rotation about the edge tangent only ((a3 - A3) along the in-plane edge normal);
+            // the twist about that normal follows from the displacement trace, constraining it
+            // twice locks
+            g.push_back(dot(da3, Eigen::Vector3d(p.A3.cross(p.tangent))));
         }
     }
 
@@ -644,15 +708,14 @@ namespace valvefsi
       for (const auto &e : elements)
         for (const auto &q : e.qp)
           {
-            Vec3<double> a[5];
-            for (auto &x : a)
+            Vec3<double> d[5];
+            for (auto &x : d)
               x = {{0, 0, 0}};
             for (unsigned int i = 0; i < e.vertices.size(); ++i)
               for (int j = 0; j < 5; ++j)
                 for (int c = 0; c < 3; ++c)
-                  a[j][c] += q.shape[i][j + 1] *
-                             (mesh.vertices[e.vertices[i]][c] + u[3 * e.vertices[i] + c]);
-            const auto                      s = cartesian_strains(a, q);
+                  d[j][c] += q.shape[i][j + 1] * u[3 * e.vertices[i] + c];
+            const auto                      s = cartesian_strains(d, q);
             std::array<Material::Number, 6> m;
             for (int i = 0; i < 6; ++i)
               m[i] = Material::Number(s[i]);
@@ -676,8 +739,8 @@ namespace valvefsi
     {
       Eigen::Vector3d x = Eigen::Vector3d::Zero();
       for (const auto &[w, weight] : limit_stencil[v])
-        x += weight * (mesh.vertices[w] + (u.size() ? Eigen::Vector3d(u.segment<3>(3 * w)) :
-                                                      Eigen::Vector3d::Zero()));
+        x += weight * (mesh.vertices[w] +
+                       (u.size() ? Eigen::Vector3d(u.segment<3>(3 * w)) : Eigen::Vector3d::Zero()));
       return x;
     }
 
@@ -706,18 +769,17 @@ namespace valvefsi
           // centroid: re-evaluate the basis there (the quadrature points may not include it)
           const ShapeValues sv = shape_functions(e.triangle, Eigen::Vector2d(1. / 3., 1. / 3.));
           Element           tmp;
-          tmp.triangle = e.triangle;
-          tmp.vertices = sv.vertices;
+          tmp.triangle            = e.triangle;
+          tmp.vertices            = sv.vertices;
           const QuadraturePoint q = make_quadrature_point(tmp, sv, 0.5);
-          Vec3<double>          a[5];
-          for (auto &x : a)
+          Vec3<double>          d[5];
+          for (auto &x : d)
             x = {{0, 0, 0}};
           for (unsigned int i = 0; i < sv.size(); ++i)
             for (int j = 0; j < 5; ++j)
               for (int c = 0; c < 3; ++c)
-                a[j][c] +=
-                  q.shape[i][j + 1] * (mesh.vertices[sv.vertices[i]][c] + u[3 * sv.vertices[i] + c]);
-          const auto s = cartesian_strains(a, q);
+                d[j][c] += q.shape[i][j + 1] * u[3 * sv.vertices[i] + c];
+          const auto                      s = cartesian_strains(d, q);
           std::array<Material::Number, 6> m;
           for (int i = 0; i < 6; ++i)
             m[i] = Material::Number::variable(i, s[i]);
@@ -730,12 +792,13 @@ namespace valvefsi
               st.membrane_force[i]  = W.g[i];
               st.bending_moment[i]  = W.g[3 + i];
             }
-          const double mean = 0.5 * (s[0] + s[1]);
-          const double rad  = std::sqrt(0.25 * (s[0] - s[1]) * (s[0] - s[1]) + s[2] * s[2]);
-          st.major_strain   = mean + rad;
-          st.minor_strain   = mean - rad;
-          const Eigen::Vector3d a1(a[0][0], a[0][1], a[0][2]), a2(a[1][0], a[1][1], a[1][2]);
-          st.normal = unit_normal(a1, a2);
+          const double mean        = 0.5 * (s[0] + s[1]);
+          const double rad         = std::sqrt(0.25 * (s[0] - s[1]) * (s[0] - s[1]) + s[2] * s[2]);
+          st.major_strain          = mean + rad;
+          st.minor_strain          = mean - rad;
+          const Eigen::Vector3d a1 = q.A[0] + Eigen::Vector3d(d[0][0], d[0][1], d[0][2]);
+          const Eigen::Vector3d a2 = q.A[1] + Eigen::Vector3d(d[1][0], d[1][1], d[1][2]);
+          st.normal                = unit_normal(a1, a2);
           states.push_back(st);
         }
       return states;

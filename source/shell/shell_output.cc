@@ -1,4 +1,5 @@
 #include <valvefsi/core/output.h>
+
 #include <valvefsi/shell/shell_output.h>
 
 namespace valvefsi
@@ -15,9 +16,9 @@ namespace valvefsi
       const auto  limit    = limit_position_stencils(mesh, v2t);
       for (unsigned int e = 0; e < elements.size(); ++e)
         {
-          const int                       t     = elements[e];
-          const unsigned int              first = samples.size();
-          std::vector<std::vector<int>>   index(m + 1, std::vector<int>(m + 1, -1));
+          const int                     t     = elements[e];
+          const unsigned int            first = samples.size();
+          std::vector<std::vector<int>> index(m + 1, std::vector<int>(m + 1, -1));
           for (unsigned int j = 0; j <= m; ++j)
             for (unsigned int i = 0; i + j <= m; ++i)
               {
@@ -56,8 +57,8 @@ namespace valvefsi
     void
     ShellOutput::write(const std::string &path, const Eigen::VectorXd &u) const
     {
-      const auto &mesh = model.get_mesh();
-      SurfaceData d;
+      const auto         &mesh = model.get_mesh();
+      SurfaceData         d;
       std::vector<double> displacement;
       for (const auto &s : samples)
         {
@@ -74,8 +75,8 @@ namespace valvefsi
       d.triangles = triangles;
       d.point_data.emplace_back("displacement", 3, displacement);
 
-      const auto states = model.element_states(u);
-      auto cell_field = [&](const std::string &name, auto value_of) {
+      const auto states     = model.element_states(u);
+      auto       cell_field = [&](const std::string &name, auto value_of) {
         std::vector<double> values;
         for (const int e : element_of_triangle)
           values.push_back(value_of(states[e]));

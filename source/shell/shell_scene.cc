@@ -1,12 +1,13 @@
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/parameters.h>
 #include <valvefsi/core/problem.h>
+
 #include <valvefsi/shell/mesh_generators.h>
 #include <valvefsi/shell/mesh_io.h>
 #include <valvefsi/shell/shell_scene.h>
 
-#include <deal.II/base/parsed_function.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/parsed_function.h>
 
 #include <filesystem>
 #include <sstream>
@@ -26,45 +27,66 @@ namespace valvefsi
     {
       prm.enter_subsection("shell");
       prm.declare_entry("thickness", "1", Double(0.), "Shell thickness h (m).");
-      prm.declare_entry("quadrature points", "3", Selection("1|3|6"),
+      prm.declare_entry("quadrature points",
+                        "3",
+                        Selection("1|3|6"),
                         "Quadrature points per triangle: 1 (the thesis' barycentre rule), 3 "
                         "(degree 2) or 6 (degree 4).");
-      prm.declare_entry("penalty factor", "1e6", Double(1.),
+      prm.declare_entry("penalty factor",
+                        "1e6",
+                        Double(1.),
                         "alpha of the boundary penalties: alpha E h / l for displacements, alpha E "
                         "h^3/(12 l) for rotations, l the boundary edge length.");
 
       prm.enter_subsection("mesh");
-      prm.declare_entry("generator", "rectangle",
+      prm.declare_entry("generator",
+                        "rectangle",
                         Selection("rectangle|cylinder|spherical zone|sphere|disk|file"),
                         "Control net: a built-in generator or a file (OBJ, STL, gmsh .msh, VTK). "
                         "A ghost layer is added around every boundary (thesis 2.2.5).");
-      prm.declare_entry("file name", "", Anything(),
+      prm.declare_entry("file name",
+                        "",
+                        Anything(),
                         "Mesh file for generator = file, relative to the parameter file.");
-      prm.declare_entry("refinements", "0", Integer(0, 8),
+      prm.declare_entry("refinements",
+                        "0",
+                        Integer(0, 8),
                         "Uniform midpoint refinements of the generated or read net.");
       prm.enter_subsection("rectangle");
       prm.declare_entry("length x", "1", Double(0.), "Side along x (m).");
       prm.declare_entry("length y", "1", Double(0.), "Side along y (m).");
       prm.declare_entry("subdivisions x", "8", Integer(1), "Intervals along x.");
       prm.declare_entry("subdivisions y", "8", Integer(1), "Intervals along y.");
-      prm.declare_entry("pattern", "regular", Selection("regular|union jack"),
+      prm.declare_entry("pattern",
+                        "regular",
+                        Selection("regular|union jack"),
                         "regular: all diagonals alike, valence 6; union jack: alternating "
                         "diagonals, valence 4 and 8 (tests extraordinary vertices).");
       prm.leave_subsection();
       prm.enter_subsection("cylinder");
       prm.declare_entry("radius", "1", Double(0.), "Radius (m); axis along z.");
       prm.declare_entry("length", "1", Double(0.), "Length along z (m).");
-      prm.declare_entry("start angle", "0", Double(-360, 360), "Azimuth where the sector starts (degrees).");
-      prm.declare_entry("end angle", "360", Double(-360, 720),
-                        "Azimuth where the sector ends (degrees); start + 360 closes the cylinder.");
+      prm.declare_entry("start angle",
+                        "0",
+                        Double(-360, 360),
+                        "Azimuth where the sector starts (degrees).");
+      prm.declare_entry(
+        "end angle",
+        "360",
+        Double(-360, 720),
+        "Azimuth where the sector ends (degrees); start + 360 closes the cylinder.");
       prm.declare_entry("subdivisions around", "16", Integer(1), "Intervals in azimuth.");
       prm.declare_entry("subdivisions along", "8", Integer(1), "Intervals along the axis.");
       prm.leave_subsection();
       prm.enter_subsection("spherical zone");
       prm.declare_entry("radius", "1", Double(0.), "Radius (m), centre at the origin.");
-      prm.declare_entry("start polar angle", "18", Double(0, 180),
+      prm.declare_entry("start polar angle",
+                        "18",
+                        Double(0, 180),
                         "Polar angle from +z where the zone starts (degrees), > 0.");
-      prm.declare_entry("end polar angle", "90", Double(0, 180),
+      prm.declare_entry("end polar angle",
+                        "90",
+                        Double(0, 180),
                         "Polar angle where the zone ends (degrees), < 180; 90 is the equator.");
       prm.declare_entry("start azimuth", "0", Double(-360, 360), "Azimuth start (degrees).");
       prm.declare_entry("end azimuth", "360", Double(-360, 720), "Azimuth end (degrees).");
@@ -83,27 +105,41 @@ namespace valvefsi
 
       prm.enter_subsection("material");
       MaterialRegistry::instance().declare(prm, "model", "st venant-kirchhoff", "shell material");
-      prm.declare_entry("fiber direction", "1, 0, 0", Anything(),
+      prm.declare_entry("fiber direction",
+                        "1, 0, 0",
+                        Anything(),
                         "Preferred fiber direction, projected on the tangent plane of each element "
                         "(anisotropic materials).");
-      prm.declare_entry("fiber angle", "0", Double(-360, 360),
+      prm.declare_entry("fiber angle",
+                        "0",
+                        Double(-360, 360),
                         "Rotation of the projected fiber direction about the normal (degrees).");
       prm.leave_subsection();
 
       prm.enter_subsection("boundary conditions");
-      prm.declare_entry("clamped", "", Anything(),
+      prm.declare_entry("clamped",
+                        "",
+                        Anything(),
                         "Boundary ids (comma-separated) where displacement and normal rotation of "
                         "the limit surface vanish.");
-      prm.declare_entry("pinned", "", Anything(),
+      prm.declare_entry("pinned",
+                        "",
+                        Anything(),
                         "Boundary ids where the displacement vanishes and rotation is free "
                         "(simple support).");
-      prm.declare_entry("fixed components", "", Anything(),
+      prm.declare_entry("fixed components",
+                        "",
+                        Anything(),
                         "'id : x, z ; ...': only these displacement components vanish on that "
                         "boundary, rotation free (e.g. a rigid end diaphragm).");
-      prm.declare_entry("symmetry", "", Anything(),
+      prm.declare_entry("symmetry",
+                        "",
+                        Anything(),
                         "Symmetry planes: 'id : nx, ny, nz ; ...' (plane normal); the normal "
                         "displacement and the normal rotation vanish there.");
-      prm.declare_entry("prescribed", "", Anything(),
+      prm.declare_entry("prescribed",
+                        "",
+                        Anything(),
                         "Boundary ids whose displacement is the function of subsection "
                         "'prescribed displacement' times the load factor.");
       prm.enter_subsection("prescribed displacement");
@@ -112,32 +148,46 @@ namespace valvefsi
       prm.leave_subsection();
 
       prm.enter_subsection("loads");
-      prm.declare_entry("pressure", "0", Double(), 
+      prm.declare_entry("pressure",
+                        "0",
+                        Double(),
                         "Follower pressure at load factor 1: force per unit current area along the "
                         "current normal (Pa; negative pushes against the normal).");
-      prm.declare_entry("body force", "0, 0, 0", Anything(),
+      prm.declare_entry("body force",
+                        "0, 0, 0",
+                        Anything(),
                         "Dead body force per unit reference volume at load factor 1 (N/m^3), e.g. "
                         "density times gravity.");
-      prm.declare_entry("point loads", "", Anything(),
+      prm.declare_entry("point loads",
+                        "",
+                        Anything(),
                         "'x, y, z : fx, fy, fz ; ...': forces (N) at the limit points of the "
                         "vertices nearest to the given reference points.");
-      prm.declare_entry("edge forces", "", Anything(),
+      prm.declare_entry("edge forces",
+                        "",
+                        Anything(),
                         "'id : fx, fy, fz ; ...': dead forces per unit reference length (N/m) on "
                         "the boundary with that id.");
-      prm.declare_entry("edge moments", "", Anything(),
+      prm.declare_entry("edge moments",
+                        "",
+                        Anything(),
                         "'id : m ; ...': bending moments per unit length (N m/m) about the "
                         "boundary tangent (positive turns the normal counter-clockwise about the "
                         "tangent, which runs with the boundary orientation).");
       prm.leave_subsection();
 
       prm.enter_subsection("monitor");
-      prm.declare_entry("points", "", Anything(),
+      prm.declare_entry("points",
+                        "",
+                        Anything(),
                         "'name : x, y, z ; ...': reference points (snapped to the nearest vertex "
                         "limit point) whose displacements go into monitor.csv.");
       prm.leave_subsection();
 
       prm.enter_subsection("checks");
-      prm.declare_entry("final values", "", Anything(),
+      prm.declare_entry("final values",
+                        "",
+                        Anything(),
                         "'point : component : expected : relative tolerance ; ...' checked at the "
                         "end of the run (component ux, uy, uz, |u|, x, y or z); the run exits with "
                         "status 4 if one fails. Used by benchmark scenes and tests.");
@@ -145,24 +195,38 @@ namespace valvefsi
 
       prm.enter_subsection("static solver");
       prm.declare_entry("load steps", "10", Integer(1), "Equal load increments to load factor 1.");
-      prm.declare_entry("load factors", "", Anything(),
+      prm.declare_entry("load factors",
+                        "",
+                        Anything(),
                         "Explicit comma-separated load factors (overrides load steps).");
       prm.declare_entry("max iterations", "25", Integer(1), "Newton iterations per step.");
-      prm.declare_entry("tolerance", "1e-9", Double(0.),
+      prm.declare_entry("tolerance",
+                        "1e-9",
+                        Double(0.),
                         "Newton tolerance: |R| <= tol * max(|internal forces|, |applied loads|).");
-      prm.declare_entry("arc length", "false", Bool(),
+      prm.declare_entry("arc length",
+                        "false",
+                        Bool(),
                         "Riks arc-length continuation instead of load control (snap-through).");
-      prm.declare_entry("maximum load factor", "1", Double(0.),
+      prm.declare_entry("maximum load factor",
+                        "1",
+                        Double(0.),
                         "Arc length: stop when the load factor reaches this value.");
       prm.declare_entry("maximum steps", "200", Integer(1), "Arc length: at most this many steps.");
-      prm.declare_entry("verbose iterations", "true", Bool(),
+      prm.declare_entry("verbose iterations",
+                        "true",
+                        Bool(),
                         "Print the residual norm of every Newton iteration.");
       prm.leave_subsection();
 
       prm.enter_subsection("output");
-      prm.declare_entry("every", "1", Integer(0),
+      prm.declare_entry("every",
+                        "1",
+                        Integer(0),
                         "Write the limit surface every n converged steps (0: only the last).");
-      prm.declare_entry("subdivisions", "1", Integer(0, 4),
+      prm.declare_entry("subdivisions",
+                        "1",
+                        Integer(0, 4),
                         "Each element is drawn as 4^n triangles of exact limit-surface points.");
       prm.leave_subsection();
       prm.leave_subsection(); // shell
@@ -177,15 +241,17 @@ namespace valvefsi
       make_mesh(dealii::ParameterHandler &prm, const std::string &base, std::string &description)
       {
         prm.enter_subsection("mesh");
-        const std::string generator = prm.get("generator");
-        SurfaceMesh       mesh;
+        const std::string  generator = prm.get("generator");
+        SurfaceMesh        mesh;
         std::ostringstream d;
         if (generator == "rectangle")
           {
             prm.enter_subsection("rectangle");
-            mesh = generators::rectangle(prm.get_double("length x"), prm.get_double("length y"),
+            mesh = generators::rectangle(prm.get_double("length x"),
+                                         prm.get_double("length y"),
                                          prm.get_integer("subdivisions x"),
-                                         prm.get_integer("subdivisions y"), prm.get("pattern"));
+                                         prm.get_integer("subdivisions y"),
+                                         prm.get("pattern"));
             d << "rectangle " << prm.get("length x") << " x " << prm.get("length y") << ", "
               << prm.get("subdivisions x") << " x " << prm.get("subdivisions y") << " ("
               << prm.get("pattern") << ")";
@@ -194,8 +260,10 @@ namespace valvefsi
         else if (generator == "cylinder")
           {
             prm.enter_subsection("cylinder");
-            mesh = generators::cylinder(prm.get_double("radius"), prm.get_double("length"),
-                                        prm.get_double("start angle"), prm.get_double("end angle"),
+            mesh = generators::cylinder(prm.get_double("radius"),
+                                        prm.get_double("length"),
+                                        prm.get_double("start angle"),
+                                        prm.get_double("end angle"),
                                         prm.get_integer("subdivisions around"),
                                         prm.get_integer("subdivisions along"));
             d << "cylinder R = " << prm.get("radius") << ", L = " << prm.get("length");
@@ -297,8 +365,9 @@ namespace valvefsi
       prm.enter_subsection("material");
       scene.material_name = prm.get("model");
       scene.material      = MaterialRegistry::instance().create(prm, "model");
-      s.fiber_direction   = parse_vector(prm.get("fiber direction"), "shell/material/fiber direction");
-      s.fiber_angle       = prm.get_double("fiber angle");
+      s.fiber_direction =
+        parse_vector(prm.get("fiber direction"), "shell/material/fiber direction");
+      s.fiber_angle = prm.get_double("fiber angle");
       prm.leave_subsection();
 
       prm.enter_subsection("boundary conditions");
@@ -332,7 +401,8 @@ namespace valvefsi
           sup.plane_normal.normalize();
           s.supports.push_back(sup);
         }
-      const auto prescribed = parse_ids(prm.get("prescribed"), "shell/boundary conditions/prescribed");
+      const auto prescribed =
+        parse_ids(prm.get("prescribed"), "shell/boundary conditions/prescribed");
       if (!prescribed.empty())
         {
           prm.enter_subsection("prescribed displacement");
@@ -355,8 +425,8 @@ namespace valvefsi
       s.pressure   = prm.get_double("pressure");
       s.body_force = parse_vector(prm.get("body force"), "shell/loads/body force");
       for (const auto &[x, f] : parse_pairs(prm.get("point loads"), "shell/loads/point loads"))
-        s.point_loads.push_back({parse_vector(x, "shell/loads/point loads"),
-                                 parse_vector(f, "shell/loads/point loads")});
+        s.point_loads.push_back(
+          {parse_vector(x, "shell/loads/point loads"), parse_vector(f, "shell/loads/point loads")});
       for (const auto &[id, f] : parse_pairs(prm.get("edge forces"), "shell/loads/edge forces"))
         {
           ShellSettings::EdgeLoad load;
@@ -366,10 +436,11 @@ namespace valvefsi
         }
       for (const auto &[id, m] : parse_pairs(prm.get("edge moments"), "shell/loads/edge moments"))
         {
-          const int bid   = parse_ids(id, "shell/loads/edge moments").at(0);
-          const double mv = parse_double(m, "shell/loads/edge moments");
-          auto it = std::find_if(s.edge_loads.begin(), s.edge_loads.end(),
-                                 [&](const auto &l) { return l.boundary_id == bid; });
+          const int    bid = parse_ids(id, "shell/loads/edge moments").at(0);
+          const double mv  = parse_double(m, "shell/loads/edge moments");
+          auto it = std::find_if(s.edge_loads.begin(), s.edge_loads.end(), [&](const auto &l) {
+            return l.boundary_id == bid;
+          });
           if (it == s.edge_loads.end())
             {
               ShellSettings::EdgeLoad load;
@@ -389,8 +460,8 @@ namespace valvefsi
       prm.enter_subsection("checks");
       for (const auto &item : split(prm.get("final values"), ';'))
         {
-          const auto parts = split(item, ':');
-          const std::string key = "shell/checks/final values";
+          const auto        parts = split(item, ':');
+          const std::string key   = "shell/checks/final values";
           if (parts.size() != 4)
             throw InputError("parameter '" + key + "': entry '" + item +
                              "' must read 'point : component : expected : tolerance'");
@@ -400,8 +471,9 @@ namespace valvefsi
           c.component      = component_index(parts[1], key);
           c.expected       = parse_double(parts[2], key);
           c.tolerance      = parse_double(parts[3], key);
-          if (std::none_of(scene.monitors.begin(), scene.monitors.end(),
-                           [&](const auto &m) { return m.name == c.monitor; }))
+          if (std::none_of(scene.monitors.begin(), scene.monitors.end(), [&](const auto &m) {
+                return m.name == c.monitor;
+              }))
             throw InputError("parameter '" + key + "': no monitor point named '" + c.monitor +
                              "' in shell/monitor/points");
           scene.checks.push_back(c);

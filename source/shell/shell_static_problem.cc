@@ -2,6 +2,7 @@
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/output.h>
 #include <valvefsi/core/problem.h>
+
 #include <valvefsi/shell/shell_output.h>
 #include <valvefsi/shell/shell_scene.h>
 
@@ -33,8 +34,14 @@ namespace valvefsi
 
       explicit ShellStaticProblem(dealii::ParameterHandler &prm)
       {
+        if (prm.get_integer("dimension") != 3)
+          throw InputError("problem 'shell static': shells are surfaces in 3D space; set "
+                           "dimension = 3");
         scene = parse_shell_scene(prm, scene_directory());
         model = std::make_unique<ShellModel>(scene.mesh, scene.material, scene.settings);
+        if (scene.solver.arc_length && !model->constrained_dofs().empty())
+          throw InputError("shell/static solver: arc length does not support prescribed "
+                           "displacements; use load control");
         for (const auto &m : scene.monitors)
           monitor_vertices.push_back(model->nearest_vertex(m.position));
       }
@@ -42,14 +49,15 @@ namespace valvefsi
       void
       run(const RunContext &context) override
       {
-        std::ostream &out = *context.screen;
-        dealii::TimerOutput timer(out, context.timer_output ? dealii::TimerOutput::summary :
-                                                              dealii::TimerOutput::never,
+        std::ostream       &out = *context.screen;
+        dealii::TimerOutput timer(out,
+                                  context.timer_output ? dealii::TimerOutput::summary
+                                                       : dealii::TimerOutput::never,
                                   dealii::TimerOutput::wall_times);
         if (!context.is_root)
           return; // the shell solver is serial: other ranks have nothing to do
-        const auto start = std::chrono::steady_clock::now();
-        const auto &mesh = model->get_mesh();
+        const auto   start     = std::chrono::steady_clock::now();
+        const auto  &mesh      = model->get_mesh();
         unsigned int irregular = 0;
         {
           const auto v2t = vertex_triangles(mesh);
@@ -60,28 +68,28 @@ namespace valvefsi
         out << "valvefsi: shell static, scene '" << context.scene_name << "'\n"
             << "  mesh: " << scene.mesh_description << "\n"
             << "  control vertices: " << mesh.n_physical_vertices() << " (+"
-            << mesh.n_vertices() - mesh.n_physical_vertices() << " ghost), elements: "
-            << mesh.n_physical_triangles() << ", extraordinary vertices: " << irregular << "\n"
+            << mesh.n_vertices() - mesh.n_physical_vertices()
+            << " ghost), elements: " << mesh.n_physical_triangles()
+            << ", extraordinary vertices: " << irregular << "\n"
             << "  unknowns: " << model->n_dofs() << ", material: " << scene.material_name
             << ", quadrature points: " << scene.settings.quadrature_points << "\n"
-            << "  reference area: " << std::setprecision(8) << model->reference_area()
-            << std::endl;
+            << "  reference area: " << std::setprecision(8) << model->reference_area() << std::endl;
 
         std::vector<std::string> columns = {"load_factor", "newton_iterations"};
         for (const auto &m : scene.monitors)
           for (const char *c : {"_ux", "_uy", "_uz"})
             columns.push_back(m.name + c);
         columns.push_back("strain_energy");
-        CsvMonitor    csv(context.output_directory + "/monitor.csv", columns);
-        PvdSeries     pvd(context.output_directory + "/shell.pvd");
-        ShellOutput   writer(*model, scene.output_subdivisions);
-        unsigned int  n_written = 0;
-        StepInfo      last{};
+        CsvMonitor      csv(context.output_directory + "/monitor.csv", columns);
+        PvdSeries       pvd(context.output_directory + "/shell.pvd");
+        ShellOutput     writer(*model, scene.output_subdivisions);
+        unsigned int    n_written = 0;
+        StepInfo        last{};
         Eigen::VectorXd u;
 
         auto write_surface = [&](const StepInfo &info, const Eigen::VectorXd &x) {
           dealii::TimerOutput::Scope t(timer, "output");
-          std::ostringstream name;
+          std::ostringstream         name;
           name << "shell-" << std::setw(5) << std::setfill('0') << info.step << ".vtu";
           writer.write(context.output_directory + "/" + name.str(), x);
           pvd.add(info.lambda, name.str());
@@ -90,13 +98,14 @@ namespace valvefsi
 
         StaticSolver solver(*model, scene.solver, out, scene.verbose_iterations);
         const double expected_steps =
-          scene.solver.arc_length ? 0. :
-                                    (scene.solver.load_factors.empty() ? scene.solver.n_steps :
-                                                                         scene.solver.load_factors.size());
+          scene.solver.arc_length
+            ? 0.
+            : (scene.solver.load_factors.empty() ? scene.solver.n_steps
+                                                 : scene.solver.load_factors.size());
         auto on_step = [&](const StepInfo &info, const Eigen::VectorXd &x) {
-          last = info;
+          last                    = info;
           std::vector<double> row = {info.lambda, double(info.iterations)};
-          std::ostringstream   line;
+          std::ostringstream  line;
           line << "  step " << std::setw(3) << info.step << "  lambda = " << std::setprecision(6)
                << std::setw(10) << info.lambda << "  newton: " << info.iterations;
           for (unsigned int k = 0; k < scene.monitors.size(); ++k)
@@ -141,8 +150,9 @@ namespace valvefsi
 
         // summary and checks
         std::ostringstream summary;
-        summary << "scene: " << context.scene_name << "\nproblem: shell static\nmesh: "
-                << scene.mesh_description << "\nvertices: " << mesh.n_physical_vertices()
+        summary << "scene: " << context.scene_name
+                << "\nproblem: shell static\nmesh: " << scene.mesh_description
+                << "\nvertices: " << mesh.n_physical_vertices()
                 << "\nelements: " << mesh.n_physical_triangles()
                 << "\nunknowns: " << model->n_dofs() << "\nsteps: " << last.step
                 << "\nfinal load factor: " << std::setprecision(10) << last.lambda
@@ -150,15 +160,18 @@ namespace valvefsi
         std::vector<std::string> failures;
         for (const auto &c : scene.checks)
           {
-            const unsigned int k = std::find_if(scene.monitors.begin(), scene.monitors.end(),
-                                                [&](const auto &m) { return m.name == c.monitor; }) -
-                                   scene.monitors.begin();
+            const unsigned int k =
+              std::find_if(scene.monitors.begin(),
+                           scene.monitors.end(),
+                           [&](const auto &m) { return m.name == c.monitor; }) -
+              scene.monitors.begin();
             const Eigen::Vector3d x0 = model->limit_point(monitor_vertices[k], Eigen::VectorXd());
             const Eigen::Vector3d x  = model->limit_point(monitor_vertices[k], u);
-            const double value = c.component < 3  ? (x - x0)[c.component] :
-                                 c.component == 3 ? (x - x0).norm() :
-                                                    x[c.component - 4];
-            const double error = std::abs(value - c.expected) / std::max(std::abs(c.expected), 1e-300);
+            const double          value = c.component < 3    ? (x - x0)[c.component]
+                                          : c.component == 3 ? (x - x0).norm()
+                                                             : x[c.component - 4];
+            const double          error =
+              std::abs(value - c.expected) / std::max(std::abs(c.expected), 1e-300);
             std::ostringstream line;
             line << "check " << c.monitor << " " << c.component_name << ": computed "
                  << std::setprecision(8) << value << ", reference " << c.expected
@@ -189,8 +202,9 @@ namespace valvefsi
       std::vector<int>            monitor_vertices;
     };
 
-    VALVEFSI_REGISTER_PROBLEM(ShellStaticProblem, "shell static",
-                            "statics of a thin shell (Loop subdivision, Kirchhoff-Love) along a "
-                            "load path; parameters in subsection shell.")
+    VALVEFSI_REGISTER_PROBLEM(ShellStaticProblem,
+                              "shell static",
+                              "statics of a thin shell (Loop subdivision, Kirchhoff-Love) along a "
+                              "load path; parameters in subsection shell.")
   } // namespace shell
 } // namespace valvefsi

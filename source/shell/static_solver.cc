@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/static_solver.h>
 
 #include <Eigen/SparseLU>
@@ -14,7 +15,7 @@ namespace valvefsi
     struct StaticSolver::Factorization
     {
       Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-      bool                                                                      analyzed = false;
+      bool                                                                     analyzed = false;
     };
 
     StaticSolver::StaticSolver(ShellModel                 &model,
@@ -153,9 +154,9 @@ namespace valvefsi
       Eigen::SparseMatrix<double> K;
       model.assemble(u, lambda, R, &K, &q);
       factorize(K);
-      const Eigen::VectorXd t = solve(-q); // du/dlambda along the path
+      const Eigen::VectorXd t    = solve(-q); // du/dlambda along the path
       const double          psi2 = psi_squared > 0 ? psi_squared : (psi_squared = t.squaredNorm());
-      double dl = ds / std::sqrt(t.squaredNorm() + psi2);
+      double                dl   = ds / std::sqrt(t.squaredNorm() + psi2);
       if (t.dot(direction_u) + psi2 * direction_lambda < 0.)
         dl = -dl;
       Eigen::VectorXd Du = dl * t;
@@ -179,9 +180,9 @@ namespace valvefsi
           const double r = R.norm();
           info.residual_history.push_back(r);
           if (verbose)
-            log << "      riks " << std::setw(2) << it << "  lambda = " << std::setprecision(6)
-                << l << "  |R| = " << std::scientific << std::setprecision(3) << r
-                << std::defaultfloat << std::endl;
+            log << "      riks " << std::setw(2) << it << "  lambda = " << std::setprecision(6) << l
+                << "  |R| = " << std::scientific << std::setprecision(3) << r << std::defaultfloat
+                << std::endl;
           if (!std::isfinite(r))
             return false;
           if (r <= settings.tolerance * std::max(force, 1e-300))
@@ -198,8 +199,8 @@ namespace valvefsi
           factorize(K);
           const Eigen::VectorXd a = solve(-R), b = solve(-q);
           // updated normal plane: (Du, Dl) . (du, dl) = 0 in the psi-weighted metric
-          const double dlam = -Du.dot(a) / (Du.dot(b) + psi2 * Dl);
-          const Eigen::VectorXd du = a + dlam * b;
+          const double          dlam = -Du.dot(a) / (Du.dot(b) + psi2 * Dl);
+          const Eigen::VectorXd du   = a + dlam * b;
           Du += du;
           Dl += dlam;
           x += du;
@@ -209,7 +210,7 @@ namespace valvefsi
     }
 
     void
-    StaticSolver::run(Eigen::VectorXd                                                   &u,
+    StaticSolver::run(Eigen::VectorXd                                                      &u,
                       const std::function<void(const StepInfo &, const Eigen::VectorXd &)> &on_step)
     {
       if (u.size() != model.n_dofs())
@@ -227,8 +228,8 @@ namespace valvefsi
         unsigned int cutbacks  = 0;
         while (std::abs(target - lambda) > 1e-14 * std::max(1., std::abs(target)))
           {
-            const double    next = std::abs(increment) > std::abs(target - lambda) ? target :
-                                                                                      lambda + increment;
+            const double next =
+              std::abs(increment) > std::abs(target - lambda) ? target : lambda + increment;
             // tangent predictor u + dlambda du/dlambda (K du/dlambda = -dR/dlambda); if Newton
             // fails from there, start again from the last converged state before cutting
             Eigen::VectorXd trial = u;
@@ -287,8 +288,8 @@ namespace valvefsi
         }
 
       // arc length: the first increment sets the arc-length scale
-      double          ds = settings.arc_length_increment;
-      Eigen::VectorXd direction_u = Eigen::VectorXd::Zero(u.size());
+      double          ds               = settings.arc_length_increment;
+      Eigen::VectorXd direction_u      = Eigen::VectorXd::Zero(u.size());
       double          direction_lambda = 1.;
       psi_squared                      = 0.;
       if (ds <= 0.)
@@ -299,13 +300,13 @@ namespace valvefsi
           factorize(K);
           const Eigen::VectorXd t = solve(-q);
           psi_squared             = t.squaredNorm();
-          ds = targets.front() * std::sqrt(t.squaredNorm() + psi_squared);
+          ds                      = targets.front() * std::sqrt(t.squaredNorm() + psi_squared);
         }
       unsigned int cutbacks = 0;
       while (lambda < settings.lambda_max * (1. - 1e-12) && step < settings.max_arc_length_steps)
         {
-          Eigen::VectorXd x = u;
-          double          l = lambda;
+          Eigen::VectorXd x  = u;
+          double          l  = lambda;
           Eigen::VectorXd du = direction_u;
           double          dl = direction_lambda;
           StepInfo        info;

@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/surface_mesh.h>
 
 #include <map>
@@ -22,8 +23,10 @@ namespace valvefsi
         if (directed.count({edge.second, edge.first}) == 0)
           {
             const Point midpoint = 0.5 * (vertices[edge.first] + vertices[edge.second]);
-            boundary_edges.push_back(
-              {edge.first, edge.second, t, id_of_edge ? id_of_edge(midpoint) : default_boundary_id});
+            boundary_edges.push_back({edge.first,
+                                      edge.second,
+                                      t,
+                                      id_of_edge ? id_of_edge(midpoint) : default_boundary_id});
           }
     }
 
@@ -88,7 +91,7 @@ namespace valvefsi
           const int    n_private  = std::max(0, 3 - n_interior[v]);
           const Point &x          = vertices[v];
           Point        d_previous = vertices[a] - x, d = vertices[g_in] - x;
-          int          previous   = g_in;
+          int          previous = g_in;
           for (int k = 0; k < n_private; ++k)
             {
               // next direction of a hexagonal lattice: d_{j+1} = d_j - d_{j-1}

@@ -5,6 +5,7 @@
 // patch far downstream.
 
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/surface_mesh.h>
 
 #include <algorithm>
@@ -114,8 +115,6 @@ namespace valvefsi
       }
     } // namespace
 
-
-
     unsigned int
     SurfaceMesh::n_physical_triangles() const
     {
@@ -125,8 +124,6 @@ namespace valvefsi
         std::count(ghost_triangle.begin(), ghost_triangle.end(), false));
     }
 
-
-
     unsigned int
     SurfaceMesh::n_physical_vertices() const
     {
@@ -134,8 +131,6 @@ namespace valvefsi
         return vertices.size();
       return static_cast<unsigned int>(std::count(ghost_vertex.begin(), ghost_vertex.end(), false));
     }
-
-
 
     double
     SurfaceMesh::diameter() const
@@ -150,8 +145,6 @@ namespace valvefsi
         }
       return (upper - lower).norm();
     }
-
-
 
     void
     SurfaceMesh::validate(const std::string &source) const
@@ -173,9 +166,9 @@ namespace valvefsi
         if (ghost_triangle.empty() || !ghost_triangle[t])
           physical.push_back(t);
       if (physical.empty())
-        throw InputError(where + (triangles.empty() ?
-                                    "mesh has no triangles" :
-                                    "mesh has no physical (non-ghost) triangles"));
+        throw InputError(where + (triangles.empty()
+                                    ? "mesh has no triangles"
+                                    : "mesh has no physical (non-ghost) triangles"));
 
       const auto is_physical_vertex = [this](const int v) {
         return ghost_vertex.empty() || !ghost_vertex[v];

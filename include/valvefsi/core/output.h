@@ -11,11 +11,13 @@
 namespace valvefsi
 {
   /// Create a directory and its parents; throws InputError if that is impossible.
-  void create_directories(const std::string &path);
+  void
+  create_directories(const std::string &path);
 
   /// Write @p content to @p path atomically (temporary file + rename), so that a crash never
   /// leaves a half-written file behind.
-  void write_file_atomically(const std::string &path, const std::string &content);
+  void
+  write_file_atomically(const std::string &path, const std::string &content);
 
   /**
    * A triangle surface with point and cell fields, written as a VTK XML unstructured grid
@@ -28,7 +30,8 @@ namespace valvefsi
     /// name, number of components (1 or 3), values (n_points * components)
     std::vector<std::tuple<std::string, int, std::vector<double>>> point_data, cell_data;
   };
-  void write_vtu(const std::string &path, const SurfaceData &data);
+  void
+  write_vtu(const std::string &path, const SurfaceData &data);
 
   /// A ParaView collection (.pvd) of time (or load-factor) stamped files, rewritten after each
   /// addition so that it is always complete.
@@ -36,10 +39,11 @@ namespace valvefsi
   {
   public:
     explicit PvdSeries(std::string pvd_path);
-    void add(double time, const std::string &relative_file_name);
+    void
+    add(double time, const std::string &relative_file_name);
 
   private:
-    std::string                                pvd_path;
+    std::string                                 pvd_path;
     std::vector<std::pair<double, std::string>> entries;
   };
 
@@ -49,7 +53,8 @@ namespace valvefsi
   {
   public:
     CsvMonitor(const std::string &path, const std::vector<std::string> &columns);
-    void add_row(const std::vector<double> &values);
+    void
+    add_row(const std::vector<double> &values);
 
   private:
     std::ofstream file;

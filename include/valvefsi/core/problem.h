@@ -20,7 +20,7 @@ namespace valvefsi
     unsigned int  dimension    = 3;
     bool          test_mode    = false; // deterministic screen output: no timings, no paths
     bool          timer_output = true;
-    bool          is_root      = true;  // MPI rank 0
+    bool          is_root      = true; // MPI rank 0
     unsigned int  n_ranks      = 1;
     std::ostream *screen       = nullptr;
   };
@@ -34,8 +34,11 @@ namespace valvefsi
   {
   public:
     virtual ~Problem() = default;
-    virtual void run(const RunContext &context) = 0;
-    static void declare_parameters(dealii::ParameterHandler &) {}
+    virtual void
+    run(const RunContext &context) = 0;
+    static void
+    declare_parameters(dealii::ParameterHandler &)
+    {}
   };
 
   using ProblemRegistry = Registry<Problem>;
@@ -47,19 +50,25 @@ namespace valvefsi
   class ModuleParameters
   {
   public:
-    static bool add(const std::string &module, std::function<void(dealii::ParameterHandler &)> f);
-    static void declare_all(dealii::ParameterHandler &prm);
+    static bool
+    add(const std::string &module, std::function<void(dealii::ParameterHandler &)> f);
+    static void
+    declare_all(dealii::ParameterHandler &prm);
 
   private:
-    static std::map<std::string, std::function<void(dealii::ParameterHandler &)>> &list();
+    static std::map<std::string, std::function<void(dealii::ParameterHandler &)>> &
+    list();
   };
 
   /// Directory of the parameter file being read; relative input file names refer to it.
-  const std::string &scene_directory();
-  void               set_scene_directory(const std::string &directory);
+  const std::string &
+  scene_directory();
+  void
+  set_scene_directory(const std::string &directory);
 
   /// Top-level entries: dimension, problem, output directory, test mode, timer output.
-  void declare_global_parameters(dealii::ParameterHandler &prm);
+  void
+  declare_global_parameters(dealii::ParameterHandler &prm);
 } // namespace valvefsi
 
 #define VALVEFSI_REGISTER_PROBLEM(classname, name, description) \

@@ -25,8 +25,8 @@ namespace valvefsi
   public:
     struct Entry
     {
-      std::string                                                          description;
-      std::function<void(dealii::ParameterHandler &)>                      declare;
+      std::string                                                           description;
+      std::function<void(dealii::ParameterHandler &)>                       declare;
       std::function<std::unique_ptr<Interface>(dealii::ParameterHandler &)> create;
     };
 
@@ -73,7 +73,9 @@ namespace valvefsi
             const std::string        &default_name,
             const std::string        &what) const
     {
-      prm.declare_entry(key, default_name, dealii::Patterns::Selection(names()),
+      prm.declare_entry(key,
+                        default_name,
+                        dealii::Patterns::Selection(names()),
                         documentation(what));
       for (const auto &e : entries)
         {
@@ -86,8 +88,9 @@ namespace valvefsi
     /// Build the model selected by @p key; parameters are read in its subsection unless
     /// @p own_subsection is false (problems read the whole file).
     std::unique_ptr<Interface>
-    create(dealii::ParameterHandler &prm, const std::string &key,
-           const bool own_subsection = true) const
+    create(dealii::ParameterHandler &prm,
+           const std::string        &key,
+           const bool                own_subsection = true) const
     {
       const std::string name = prm.get(key);
       const auto        it   = entries.find(name);
@@ -116,16 +119,16 @@ namespace valvefsi
  * Register class @p classname (with static declare_parameters(ParameterHandler&) and a
  * constructor from ParameterHandler&) under @p name in the registry of @p interface.
  */
-#define VALVEFSI_REGISTER(interface, classname, name, description)                         \
-  namespace                                                                                \
-  {                                                                                        \
-    const bool registered_##classname = ::valvefsi::Registry<interface>::instance().add(   \
-      name,                                                                                \
-      {description,                                                                        \
-       [](dealii::ParameterHandler &prm) { classname::declare_parameters(prm); },          \
-       [](dealii::ParameterHandler &prm) -> std::unique_ptr<interface> {                   \
-         return std::make_unique<classname>(prm);                                          \
-       }});                                                                                \
+#define VALVEFSI_REGISTER(interface, classname, name, description)                       \
+  namespace                                                                              \
+  {                                                                                      \
+    const bool registered_##classname = ::valvefsi::Registry<interface>::instance().add( \
+      name,                                                                              \
+      {description,                                                                      \
+       [](dealii::ParameterHandler &prm) { classname::declare_parameters(prm); },        \
+       [](dealii::ParameterHandler &prm) -> std::unique_ptr<interface> {                 \
+         return std::make_unique<classname>(prm);                                        \
+       }});                                                                              \
   }
 
 #endif

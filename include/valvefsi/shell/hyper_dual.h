@@ -204,8 +204,7 @@ namespace valvefsi
       const double fxx = 2 * x.v * y.v / r4, fyy = -fxx, fxy = (y.v * y.v - x.v * x.v) / r4;
       HyperDual<N> r(std::atan2(y.v, x.v));
       r.g = fx * x.g + fy * y.g;
-      r.h = fx * x.h + fy * y.h + fxx * (x.g * x.g.transpose()) +
-            fyy * (y.g * y.g.transpose()) +
+      r.h = fx * x.h + fy * y.h + fxx * (x.g * x.g.transpose()) + fyy * (y.g * y.g.transpose()) +
             fxy * (x.g * y.g.transpose() + y.g * x.g.transpose());
       return r;
     }
@@ -227,8 +226,16 @@ namespace valvefsi
     struct Vec3
     {
       Number x[3];
-      Number &operator[](const int i) { return x[i]; }
-      const Number &operator[](const int i) const { return x[i]; }
+      Number &
+      operator[](const int i)
+      {
+        return x[i];
+      }
+      const Number &
+      operator[](const int i) const
+      {
+        return x[i];
+      }
     };
     template <typename Number>
     inline Number

@@ -25,11 +25,16 @@ namespace valvefsi
       /// (d2/dxi1^2, d2/dxi2^2, d2/dxi1 dxi2)
       std::vector<Eigen::Vector3d> hessian;
 
-      unsigned int size() const { return vertices.size(); }
+      unsigned int
+      size() const
+      {
+        return vertices.size();
+      }
     };
 
     /// Vertex-to-triangle incidence of a mesh, needed to collect subdivision patches.
-    std::vector<std::vector<int>> vertex_triangles(const SurfaceMesh &mesh);
+    std::vector<std::vector<int>>
+    vertex_triangles(const SurfaceMesh &mesh);
 
     /**
      * Loop subdivision basis of triangle @p triangle at parametric point @p xi.
@@ -41,25 +46,29 @@ namespace valvefsi
      * the result is expressed in the original control vertices. All vertices of the triangle must
      * have closed one-rings (add_ghost_layer() provides them on the boundary).
      */
-    ShapeValues loop_shape_functions(const SurfaceMesh                   &mesh,
-                                     const std::vector<std::vector<int>> &vertex_to_triangles,
-                                     const int                            triangle,
-                                     const Eigen::Vector2d               &xi);
+    ShapeValues
+    loop_shape_functions(const SurfaceMesh                   &mesh,
+                         const std::vector<std::vector<int>> &vertex_to_triangles,
+                         const int                            triangle,
+                         const Eigen::Vector2d               &xi);
 
     /**
      * The 12 box-spline functions of the regular patch in our local numbering (see loop_basis.cc)
      * at barycentric-type parameter @p s: value, gradient and Hessian. Exposed for the unit tests.
      */
-    void box_spline_basis(const Eigen::Vector2d        &s,
-                          double                        values[12],
-                          Eigen::Vector2d               gradients[12],
-                          Eigen::Vector3d               hessians[12]);
+    void
+    box_spline_basis(const Eigen::Vector2d &s,
+                     double                 values[12],
+                     Eigen::Vector2d        gradients[12],
+                     Eigen::Vector3d        hessians[12]);
 
     /// Lattice coordinates (i, j) of the 12 regular-patch vertices in our numbering.
-    const std::array<std::array<int, 2>, 12> &regular_patch_lattice();
+    const std::array<std::array<int, 2>, 12> &
+    regular_patch_lattice();
 
     /// Weights of the limit position of a vertex of valence n: centre weight and ring weight.
-    std::pair<double, double> loop_limit_weights(const unsigned int valence);
+    std::pair<double, double>
+    loop_limit_weights(const unsigned int valence);
 
     /**
      * One step of Loop subdivision of a whole net (positions only). child[t] lists the four
@@ -67,7 +76,8 @@ namespace valvefsi
      * m_ij is the new vertex on edge (p_i, p_j). Vertices whose stencil is incomplete (open
      * boundary without ghosts) are averaged linearly; the result has no boundary information.
      */
-    SurfaceMesh loop_subdivide(const SurfaceMesh &mesh, std::vector<std::array<int, 4>> &child);
+    SurfaceMesh
+    loop_subdivide(const SurfaceMesh &mesh, std::vector<std::array<int, 4>> &child);
 
     /**
      * Limit-surface position of every vertex with a closed one-ring as a linear combination of

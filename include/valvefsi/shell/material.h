@@ -3,6 +3,7 @@
 #define valvefsi_shell_material_h
 
 #include <valvefsi/core/registry.h>
+
 #include <valvefsi/shell/hyper_dual.h>
 
 #include <array>
@@ -31,22 +32,26 @@ namespace valvefsi
       virtual ~Material() = default;
 
       /// Strain energy per unit reference area for shell thickness @p thickness.
-      virtual Number energy(const std::array<Number, 6> &strain, double thickness) const = 0;
+      virtual Number
+      energy(const std::array<Number, 6> &strain, double thickness) const = 0;
 
       /// A modulus (Pa) that sets the scale of boundary penalties and stability checks.
-      virtual double reference_modulus() const = 0;
+      virtual double
+      reference_modulus() const = 0;
 
       /// True if the model needs a fiber direction.
-      virtual bool is_anisotropic() const { return false; }
-
-      /// The model's own check of its parameters; throws InputError naming the offending key.
-      virtual void validate() const {}
+      virtual bool
+      is_anisotropic() const
+      {
+        return false;
+      }
     };
 
     using MaterialRegistry = Registry<Material>;
 
     /// Gauss-Legendre points and weights on [-1/2, 1/2] for thickness integration.
-    void thickness_rule(unsigned int n, std::vector<double> &points, std::vector<double> &weights);
+    void
+    thickness_rule(unsigned int n, std::vector<double> &points, std::vector<double> &weights);
   } // namespace shell
 } // namespace valvefsi
 

@@ -21,7 +21,7 @@ namespace valvefsi
     /// factor lambda of the solver.
     struct ShellSettings
     {
-      double       thickness = 1.;
+      double       thickness         = 1.;
       unsigned int quadrature_points = 3; // 1, 3 or 6 per triangle
       double       penalty_factor    = 1e6;
       /// Follower pressure: force per unit current area along the current normal a3.
@@ -55,7 +55,7 @@ namespace valvefsi
       struct EdgeLoad
       {
         int             boundary_id;
-        Eigen::Vector3d force_per_length = Eigen::Vector3d::Zero(); // dead load, per ref length
+        Eigen::Vector3d force_per_length  = Eigen::Vector3d::Zero(); // dead load, per ref length
         double          moment_per_length = 0.; // about the edge tangent (counter-clockwise)
       };
       std::vector<EdgeLoad> edge_loads;
@@ -83,72 +83,101 @@ namespace valvefsi
     class ShellModel
     {
     public:
-      ShellModel(const SurfaceMesh                &mesh_with_ghosts,
-                 std::shared_ptr<const Material>   material,
-                 const ShellSettings              &settings);
+      ShellModel(const SurfaceMesh              &mesh_with_ghosts,
+                 std::shared_ptr<const Material> material,
+                 const ShellSettings            &settings);
 
-      unsigned int n_dofs() const { return 3 * mesh.n_vertices(); }
-      const SurfaceMesh &get_mesh() const { return mesh; }
-      const ShellSettings &get_settings() const { return settings; }
+      unsigned int
+      n_dofs() const
+      {
+        return 3 * mesh.n_vertices();
+      }
+      const SurfaceMesh &
+      get_mesh() const
+      {
+        return mesh;
+      }
+      const ShellSettings &
+      get_settings() const
+      {
+        return settings;
+      }
 
       /**
        * Residual R(u, lambda) = F_int + F_penalty - lambda F_ext; optionally the tangent dR/du,
        * dR/dlambda, and a force scale max(|F_int|, |lambda F_ext|) for convergence tests
        * (penalty forces excluded: they can be orders of magnitude larger than the physics).
        */
-      void assemble(const Eigen::VectorXd      &u,
-                    double                      lambda,
-                    Eigen::VectorXd            &residual,
-                    Eigen::SparseMatrix<double> *tangent,
-                    Eigen::VectorXd            *residual_lambda,
-                    double                     *force_scale = nullptr) const;
+      void
+      assemble(const Eigen::VectorXd       &u,
+               double                       lambda,
+               Eigen::VectorXd             &residual,
+               Eigen::SparseMatrix<double> *tangent,
+               Eigen::VectorXd             *residual_lambda,
+               double                      *force_scale = nullptr) const;
 
       /// Strongly prescribed degrees of freedom: (dof, value at load factor 1).
-      const std::vector<std::pair<int, double>> &constrained_dofs() const { return constraints; }
+      const std::vector<std::pair<int, double>> &
+      constrained_dofs() const
+      {
+        return constraints;
+      }
 
       /// Record a converged state (the reference for unwrapping edge rotation angles).
-      void accept_state(const Eigen::VectorXd &u);
+      void
+      accept_state(const Eigen::VectorXd &u);
 
       /// Elastic strain energy of the shell (penalties and loads excluded).
-      double strain_energy(const Eigen::VectorXd &u) const;
+      double
+      strain_energy(const Eigen::VectorXd &u) const;
 
       /// Reference area of the physical surface.
-      double reference_area() const;
+      double
+      reference_area() const;
 
       /// Limit-surface point of control vertex v with displacement u (u may be empty).
-      Eigen::Vector3d limit_point(int v, const Eigen::VectorXd &u) const;
+      Eigen::Vector3d
+      limit_point(int v, const Eigen::VectorXd &u) const;
 
       /// Physical vertex whose reference limit point is closest to x.
-      int nearest_vertex(const Eigen::Vector3d &x) const;
+      int
+      nearest_vertex(const Eigen::Vector3d &x) const;
 
       /// Strains and stress resultants at element centroids, Cartesian in the material frame.
       struct ElementState
       {
-        std::array<double, 3> membrane_strain; // E11, E22, E12
-        std::array<double, 3> bending_strain;  // K11, K22, K12
+        std::array<double, 3> membrane_strain;            // E11, E22, E12
+        std::array<double, 3> bending_strain;             // K11, K22, K12
         double                major_strain, minor_strain; // principal in-plane Green-Lagrange
-        std::array<double, 3> membrane_force;  // dW/dE (per unit reference length)
-        std::array<double, 3> bending_moment;  // dW/dK
-        Eigen::Vector3d       normal;          // current unit normal
+        std::array<double, 3> membrane_force;             // dW/dE (per unit reference length)
+        std::array<double, 3> bending_moment;             // dW/dK
+        Eigen::Vector3d       normal;                     // current unit normal
       };
-      std::vector<ElementState> element_states(const Eigen::VectorXd &u) const;
+      std::vector<ElementState>
+      element_states(const Eigen::VectorXd &u) const;
 
       /// Indices of physical triangles in the order element_states() returns them.
-      const std::vector<int> &physical_triangles() const { return element_triangle; }
+      const std::vector<int> &
+      physical_triangles() const
+      {
+        return element_triangle;
+      }
 
       /// Shape functions of a physical triangle at parameter xi (for output and monitors).
-      ShapeValues shape_functions(int triangle, const Eigen::Vector2d &xi) const;
+      ShapeValues
+      shape_functions(int triangle, const Eigen::Vector2d &xi) const;
 
     private:
       struct QuadraturePoint
       {
         // per element vertex: N, N_1, N_2, N_11, N_22, N_12
         std::vector<std::array<double, 6>> shape;
-        double                             weight; // parametric weight
-        double                             jxw;    // weight * |A1 x A2|
+        double                             weight;       // parametric weight
+        double                             jxw;          // weight * |A1 x A2|
         double                             metric[3];    // A11, A22, A12 (A_a . A_b)
         double                             curvature[3]; // B11, B22, B12
         double                             T[2][2];      // Cartesian from covariant
+        Eigen::Vector3d                    A[5];         // A_1, A_2, A_11, A_22, A_12
         Eigen::Vector3d                    A3;
       };
       struct Element
@@ -160,31 +189,39 @@ namespace valvefsi
       struct EdgePoint
       {
         std::vector<int>                   vertices;
-        std::vector<std::array<double, 3>> shape; // N, N_1, N_2
+        std::vector<std::array<double, 3>> shape;  // N, N_1, N_2
         double                             weight; // ds of the reference boundary
-        Eigen::Vector3d                    X, A3, tangent;
+        Eigen::Vector3d                    X, A1, A2, A3, tangent;
         double                             length_scale;
         int                                support = -1, load = -1;
-        int                                terms   = 0; // support: 1 displacement, 2 rotation
+        int                                terms = 0; // support: 1 displacement, 2 rotation
         Eigen::Vector3d                    a3_accepted;
         double                             theta_accepted = 0.;
       };
 
       template <typename Number>
-      void support_gaps(const EdgePoint &p, const Vec3<Number> &U, const Vec3<Number> &a3,
-                        std::vector<Number> &g, double &beta) const;
-      void setup_elements();
-      void setup_constraints();
-      void setup_edges();
-      QuadraturePoint make_quadrature_point(const Element &e, const ShapeValues &s, double w) const;
+      void
+      support_gaps(const EdgePoint     &p,
+                   const Vec3<Number>  &U,
+                   const Vec3<Number>  &da3,
+                   std::vector<Number> &g,
+                   double              &beta) const;
+      void
+      setup_elements();
+      void
+      setup_constraints();
+      void
+      setup_edges();
+      QuadraturePoint
+      make_quadrature_point(const Element &e, const ShapeValues &s, double w) const;
 
-      SurfaceMesh                     mesh;
-      std::shared_ptr<const Material> material;
-      ShellSettings                   settings;
-      std::vector<std::vector<int>>   v2t;
-      std::vector<Element>            elements;
-      std::vector<int>                element_triangle;
-      std::vector<EdgePoint>          edge_points;
+      SurfaceMesh                                      mesh;
+      std::shared_ptr<const Material>                  material;
+      ShellSettings                                    settings;
+      std::vector<std::vector<int>>                    v2t;
+      std::vector<Element>                             elements;
+      std::vector<int>                                 element_triangle;
+      std::vector<EdgePoint>                           edge_points;
       std::vector<std::vector<std::pair<int, double>>> limit_stencil;
       std::vector<std::pair<int, Eigen::Vector3d>>     point_forces; // dof-vertex, force
       std::vector<std::pair<int, double>>              constraints;

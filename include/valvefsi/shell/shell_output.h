@@ -20,18 +20,19 @@ namespace valvefsi
     {
     public:
       ShellOutput(const ShellModel &model, unsigned int subdivisions);
-      void write(const std::string &vtu_path, const Eigen::VectorXd &u) const;
+      void
+      write(const std::string &vtu_path, const Eigen::VectorXd &u) const;
 
     private:
       struct Sample
       {
         std::vector<std::pair<int, double>> weights; // control vertex, shape value
       };
-      const ShellModel                &model;
-      unsigned int                     m; // 2^subdivisions
-      std::vector<Sample>              samples;   // per element, (m+1)(m+2)/2 points
-      std::vector<std::array<int, 3>>  triangles; // into samples
-      std::vector<int>                 element_of_triangle;
+      const ShellModel               &model;
+      unsigned int                    m;         // 2^subdivisions
+      std::vector<Sample>             samples;   // per element, (m+1)(m+2)/2 points
+      std::vector<std::array<int, 3>> triangles; // into samples
+      std::vector<int>                element_of_triangle;
     };
   } // namespace shell
 } // namespace valvefsi

@@ -52,11 +52,13 @@ namespace valvefsi
 
     /// Declare `subsection shell` (mesh, material, boundary conditions, loads, monitor,
     /// static solver, output, checks).
-    void declare_shell_parameters(dealii::ParameterHandler &prm);
+    void
+    declare_shell_parameters(dealii::ParameterHandler &prm);
 
     /// Parse and check `subsection shell`; relative mesh file names are taken relative to
     /// @p base_directory (the directory of the parameter file).
-    ShellScene parse_shell_scene(dealii::ParameterHandler &prm, const std::string &base_directory);
+    ShellScene
+    parse_shell_scene(dealii::ParameterHandler &prm, const std::string &base_directory);
   } // namespace shell
 } // namespace valvefsi
 

@@ -24,9 +24,9 @@ namespace valvefsi
       /// Halve a load step that fails to converge, at most this many times in a row.
       unsigned int max_cutbacks = 8;
 
-      bool   arc_length = false;
-      double arc_length_increment = 0.; // initial; 0: from the first load increment
-      double lambda_max           = 1.;
+      bool         arc_length           = false;
+      double       arc_length_increment = 0.; // initial; 0: from the first load increment
+      double       lambda_max           = 1.;
       unsigned int max_arc_length_steps = 200;
       unsigned int desired_iterations   = 6; // arc length adapts to this
     };
@@ -48,26 +48,38 @@ namespace valvefsi
     class StaticSolver
     {
     public:
-      StaticSolver(ShellModel &model, const StaticSolverSettings &settings, std::ostream &log,
-                   bool verbose_iterations);
+      StaticSolver(ShellModel                 &model,
+                   const StaticSolverSettings &settings,
+                   std::ostream               &log,
+                   bool                        verbose_iterations);
 
       /// Run to the end of the path; on_step is called after every converged step.
-      void run(Eigen::VectorXd                                                  &u,
-               const std::function<void(const StepInfo &, const Eigen::VectorXd &)> &on_step);
+      void
+      run(Eigen::VectorXd                                                      &u,
+          const std::function<void(const StepInfo &, const Eigen::VectorXd &)> &on_step);
 
     private:
-      bool newton(Eigen::VectorXd &u, double lambda, StepInfo &info);
-      bool riks_step(Eigen::VectorXd &u, double &lambda, double ds,
-                     Eigen::VectorXd &direction_u, double &direction_lambda, StepInfo &info);
+      bool
+      newton(Eigen::VectorXd &u, double lambda, StepInfo &info);
+      bool
+      riks_step(Eigen::VectorXd &u,
+                double          &lambda,
+                double           ds,
+                Eigen::VectorXd &direction_u,
+                double          &direction_lambda,
+                StepInfo        &info);
       /// Identity rows and columns for strongly prescribed dofs (their update is zero).
-      void constrain(Eigen::SparseMatrix<double> &K, Eigen::VectorXd &R) const;
-      void factorize(const Eigen::SparseMatrix<double> &K);
-      Eigen::VectorXd solve(const Eigen::VectorXd &b);
+      void
+      constrain(Eigen::SparseMatrix<double> &K, Eigen::VectorXd &R) const;
+      void
+      factorize(const Eigen::SparseMatrix<double> &K);
+      Eigen::VectorXd
+      solve(const Eigen::VectorXd &b);
 
-      ShellModel                   &model;
-      StaticSolverSettings          settings;
-      std::ostream                 &log;
-      bool                          verbose;
+      ShellModel          &model;
+      StaticSolverSettings settings;
+      std::ostream        &log;
+      bool                 verbose;
       struct Factorization;
       std::shared_ptr<Factorization> lu;
       double                         psi_squared = 0.; // weight of lambda in the arc length

@@ -17,10 +17,10 @@ namespace valvefsi
      * Control net of a Loop subdivision surface.
      *
      * Triangles are oriented counter-clockwise seen from the side the normal points to. Physical
-     * triangles carry the shell; ghost triangles (thesis §2.2.5, Cirak et al. 2000) only complete the
-     * one-rings of boundary vertices so that every physical element has a full subdivision patch.
-     * Boundary edges of the physical mesh carry a boundary id (like deal.II's boundary ids) that
-     * boundary conditions and loads refer to.
+     * triangles carry the shell; ghost triangles (thesis §2.2.5, Cirak et al. 2000) only complete
+     * the one-rings of boundary vertices so that every physical element has a full subdivision
+     * patch. Boundary edges of the physical mesh carry a boundary id (like deal.II's boundary ids)
+     * that boundary conditions and loads refer to.
      */
     class SurfaceMesh
     {
@@ -46,10 +46,20 @@ namespace valvefsi
       /// Optional per-triangle in-plane fiber direction (reference configuration, unit vector).
       std::vector<Point> fiber_direction;
 
-      unsigned int n_vertices() const { return vertices.size(); }
-      unsigned int n_triangles() const { return triangles.size(); }
-      unsigned int n_physical_triangles() const;
-      unsigned int n_physical_vertices() const;
+      unsigned int
+      n_vertices() const
+      {
+        return vertices.size();
+      }
+      unsigned int
+      n_triangles() const
+      {
+        return triangles.size();
+      }
+      unsigned int
+      n_physical_triangles() const;
+      unsigned int
+      n_physical_vertices() const;
 
       /// Boundary id given to edges by importers and generators that know no better.
       static constexpr int default_boundary_id = 0;
@@ -59,25 +69,28 @@ namespace valvefsi
        * ghost flags). Edge ids are taken from @p id_of_edge(midpoint) if given, otherwise
        * default_boundary_id.
        */
-      void find_boundary_edges(
-        const std::function<int(const Point &edge_midpoint)> &id_of_edge = {});
+      void
+      find_boundary_edges(const std::function<int(const Point &edge_midpoint)> &id_of_edge = {});
 
       /**
        * Check that the mesh is a valid, consistently oriented, manifold triangle mesh without
        * duplicate, unused or degenerate entities. Throws valvefsi::InputError naming the entity.
        * @p source names the mesh (a file name or a generator) in the message.
        */
-      void validate(const std::string &source) const;
+      void
+      validate(const std::string &source) const;
 
       /**
        * Add one layer of ghost vertices and triangles around the physical boundary so that every
        * boundary vertex gets a closed one-ring (valence 6 where the boundary is straight). Ghost
        * vertices are placed by parallelogram completion x4 = x2 + x3 - x1 (thesis Fig. 2.1).
        */
-      void add_ghost_layer();
+      void
+      add_ghost_layer();
 
       /// Bounding box diagonal length.
-      double diameter() const;
+      double
+      diameter() const;
     };
   } // namespace shell
 } // namespace valvefsi

@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/material.h>
 
 #include <cmath>
@@ -23,20 +24,32 @@ namespace valvefsi
       static void
       declare_parameters(dealii::ParameterHandler &prm)
       {
-        prm.declare_entry("c", "14.42e3", dealii::Patterns::Double(0.),
+        prm.declare_entry("c",
+                          "14.42e3",
+                          dealii::Patterns::Double(0.),
                           "Fung constant c (Pa); Kim et al.: 14.42 kPa.");
         const char *defaults[6] = {"61.27", "70.37", "5.11", "14.20", "3.10", "2.01"};
         for (int i = 0; i < 6; ++i)
-          prm.declare_entry("A" + std::to_string(i + 1), defaults[i], dealii::Patterns::Double(),
+          prm.declare_entry("A" + std::to_string(i + 1),
+                            defaults[i],
+                            dealii::Patterns::Double(),
                             "Fung constant A" + std::to_string(i + 1) +
                               " (dimensionless); Kim et al. value by default.");
-        prm.declare_entry("a1", "0.443e6", dealii::Patterns::Double(0.),
+        prm.declare_entry("a1",
+                          "0.443e6",
+                          dealii::Patterns::Double(0.),
                           "Bending modulus a1 along the fibers (Pa); Kim et al.: 0.443 N/mm^2.");
-        prm.declare_entry("a2", "0.620e6", dealii::Patterns::Double(0.),
+        prm.declare_entry("a2",
+                          "0.620e6",
+                          dealii::Patterns::Double(0.),
                           "Bending modulus a2 across the fibers (Pa); Kim et al.: 0.620 N/mm^2.");
-        prm.declare_entry("b1", "4302", dealii::Patterns::Double(0.),
+        prm.declare_entry("b1",
+                          "4302",
+                          dealii::Patterns::Double(0.),
                           "Quadratic bending coefficient b1 (N/m); Kim et al.: 4.302 N/mm.");
-        prm.declare_entry("b2", "6023", dealii::Patterns::Double(0.),
+        prm.declare_entry("b2",
+                          "6023",
+                          dealii::Patterns::Double(0.),
                           "Quadratic bending coefficient b2 (N/m); Kim et al.: 6.023 N/mm.");
       }
 
@@ -61,16 +74,15 @@ namespace valvefsi
       energy(const std::array<Number, 6> &s, const double h) const override
       {
         const Number &E11 = s[0], &E22 = s[1], &E12 = s[2];
-        const Number  Q   = A[0] * E11 * E11 + A[1] * E22 * E22 + 2. * A[2] * E11 * E22 +
+        const Number  Q = A[0] * E11 * E11 + A[1] * E22 * E22 + 2. * A[2] * E11 * E22 +
                          A[3] * E12 * E12 + 2. * A[4] * E11 * E12 + 2. * A[5] * E22 * E12;
         if (Q.v > 700.)
           throw SolverError("fung kim: exponent Q > 700 (strains far outside the fitted range)");
         const Number  membrane = (0.5 * c * h) * (exp(Q) - 1.);
         const Number &K11 = s[3], &K22 = s[4], &K12 = s[5];
-        const Number  bending =
-          (0.5 * a1) * K11 * K11 + (b1 / 3.) * abs(K11) * K11 * K11 + (0.5 * a2) * K22 * K22 +
-          (b2 / 3.) * abs(K22) * K22 * K22 + (0.25 * (a1 + a2)) * K11 * K22 +
-          (0.125 * (a1 + a2)) * K12 * K12;
+        const Number  bending = (0.5 * a1) * K11 * K11 + (b1 / 3.) * abs(K11) * K11 * K11 +
+                               (0.5 * a2) * K22 * K22 + (b2 / 3.) * abs(K22) * K22 * K22 +
+                               (0.25 * (a1 + a2)) * K11 * K22 + (0.125 * (a1 + a2)) * K12 * K12;
         return membrane + (h * h * h / 12.) * bending;
       }
 
@@ -91,9 +103,11 @@ namespace valvefsi
       double       A[6];
     };
 
-    VALVEFSI_REGISTER_SHELL_MATERIAL(FungKim, "fung kim",
-                                   "anisotropic Fung-type pericardium (Kim et al.; thesis eqs. "
-                                   "2.26-2.28) with a quadratic moment-curvature bending law; needs "
-                                   "a fiber direction.")
+    VALVEFSI_REGISTER_SHELL_MATERIAL(
+      FungKim,
+      "fung kim",
+      "anisotropic Fung-type pericardium (Kim et al.; thesis eqs. "
+      "2.26-2.28) with a quadratic moment-curvature bending law; needs "
+      "a fiber direction.")
   } // namespace shell
 } // namespace valvefsi

@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/material.h>
 
 #include <cmath>
@@ -20,13 +21,21 @@ namespace valvefsi
       static void
       declare_parameters(dealii::ParameterHandler &prm)
       {
-        prm.declare_entry("Young's modulus", "1", dealii::Patterns::Double(0.),
+        prm.declare_entry("Young's modulus",
+                          "1",
+                          dealii::Patterns::Double(0.),
                           "Small-strain Young's modulus E (Pa); shear modulus mu = E/(2(1+nu)).");
-        prm.declare_entry("Poisson's ratio", "0.3", dealii::Patterns::Double(-1., 0.5),
+        prm.declare_entry("Poisson's ratio",
+                          "0.3",
+                          dealii::Patterns::Double(-1., 0.5),
                           "Small-strain Poisson's ratio; ignored when incompressible.");
-        prm.declare_entry("incompressible", "false", dealii::Patterns::Bool(),
+        prm.declare_entry("incompressible",
+                          "false",
+                          dealii::Patterns::Bool(),
                           "Incompressible model (mu = E/3, thickness change from det F = 1).");
-        prm.declare_entry("thickness points", "3", dealii::Patterns::Integer(1, 8),
+        prm.declare_entry("thickness points",
+                          "3",
+                          dealii::Patterns::Integer(1, 8),
                           "Gauss points through the thickness.");
       }
 
@@ -65,7 +74,8 @@ namespace valvefsi
               {
                 const Number c33  = transverse_stretch(det);
                 const Number logj = 0.5 * log(det * c33);
-                psi = (0.5 * mu) * (c11 + c22 + c33 - 3.) - mu * logj + (0.5 * lambda) * logj * logj;
+                psi =
+                  (0.5 * mu) * (c11 + c22 + c33 - 3.) - mu * logj + (0.5 * lambda) * logj * logj;
               }
             total += (w[q] * h) * psi;
           }
@@ -116,8 +126,10 @@ namespace valvefsi
       std::vector<double> z, w;
     };
 
-    VALVEFSI_REGISTER_SHELL_MATERIAL(NeoHookean, "neo-hookean",
-                                   "compressible or incompressible Neo-Hookean under plane stress, "
-                                   "Gauss integration through the thickness.")
+    VALVEFSI_REGISTER_SHELL_MATERIAL(
+      NeoHookean,
+      "neo-hookean",
+      "compressible or incompressible Neo-Hookean under plane stress, "
+      "Gauss integration through the thickness.")
   } // namespace shell
 } // namespace valvefsi

@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/shell/material.h>
 
 namespace valvefsi
@@ -16,9 +17,13 @@ namespace valvefsi
       static void
       declare_parameters(dealii::ParameterHandler &prm)
       {
-        prm.declare_entry("Young's modulus", "1", dealii::Patterns::Double(0.),
+        prm.declare_entry("Young's modulus",
+                          "1",
+                          dealii::Patterns::Double(0.),
                           "Young's modulus E (Pa).");
-        prm.declare_entry("Poisson's ratio", "0", dealii::Patterns::Double(-1., 0.5),
+        prm.declare_entry("Poisson's ratio",
+                          "0",
+                          dealii::Patterns::Double(-1., 0.5),
                           "Poisson's ratio nu (-1 < nu < 1/2).");
       }
 
@@ -55,8 +60,9 @@ namespace valvefsi
       const double young, poisson;
     };
 
-    VALVEFSI_REGISTER_SHELL_MATERIAL(StVenantKirchhoff, "st venant-kirchhoff",
-                                   "isotropic St. Venant-Kirchhoff (E, nu), exact thickness "
-                                   "integration; the linear-elastic shell at small strain.")
+    VALVEFSI_REGISTER_SHELL_MATERIAL(StVenantKirchhoff,
+                                     "st venant-kirchhoff",
+                                     "isotropic St. Venant-Kirchhoff (E, nu), exact thickness "
+                                     "integration; the linear-elastic shell at small strain.")
   } // namespace shell
 } // namespace valvefsi
