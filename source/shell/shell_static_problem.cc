@@ -107,7 +107,10 @@ namespace valvefsi
           std::vector<double> row = {info.lambda, double(info.iterations)};
           std::ostringstream  line;
           line << "  step " << std::setw(3) << info.step << "  lambda = " << std::setprecision(6)
-               << std::setw(10) << info.lambda << "  newton: " << info.iterations;
+               << std::setw(10) << info.lambda;
+          // iteration counts depend on round-off near convergence: not in test output
+          if (!context.test_mode)
+            line << "  newton: " << info.iterations;
           for (unsigned int k = 0; k < scene.monitors.size(); ++k)
             {
               const Eigen::Vector3d d = model->limit_point(monitor_vertices[k], x) -
