@@ -89,6 +89,42 @@ namespace
     return {model.n_dofs(), d[component], seconds, newton};
   }
 
+  /**
+   * Inextensible elastica of a cantilever under a dead tip force perpendicular to its axis,
+   * theta'' = -k cos(theta), theta(0) = 0, theta'(1) = 0, k = F L^2 / EI: shooting on theta'(0)
+   * by bisection with RK4. Returns the tip deflection w/L.
+   */
+  double
+  elastica_tip_deflection(const double k)
+  {
+    // integrate from the clamp with curvature kappa0; returns (curvature at the tip, w/L)
+    auto integrate = [k](const double kappa0, const int n) {
+      double       theta = 0, kappa = kappa0, z = 0;
+      const double h     = 1. / n;
+      auto         f     = [k](const double t, const double c) {
+        return std::array<double, 3>{{c, -k * std::cos(t), std::sin(t)}};
+      };
+      for (int i = 0; i < n; ++i)
+        {
+          const auto a = f(theta, kappa);
+          const auto b = f(theta + 0.5 * h * a[0], kappa + 0.5 * h * a[1]);
+          const auto c = f(theta + 0.5 * h * b[0], kappa + 0.5 * h * b[1]);
+          const auto d = f(theta + h * c[0], kappa + h * c[1]);
+          theta += h / 6 * (a[0] + 2 * b[0] + 2 * c[0] + d[0]);
+          z += h / 6 * (a[2] + 2 * b[2] + 2 * c[2] + d[2]);
+          kappa += h / 6 * (a[1] + 2 * b[1] + 2 * c[1] + d[1]);
+        }
+      return std::make_pair(kappa, z);
+    };
+    double lo = 0, hi = k; // theta'(0) lies in (0, k]
+    for (int it = 0; it < 80; ++it)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (integrate(mid, 2000).first > 0 ? hi : lo) = mid;
+      }
+    return integrate(0.5 * (lo + hi), 20000).second;
+  }
+
   std::vector<std::array<std::string, 3>>
   rectangle(const unsigned int nx, const unsigned int ny)
   {
@@ -152,6 +188,10 @@ main(int argc, char **argv)
      [](unsigned int n) { return rectangle(n, n / 10); },
      {20, 40, 80},
      {3}},
+    {"cantilever under a tip force, F L^2/EI = 6", "cantilever_tip_force.prm",
+     "elastica w/L (Mattiasson 1981), computed here by shooting", "tip", 2,
+     -0.04 * elastica_tip_deflection(6.), [](unsigned int n) { return rectangle(n, n / 10); },
+     {20, 40, 80}, {3}},
     {"Scordelis-Lo roof (linear regime)",
      "scordelis_lo_roof.prm",
      "0.3006 x 1e-3 (Kirchhoff-Love limit; MacNeal-Harder 0.3024)",

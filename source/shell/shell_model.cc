@@ -127,6 +127,22 @@ namespace valvefsi
         return s;
       }
 
+      /// u_1, u_2, u_11, u_22, u_12 at a quadrature point
+      template <typename QP>
+      void
+      displacement_derivatives(const QP               &q,
+                               const std::vector<int> &vertices,
+                               const Eigen::VectorXd  &u,
+                               Vec3<double>            d[5])
+      {
+        for (int j = 0; j < 5; ++j)
+          d[j] = {{0, 0, 0}};
+        for (unsigned int i = 0; i < vertices.size(); ++i)
+          for (int j = 0; j < 5; ++j)
+            for (int c = 0; c < 3; ++c)
+              d[j][c] += q.shape[i][j + 1] * u[3 * vertices[i] + c];
+      }
+
       Eigen::Vector3d
       unit_normal(const Eigen::Vector3d &a1, const Eigen::Vector3d &a2)
       {
@@ -709,12 +725,7 @@ namespace valvefsi
         for (const auto &q : e.qp)
           {
             Vec3<double> d[5];
-            for (auto &x : d)
-              x = {{0, 0, 0}};
-            for (unsigned int i = 0; i < e.vertices.size(); ++i)
-              for (int j = 0; j < 5; ++j)
-                for (int c = 0; c < 3; ++c)
-                  d[j][c] += q.shape[i][j + 1] * u[3 * e.vertices[i] + c];
+            displacement_derivatives(q, e.vertices, u, d);
             const auto                      s = cartesian_strains(d, q);
             std::array<Material::Number, 6> m;
             for (int i = 0; i < 6; ++i)
@@ -772,13 +783,8 @@ namespace valvefsi
           tmp.triangle            = e.triangle;
           tmp.vertices            = sv.vertices;
           const QuadraturePoint q = make_quadrature_point(tmp, sv, 0.5);
-          Vec3<double>          d[5];
-          for (auto &x : d)
-            x = {{0, 0, 0}};
-          for (unsigned int i = 0; i < sv.size(); ++i)
-            for (int j = 0; j < 5; ++j)
-              for (int c = 0; c < 3; ++c)
-                d[j][c] += q.shape[i][j + 1] * u[3 * sv.vertices[i] + c];
+          Vec3<double> d[5];
+          displacement_derivatives(q, sv.vertices, u, d);
           const auto                      s = cartesian_strains(d, q);
           std::array<Material::Number, 6> m;
           for (int i = 0; i < 6; ++i)
