@@ -92,6 +92,32 @@ main()
     VALVEFSI_CHECK(err < 1e-12, "SVK resultants must match h C E and h^3/12 C K");
   }
 
+  // Fung-Kim: resultants against thesis eqs. 2.26-2.28 (Kim et al. constants, SI units)
+  {
+    std::array<Material::Number, 6> s;
+    for (int i = 0; i < 6; ++i)
+      s[i] = Material::Number::variable(i, strain[i]);
+    const auto   W = materials[3].second->energy(s, h);
+    const double c = 14.42e3, A[6] = {61.27, 70.37, 5.11, 14.20, 3.10, 2.01};
+    const double a1 = 0.443e6, a2 = 0.620e6, b1 = 4302, b2 = 6023;
+    const double E11 = strain[0], E22 = strain[1], E12 = strain[2];
+    const double K11 = strain[3], K22 = strain[4], K12 = strain[5];
+    const double Q = A[0] * E11 * E11 + A[1] * E22 * E22 + 2 * A[2] * E11 * E22 + A[3] * E12 * E12 +
+                     2 * A[4] * E11 * E12 + 2 * A[5] * E22 * E12;
+    const double S[6] = {c * std::exp(Q) * (A[0] * E11 + A[2] * E22 + A[4] * E12),
+                         c * std::exp(Q) * (A[2] * E11 + A[1] * E22 + A[5] * E12),
+                         c * std::exp(Q) * (A[4] * E11 + A[5] * E22 + A[3] * E12),
+                         a1 * K11 + b1 * (K11 > 0 ? 1 : -1) * K11 * K11 + 0.25 * (a1 + a2) * K22,
+                         0.25 * (a1 + a2) * K11 + a2 * K22 + b2 * (K22 > 0 ? 1 : -1) * K22 * K22,
+                         0.25 * (a1 + a2) * K12};
+    double       err  = 0;
+    for (int i = 0; i < 6; ++i)
+      err = std::max(err, std::abs(W.g[i] / (i < 3 ? h : h * h * h / 12.) - S[i]) / std::abs(S[i]));
+    dealii::deallog << "fung kim: resultants vs thesis eqs. 2.26-2.28 "
+                    << (err < 1e-12 ? "< 1e-12" : "LARGE") << std::endl;
+    VALVEFSI_CHECK(err < 1e-12, "Fung-Kim resultants must match eqs. 2.26-2.28");
+  }
+
   // assembled tangent vs finite differences of the residual, on a curved irregular net
   for (const auto &[name, material] : materials)
     {
