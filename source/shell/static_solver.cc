@@ -2,6 +2,7 @@
 
 #include <valvefsi/shell/static_solver.h>
 
+#include <Eigen/CholmodSupport>
 #include <Eigen/SparseLU>
 
 #include <cmath>
@@ -12,10 +13,16 @@ namespace valvefsi
 {
   namespace shell
   {
+    /**
+     * Symmetric tangents (conservative loads) are factorised by CHOLMOD's supernodal Cholesky
+     * (SuiteSparse); non-symmetric ones (follower pressure), and symmetric ones that are not
+     * positive definite (past a limit point), by Eigen's SparseLU. Patterns are analysed once.
+     */
     struct StaticSolver::Factorization
     {
       Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-      bool                                                                     analyzed = false;
+      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>    ldlt;
+      bool lu_analyzed = false, ldlt_analyzed = false, use_ldlt = false;
     };
 
     StaticSolver::StaticSolver(ShellModel                 &model,
@@ -50,10 +57,23 @@ namespace valvefsi
     void
     StaticSolver::factorize(const Eigen::SparseMatrix<double> &K)
     {
-      if (!lu->analyzed)
+      lu->use_ldlt = model.has_symmetric_tangent();
+      if (lu->use_ldlt)
+        {
+          if (!lu->ldlt_analyzed)
+            {
+              lu->ldlt.analyzePattern(K);
+              lu->ldlt_analyzed = true;
+            }
+          lu->ldlt.factorize(K);
+          if (lu->ldlt.info() == Eigen::Success)
+            return;
+          lu->use_ldlt = false; // not positive definite: use LU
+        }
+      if (!lu->lu_analyzed)
         {
           lu->lu.analyzePattern(K);
-          lu->analyzed = true;
+          lu->lu_analyzed = true;
         }
       lu->lu.factorize(K);
       if (lu->lu.info() != Eigen::Success)
@@ -64,6 +84,9 @@ namespace valvefsi
     Eigen::VectorXd
     StaticSolver::solve(const Eigen::VectorXd &b)
     {
+      // a non-finite result (rare breakdown) is caught by the callers, which cut the step
+      if (lu->use_ldlt)
+        return lu->ldlt.solve(b);
       return lu->lu.solve(b);
     }
 

@@ -116,6 +116,9 @@ namespace valvefsi
                Eigen::VectorXd             *residual_lambda,
                double                      *force_scale = nullptr) const;
 
+      /// True unless a follower pressure makes the tangent non-symmetric.
+      bool has_symmetric_tangent() const { return settings.pressure == 0.; }
+
       /// Strongly prescribed degrees of freedom: (dof, value at load factor 1).
       const std::vector<std::pair<int, double>> &
       constrained_dofs() const
