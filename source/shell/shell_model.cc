@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include <omp.h>
+
 namespace valvefsi
 {
   namespace shell
@@ -434,124 +436,159 @@ namespace valvefsi
         triplets.reserve(elements.size() * 1400 + edge_points.size() * 400);
       const double h = settings.thickness;
 
-      for (const auto &e : elements)
-        {
-          const unsigned int n  = e.vertices.size();
-          Eigen::VectorXd    re = Eigen::VectorXd::Zero(3 * n);
-          Eigen::MatrixXd    ke;
-          if (K)
-            ke.setZero(3 * n, 3 * n);
-          for (const auto &q : e.qp)
-            {
-              // displacement derivatives d_j; current surface derivatives a_j = A_j + d_j
-              Eigen::Vector3d d[5], a[5];
-              for (auto &x : d)
-                x.setZero();
-              for (unsigned int i = 0; i < n; ++i)
-                {
-                  const auto ui = u.segment<3>(3 * e.vertices[i]);
-                  for (int j = 0; j < 5; ++j)
-                    d[j] += q.shape[i][j + 1] * ui;
-                }
-              for (int j = 0; j < 5; ++j)
-                a[j] = q.A[j] + d[j];
-              // strains as functions of the 15 surface derivatives
-              Vec3<HD15> ad[5];
-              for (int j = 0; j < 5; ++j)
-                for (int c = 0; c < 3; ++c)
-                  ad[j][c] = HD15::variable(3 * j + c, d[j][c]);
-              const std::array<HD15, 6>       s = cartesian_strains(ad, q);
-              std::array<Material::Number, 6> m;
-              for (int i = 0; i < 6; ++i)
-                m[i] = Material::Number::variable(i, s[i].v);
-              const Material::Number W = material->energy(m, h);
-              // chain rule: dW/da = S^T g, d2W/da2 = S^T H S + sum_i g_i d2s_i/da2
-              Eigen::Matrix<double, 6, 15> S;
-              for (int i = 0; i < 6; ++i)
-                S.row(i) = s[i].g.transpose();
-              const Eigen::Matrix<double, 15, 1> grad = S.transpose() * W.g;
-              for (unsigned int i = 0; i < n; ++i)
+      // elements: in parallel, each thread sums into its own vectors and triplets
+      const bool want_lambda = R_lambda != nullptr;
+#pragma omp parallel
+      {
+        Eigen::VectorXd R_t = Eigen::VectorXd::Zero(n_dofs()), Rl_t, internal_t, loads_t;
+        if (want_lambda)
+          Rl_t.setZero(n_dofs());
+        if (force_scale)
+          {
+            internal_t.setZero(n_dofs());
+            loads_t.setZero(n_dofs());
+          }
+        std::vector<Eigen::Triplet<double>> triplets_t;
+        if (K)
+          triplets_t.reserve(elements.size() * 1400 / std::max(1, omp_get_num_threads()));
+#pragma omp for schedule(static)
+        for (std::size_t k = 0; k < elements.size(); ++k)
+          {
+            const auto        &e  = elements[k];
+            const unsigned int n  = e.vertices.size();
+            Eigen::VectorXd    re = Eigen::VectorXd::Zero(3 * n);
+            Eigen::MatrixXd    ke;
+            if (K)
+              ke.setZero(3 * n, 3 * n);
+            for (const auto &q : e.qp)
+              {
+                // displacement derivatives d_j; current surface derivatives a_j = A_j + d_j
+                Eigen::Vector3d d[5], a[5];
+                for (auto &x : d)
+                  x.setZero();
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    const auto ui = u.segment<3>(3 * e.vertices[i]);
+                    for (int j = 0; j < 5; ++j)
+                      d[j] += q.shape[i][j + 1] * ui;
+                  }
                 for (int j = 0; j < 5; ++j)
-                  {
-                    re.segment<3>(3 * i) += (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
-                    if (force_scale)
-                      internal.segment<3>(3 * e.vertices[i]) +=
-                        (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
-                  }
-
-              // follower pressure p a3 da = p (a1 x a2) dxi
-              const Eigen::Vector3d n12 = a[0].cross(a[1]);
-              if (settings.pressure != 0.)
+                  a[j] = q.A[j] + d[j];
+                // strains as functions of the 15 surface derivatives
+                Vec3<HD15> ad[5];
+                for (int j = 0; j < 5; ++j)
+                  for (int c = 0; c < 3; ++c)
+                    ad[j][c] = HD15::variable(3 * j + c, d[j][c]);
+                const std::array<HD15, 6>       s = cartesian_strains(ad, q);
+                std::array<Material::Number, 6> m;
+                for (int i = 0; i < 6; ++i)
+                  m[i] = Material::Number::variable(i, s[i].v);
+                const Material::Number W = material->energy(m, h);
+                // chain rule: dW/da = S^T g, d2W/da2 = S^T H S + sum_i g_i d2s_i/da2
+                Eigen::Matrix<double, 6, 15> S;
+                for (int i = 0; i < 6; ++i)
+                  S.row(i) = s[i].g.transpose();
+                const Eigen::Matrix<double, 15, 1> grad = S.transpose() * W.g;
                 for (unsigned int i = 0; i < n; ++i)
-                  {
-                    const Eigen::Vector3d f = (q.weight * settings.pressure * q.shape[i][0]) * n12;
-                    re.segment<3>(3 * i) -= lambda * f;
-                    if (force_scale)
-                      loads.segment<3>(3 * e.vertices[i]) += lambda * f;
-                    if (R_lambda)
-                      R_lambda->segment<3>(3 * e.vertices[i]) -= f;
-                  }
-              if (settings.body_force.squaredNorm() > 0.)
-                for (unsigned int i = 0; i < n; ++i)
-                  {
-                    const Eigen::Vector3d f = (q.jxw * h * q.shape[i][0]) * settings.body_force;
-                    re.segment<3>(3 * i) -= lambda * f;
-                    if (force_scale)
-                      loads.segment<3>(3 * e.vertices[i]) += lambda * f;
-                    if (R_lambda)
-                      R_lambda->segment<3>(3 * e.vertices[i]) -= f;
-                  }
+                  for (int j = 0; j < 5; ++j)
+                    {
+                      re.segment<3>(3 * i) += (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
+                      if (force_scale)
+                        internal_t.segment<3>(3 * e.vertices[i]) +=
+                          (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
+                    }
 
-              if (!K)
-                continue;
-              Eigen::Matrix<double, 15, 15> H = S.transpose() * W.h * S;
-              for (int i = 0; i < 6; ++i)
-                H += W.g[i] * s[i].h;
-              H *= q.jxw;
-              // M_J = sum_t D_Jt H(:, 3t..3t+2)
-              std::vector<Eigen::Matrix<double, 15, 3>> M(n);
-              for (unsigned int J = 0; J < n; ++J)
-                {
-                  M[J].setZero();
-                  for (int t = 0; t < 5; ++t)
-                    M[J] += q.shape[J][t + 1] * H.block<15, 3>(0, 3 * t);
-                }
-              for (unsigned int I = 0; I < n; ++I)
+                // follower pressure p a3 da = p (a1 x a2) dxi
+                const Eigen::Vector3d n12 = a[0].cross(a[1]);
+                if (settings.pressure != 0.)
+                  for (unsigned int i = 0; i < n; ++i)
+                    {
+                      const Eigen::Vector3d f =
+                        (q.weight * settings.pressure * q.shape[i][0]) * n12;
+                      re.segment<3>(3 * i) -= lambda * f;
+                      if (force_scale)
+                        loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
+                      if (want_lambda)
+                        Rl_t.segment<3>(3 * e.vertices[i]) -= f;
+                    }
+                if (settings.body_force.squaredNorm() > 0.)
+                  for (unsigned int i = 0; i < n; ++i)
+                    {
+                      const Eigen::Vector3d f = (q.jxw * h * q.shape[i][0]) * settings.body_force;
+                      re.segment<3>(3 * i) -= lambda * f;
+                      if (force_scale)
+                        loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
+                      if (want_lambda)
+                        Rl_t.segment<3>(3 * e.vertices[i]) -= f;
+                    }
+
+                if (!K)
+                  continue;
+                Eigen::Matrix<double, 15, 15> H = S.transpose() * W.h * S;
+                for (int i = 0; i < 6; ++i)
+                  H += W.g[i] * s[i].h;
+                H *= q.jxw;
+                // M_J = sum_t D_Jt H(:, 3t..3t+2)
+                std::vector<Eigen::Matrix<double, 15, 3>> M(n);
                 for (unsigned int J = 0; J < n; ++J)
                   {
-                    Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+                    M[J].setZero();
                     for (int t = 0; t < 5; ++t)
-                      k += q.shape[I][t + 1] * M[J].block<3, 3>(3 * t, 0);
-                    ke.block<3, 3>(3 * I, 3 * J) += k;
+                      M[J] += q.shape[J][t + 1] * H.block<15, 3>(0, 3 * t);
                   }
-              if (settings.pressure != 0.)
-                {
-                  // d(a1 x a2) = da1 x a2 + a1 x da2; [v]_x w = v x w
-                  auto skew = [](const Eigen::Vector3d &v) {
-                    Eigen::Matrix3d m;
-                    m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
-                    return m;
-                  };
-                  const Eigen::Matrix3d S1 = -skew(a[1]); // da1 x a2 = -[a2]_x da1
-                  const Eigen::Matrix3d S2 = skew(a[0]);  // a1 x da2 = [a1]_x da2
-                  const double          c  = lambda * q.weight * settings.pressure;
-                  for (unsigned int I = 0; I < n; ++I)
-                    for (unsigned int J = 0; J < n; ++J)
-                      ke.block<3, 3>(3 * I, 3 * J) -=
-                        (c * q.shape[I][0]) * (q.shape[J][1] * S1 + q.shape[J][2] * S2);
-                }
-            }
-          for (unsigned int i = 0; i < n; ++i)
-            R.segment<3>(3 * e.vertices[i]) += re.segment<3>(3 * i);
-          if (K)
-            for (unsigned int I = 0; I < n; ++I)
-              for (unsigned int J = 0; J < n; ++J)
-                for (int c = 0; c < 3; ++c)
-                  for (int d = 0; d < 3; ++d)
-                    triplets.emplace_back(3 * e.vertices[I] + c,
-                                          3 * e.vertices[J] + d,
-                                          ke(3 * I + c, 3 * J + d));
-        }
+                for (unsigned int I = 0; I < n; ++I)
+                  for (unsigned int J = 0; J < n; ++J)
+                    {
+                      Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+                      for (int t = 0; t < 5; ++t)
+                        k += q.shape[I][t + 1] * M[J].block<3, 3>(3 * t, 0);
+                      ke.block<3, 3>(3 * I, 3 * J) += k;
+                    }
+                if (settings.pressure != 0.)
+                  {
+                    // d(a1 x a2) = da1 x a2 + a1 x da2; [v]_x w = v x w
+                    auto skew = [](const Eigen::Vector3d &v) {
+                      Eigen::Matrix3d m;
+                      m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
+                      return m;
+                    };
+                    const Eigen::Matrix3d S1 = -skew(a[1]); // da1 x a2 = -[a2]_x da1
+                    const Eigen::Matrix3d S2 = skew(a[0]);  // a1 x da2 = [a1]_x da2
+                    const double          c  = lambda * q.weight * settings.pressure;
+                    for (unsigned int I = 0; I < n; ++I)
+                      for (unsigned int J = 0; J < n; ++J)
+                        ke.block<3, 3>(3 * I, 3 * J) -=
+                          (c * q.shape[I][0]) * (q.shape[J][1] * S1 + q.shape[J][2] * S2);
+                  }
+              }
+            for (unsigned int i = 0; i < n; ++i)
+              R_t.segment<3>(3 * e.vertices[i]) += re.segment<3>(3 * i);
+            if (K)
+              for (unsigned int I = 0; I < n; ++I)
+                for (unsigned int J = 0; J < n; ++J)
+                  for (int c = 0; c < 3; ++c)
+                    for (int d = 0; d < 3; ++d)
+                      triplets_t.emplace_back(3 * e.vertices[I] + c,
+                                              3 * e.vertices[J] + d,
+                                              ke(3 * I + c, 3 * J + d));
+          }
+        // merge in thread order: the sums do not depend on timing
+        const int n_threads = omp_get_num_threads();
+#pragma omp for ordered schedule(static, 1)
+        for (int t = 0; t < n_threads; ++t)
+#pragma omp ordered
+          {
+            R += R_t;
+            if (want_lambda)
+              *R_lambda += Rl_t;
+            if (force_scale)
+              {
+                internal += internal_t;
+                loads += loads_t;
+              }
+            triplets.insert(triplets.end(), triplets_t.begin(), triplets_t.end());
+          }
+      }
 
       // boundary edges: penalty supports and edge loads, energies of x, a1, a2 at edge points
       for (const auto &p : edge_points)
@@ -783,7 +820,7 @@ namespace valvefsi
           tmp.triangle            = e.triangle;
           tmp.vertices            = sv.vertices;
           const QuadraturePoint q = make_quadrature_point(tmp, sv, 0.5);
-          Vec3<double> d[5];
+          Vec3<double>          d[5];
           displacement_derivatives(q, sv.vertices, u, d);
           const auto                      s = cartesian_strains(d, q);
           std::array<Material::Number, 6> m;
