@@ -62,6 +62,7 @@ namespace valvefsi
         {
           if (!lu->ldlt_analyzed)
             {
+              lu->ldlt.cholmod().print = 0; // an indefinite matrix is expected, not an error
               lu->ldlt.analyzePattern(K);
               lu->ldlt_analyzed = true;
             }
@@ -187,7 +188,7 @@ namespace valvefsi
       Eigen::VectorXd x  = u + Du;
       double          l  = lambda + Dl;
       info.residual_history.clear();
-      double force = 0.;
+      double force = 0., last_update = 0.;
       for (unsigned int it = 0; it <= settings.max_iterations; ++it)
         {
           try
@@ -208,7 +209,10 @@ namespace valvefsi
                 << std::endl;
           if (!std::isfinite(r))
             return false;
-          if (r <= settings.tolerance * std::max(force, 1e-300))
+          const auto &hist        = info.residual_history;
+          const bool  round_off   = it >= 2 && r > 0.3 * hist[it - 1] &&
+                                 (r < 1e-6 * force || last_update <= 1e-9 * x.norm());
+          if (r <= settings.tolerance * std::max(force, 1e-300) || round_off)
             {
               info.iterations  = it;
               direction_u      = Du;
@@ -228,6 +232,7 @@ namespace valvefsi
           Dl += dlam;
           x += du;
           l += dlam;
+          last_update = du.norm();
         }
       return false;
     }
@@ -295,6 +300,15 @@ namespace valvefsi
                     throw SolverError(msg.str());
                   }
                 increment *= 0.5;
+                if (std::abs(increment) < 1e-8 * std::max(std::abs(target), 1e-300))
+                  {
+                    std::ostringstream msg;
+                    msg << "shell static solver: the load increment fell below 1e-8 of the target "
+                           "at load factor "
+                        << lambda
+                        << " (a limit point? try 'arc length = true' in subsection static solver)";
+                    throw SolverError(msg.str());
+                  }
                 log << "    step cut: load increment halved to " << increment << std::endl;
               }
           }
