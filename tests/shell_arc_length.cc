@@ -10,6 +10,7 @@
 
 #include <sstream>
 
+#include "shell_tools.h"
 #include "tests.h"
 
 using namespace valvefsi::shell;
@@ -18,13 +19,8 @@ int
 main()
 {
   initlog();
-  dealii::ParameterHandler prm;
-  MaterialRegistry::instance().declare(prm, "model", "st venant-kirchhoff", "material");
-  prm.enter_subsection("st venant-kirchhoff");
-  prm.set("Young's modulus", "2e5");
-  prm.set("Poisson's ratio", "0");
-  prm.leave_subsection();
-  std::shared_ptr<const Material> material = MaterialRegistry::instance().create(prm, "model");
+  const std::shared_ptr<const Material> material =
+    make_material("st venant-kirchhoff", {{"Young's modulus", "2e5"}, {"Poisson's ratio", "0"}});
 
   SurfaceMesh mesh = generators::rectangle(0.04, 0.004, 20, 2);
   mesh.add_ghost_layer();

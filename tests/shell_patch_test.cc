@@ -11,6 +11,7 @@
 
 #include <sstream>
 
+#include "shell_tools.h"
 #include "tests.h"
 
 using namespace valvefsi::shell;
@@ -19,13 +20,8 @@ int
 main()
 {
   initlog();
-  dealii::ParameterHandler prm;
-  MaterialRegistry::instance().declare(prm, "model", "neo-hookean", "material");
-  prm.enter_subsection("neo-hookean");
-  prm.set("Young's modulus", "1e3");
-  prm.set("Poisson's ratio", "0.3");
-  prm.leave_subsection();
-  std::shared_ptr<const Material> material = MaterialRegistry::instance().create(prm, "model");
+  const std::shared_ptr<const Material> material =
+    make_material("neo-hookean", {{"Young's modulus", "1e3"}, {"Poisson's ratio", "0.3"}});
 
   // the regular net is exact; on the union-jack net the piecewise-polynomial basis near the
   // extraordinary vertices is integrated inexactly, so the homogeneous state is not exactly in

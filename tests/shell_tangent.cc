@@ -7,26 +7,10 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include "shell_tools.h"
 #include "tests.h"
 
 using namespace valvefsi::shell;
-
-namespace
-{
-  std::shared_ptr<const Material>
-  make_material(const std::string                                      &name,
-                const std::vector<std::pair<std::string, std::string>> &values)
-  {
-    dealii::ParameterHandler prm;
-    MaterialRegistry::instance().declare(prm, "model", name, "material");
-    prm.set("model", name);
-    prm.enter_subsection(name);
-    for (const auto &[k, v] : values)
-      prm.set(k, v);
-    prm.leave_subsection();
-    return MaterialRegistry::instance().create(prm, "model");
-  }
-} // namespace
 
 int
 main()
