@@ -267,14 +267,16 @@ namespace valvefsi
           e.triangle = t;
           std::vector<ShapeValues> shapes;
           for (const auto &[xi, w] : rule)
-            {
-              shapes.push_back(shape_functions(t, xi));
-              for (const int v : shapes.back().vertices)
-                if (std::find(e.vertices.begin(), e.vertices.end(), v) == e.vertices.end())
-                  e.vertices.push_back(v);
-            }
+            shapes.push_back(shape_functions(t, xi));
+          // the centroid serves the output; evaluated once here, not at every output step
+          shapes.push_back(shape_functions(t, Eigen::Vector2d(1. / 3., 1. / 3.)));
+          for (const auto &sv : shapes)
+            for (const int v : sv.vertices)
+              if (std::find(e.vertices.begin(), e.vertices.end(), v) == e.vertices.end())
+                e.vertices.push_back(v);
           for (unsigned int k = 0; k < rule.size(); ++k)
             e.qp.push_back(make_quadrature_point(e, shapes[k], rule[k].second));
+          e.centroid = make_quadrature_point(e, shapes.back(), 0.5);
           elements.push_back(std::move(e));
           element_triangle.push_back(t);
         }
@@ -814,14 +816,9 @@ namespace valvefsi
       std::vector<ElementState> states;
       for (const auto &e : elements)
         {
-          // centroid: re-evaluate the basis there (the quadrature points may not include it)
-          const ShapeValues sv = shape_functions(e.triangle, Eigen::Vector2d(1. / 3., 1. / 3.));
-          Element           tmp;
-          tmp.triangle            = e.triangle;
-          tmp.vertices            = sv.vertices;
-          const QuadraturePoint q = make_quadrature_point(tmp, sv, 0.5);
-          Vec3<double>          d[5];
-          displacement_derivatives(q, sv.vertices, u, d);
+          const QuadraturePoint &q = e.centroid;
+          Vec3<double>           d[5];
+          displacement_derivatives(q, e.vertices, u, d);
           const auto                      s = cartesian_strains(d, q);
           std::array<Material::Number, 6> m;
           for (int i = 0; i < 6; ++i)

@@ -117,7 +117,11 @@ namespace valvefsi
                double                      *force_scale = nullptr) const;
 
       /// True unless a follower pressure makes the tangent non-symmetric.
-      bool has_symmetric_tangent() const { return settings.pressure == 0.; }
+      bool
+      has_symmetric_tangent() const
+      {
+        return settings.pressure == 0.;
+      }
 
       /// Strongly prescribed degrees of freedom: (dof, value at load factor 1).
       const std::vector<std::pair<int, double>> &
@@ -188,6 +192,7 @@ namespace valvefsi
         int                          triangle;
         std::vector<int>             vertices;
         std::vector<QuadraturePoint> qp;
+        QuadraturePoint              centroid; // for element_states(): output, strains
       };
       struct EdgePoint
       {
