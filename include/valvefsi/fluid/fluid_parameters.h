@@ -1,0 +1,152 @@
+// Parameters of the incompressible Navier-Stokes solver (subsection `fluid`).
+#ifndef valvefsi_fluid_fluid_parameters_h
+#define valvefsi_fluid_fluid_parameters_h
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace valvefsi
+{
+  namespace fluid
+  {
+    /// A vector- or scalar-valued muParser expression in x, y, (z), t with named constants.
+    struct Expression
+    {
+      std::string expression; // components separated by ';'
+      std::string constants;  // "a=1, b=2"
+      std::string key;        // parameter path, for messages
+      bool
+      empty() const
+      {
+        return expression.empty();
+      }
+    };
+
+    struct MeshParameters
+    {
+      std::string              type = "hyper rectangle";
+      std::string              file; // gmsh / ucd / vtk file name (type = file)
+      unsigned int             initial_refinement = 0;
+      std::vector<double>      lower, upper;       // hyper rectangle, cavity
+      std::vector<unsigned int> subdivisions;      // hyper rectangle, tank
+      bool                     colorize = true;     // hyper rectangle: ids 0..2dim-1
+      // tank (thesis 4.2): uniform region of interest [roi_lower, roi_upper] stretched by tanh to
+      // [lower, upper]
+      std::vector<double> roi_lower, roi_upper;
+      double              stretching = 2.0; // tanh stretching strength
+      // pipe (3D): radius, length along x, cells along the axis
+      double       radius = 1, length = 1;
+      unsigned int axial_cells = 4;
+      // channel with cylinder
+      double       shell_region_width = 0.03;
+      unsigned int n_shells           = 2;
+      double       skewness           = 2.0;
+    };
+
+    struct VelocityBoundary
+    {
+      std::vector<unsigned int> ids;
+      Expression                function;      // u(x, t), dim components
+      std::string               waveform_file; // CSV: time, factor (optional)
+      unsigned int              waveform_column = 1;
+      bool                      waveform_periodic = true;
+    };
+
+    struct BoundaryParameters
+    {
+      std::vector<unsigned int> no_slip, slip, traction_free;
+      // periodic pairs: (id of the lower face, id of the upper face, direction 0..dim-1)
+      std::vector<std::array<unsigned int, 3>> periodic;
+      std::vector<VelocityBoundary>            velocity;
+    };
+
+    struct TimeParameters
+    {
+      std::string  scheme = "bdf2"; // bdf2 | bdf1
+      double       time_step = 1e-2;
+      double       end_time  = 1;
+      unsigned int max_steps = 1000000000;
+      double       steady_tolerance = 0; // stop when max|u^{n+1}-u^n|/(dt max|u|) falls below
+    };
+
+    struct SolverParameters
+    {
+      std::string  momentum_preconditioner = "ilu"; // ilu | amg | jacobi
+      double       momentum_tolerance      = 1e-10;
+      double       pressure_tolerance      = 1e-10;
+      unsigned int max_iterations          = 2000;
+      unsigned int preconditioner_rebuild_interval = 10;
+    };
+
+    struct AdaptationParameters
+    {
+      bool         enabled = false;
+      std::string  indicator = "kelly"; // kelly | vorticity
+      unsigned int interval  = 10;
+      double       refine_fraction = 0.3, coarsen_fraction = 0.1;
+      unsigned int min_level = 0, max_level = 4;
+    };
+
+    struct MonitorParameters
+    {
+      std::vector<unsigned int>        force_boundaries;
+      double                           reference_velocity = 1;
+      double                           reference_length   = 1; // length (2D) or area (3D)
+      std::vector<std::vector<double>> pressure_points; // p(a) - p(b): exactly two points
+      std::vector<std::vector<double>> velocity_points;
+      unsigned int                     interval = 1;
+    };
+
+    struct OutputParameters
+    {
+      unsigned int interval = 0; // steps; 0: initial and final state only
+      double       time_interval = 0;
+      unsigned int subdivisions  = 0; // patches per cell, 0: velocity degree
+    };
+
+    struct Check
+    {
+      std::string column;
+      std::string reduction = "final"; // final | max | min
+      double      expected  = 0;
+      double      tolerance = 0; // relative; absolute if expected == 0
+    };
+
+    struct FluidParameters
+    {
+      unsigned int dimension         = 2;
+      double       viscosity         = 1e-3; // kinematic
+      double       density           = 1;
+      unsigned int velocity_degree   = 2;
+      unsigned int mapping_degree    = 0; // 0: velocity degree
+      MeshParameters       mesh;
+      BoundaryParameters   boundaries;
+      TimeParameters       time;
+      SolverParameters     solver;
+      AdaptationParameters adaptation;
+      MonitorParameters    monitors;
+      OutputParameters     output;
+      Expression           initial_velocity, initial_pressure;
+      Expression           exact_velocity, exact_pressure;
+      Expression           body_force;
+      std::vector<Check>   checks;
+    };
+
+    void
+    declare_fluid_parameters(dealii::ParameterHandler &prm);
+
+    /// Reads and checks subsection `fluid`; @p dimension comes from the top level. Expressions
+    /// are checked by the solver when it builds them (FunctionParser needs the dimension).
+    FluidParameters
+    parse_fluid_parameters(dealii::ParameterHandler &prm, unsigned int dimension);
+  } // namespace fluid
+} // namespace valvefsi
+
+#endif

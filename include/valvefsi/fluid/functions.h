@@ -1,0 +1,58 @@
+// Scene-defined functions of the fluid (muParser expressions, CSV waveforms) and the grids.
+#ifndef valvefsi_fluid_functions_h
+#define valvefsi_fluid_functions_h
+
+#include <valvefsi/fluid/fluid_parameters.h>
+
+#include <deal.II/base/function.h>
+#include <deal.II/grid/tria.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace valvefsi
+{
+  namespace fluid
+  {
+    /// A time series read from a CSV file (header row, then rows of numbers), interpolated
+    /// linearly, optionally repeated with the period of its time span.
+    class Waveform
+    {
+    public:
+      Waveform(const std::string &file, unsigned int column, bool periodic);
+      double
+      value(double t) const;
+      double
+      period() const
+      {
+        return times.back() - times.front();
+      }
+
+    private:
+      std::vector<double> times, values;
+      bool                periodic;
+    };
+
+    /// A muParser function of x, y, (z), t with @p n_components components; the expression is
+    /// checked here (syntax, number of components, one evaluation), errors name the parameter.
+    /// An empty expression gives the zero function.
+    template <int dim>
+    std::unique_ptr<dealii::Function<dim>>
+    make_function(const Expression &e, unsigned int n_components);
+
+    /// The Dirichlet velocity of a boundary: the function times the waveform (if any).
+    template <int dim>
+    std::unique_ptr<dealii::Function<dim>>
+    make_boundary_velocity(const VelocityBoundary &b);
+
+    /// Builds the coarse mesh with manifolds and boundary ids (no refinement: periodicity must be
+    /// set on the coarse mesh first); returns a
+    /// one-line description. Throws InputError for unreadable files.
+    template <int dim>
+    std::string
+    make_fluid_grid(const MeshParameters &m, dealii::Triangulation<dim> &tria);
+  } // namespace fluid
+} // namespace valvefsi
+
+#endif

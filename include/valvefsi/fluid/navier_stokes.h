@@ -1,0 +1,186 @@
+// Incompressible Navier-Stokes on a distributed deal.II mesh: Taylor-Hood Q(k+1)/Qk, incremental
+// pressure correction in rotational form with BDF2 (Guermond, Minev & Shen 2006), Trilinos solvers.
+#ifndef valvefsi_fluid_navier_stokes_h
+#define valvefsi_fluid_navier_stokes_h
+
+#include <valvefsi/fluid/fluid_parameters.h>
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/timer.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q_cache.h>
+
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace valvefsi
+{
+  namespace fluid
+  {
+    /// Linear-solver work of one time step (for the log and the benchmarks).
+    struct StepStatistics
+    {
+      unsigned int momentum_iterations = 0, pressure_iterations = 0, projection_iterations = 0;
+      bool         amg_rebuilt         = false;
+    };
+
+    /// Integral quantities of the current state (monitors).
+    template <int dim>
+    struct FlowQuantities
+    {
+      dealii::Tensor<1, dim> force; // on the force boundaries, physical units (rho included)
+      double kinetic_energy = 0;   // 1/2 rho int |u|^2
+      double enstrophy      = 0;   // 1/2 int |curl u|^2
+      double divergence_l2  = 0;   // || div u ||_L2
+      double max_velocity   = 0;   // at quadrature points
+      double max_cfl        = 0;   // max over cells of dt |u| / h, h = cell diameter / degree
+      double velocity_error = -1, pressure_error = -1; // L2 errors against the exact solution
+      double exact_velocity_norm = -1;
+    };
+
+    template <int dim>
+    class NavierStokes
+    {
+    public:
+      NavierStokes(const FluidParameters &parameters, MPI_Comm communicator);
+      ~NavierStokes();
+
+      /// Builds the mesh (checks boundary ids, files), the functions and the finite elements.
+      void
+      make_grid();
+      /// Distributes DoFs, builds constraints and matrices; sets the initial state at t = 0.
+      void
+      setup_and_initialize();
+      /// One time step t^n -> t^{n+1}. Throws SolverError on a failed solve or NaN.
+      StepStatistics
+      advance();
+      /// Adapt the mesh by the chosen indicator, transferring every time level.
+      void
+      adapt_mesh();
+
+      FlowQuantities<dim>
+      compute_quantities() const;
+      /// Values at points (NaN where a point is outside the mesh); pressure in physical units.
+      std::vector<dealii::Vector<double>>
+      point_values(const std::vector<dealii::Point<dim>> &points) const;
+      /// Writes the fields (velocity, pressure, vorticity, Q criterion, subdomain) as .pvtu with
+      /// one .vtu per rank; returns the name of the .pvtu file (relative to @p directory).
+      std::string
+      write_output(const std::string &directory, const std::string &base, unsigned int index) const;
+
+      double
+      time() const
+      {
+        return current_time;
+      }
+      unsigned int
+      step_number() const
+      {
+        return step;
+      }
+      double
+      time_step() const
+      {
+        return parameters.time.time_step;
+      }
+      /// max|u^{n+1}-u^n|_inf / (dt max|u^{n+1}|_inf) of the last step
+      double
+      relative_change() const
+      {
+        return last_relative_change;
+      }
+      dealii::types::global_dof_index
+      n_velocity_dofs() const
+      {
+        return dof_u.n_dofs();
+      }
+      dealii::types::global_dof_index
+      n_pressure_dofs() const
+      {
+        return dof_p.n_dofs();
+      }
+      dealii::types::global_cell_index
+      n_cells() const
+      {
+        return triangulation.n_global_active_cells();
+      }
+      std::string
+      mesh_description() const;
+      /// Wall time per phase (setup, assembly, solves, output, ...).
+      dealii::TimerOutput &
+      timer() const
+      {
+        return timer_output;
+      }
+
+    private:
+      void
+      setup_dofs();
+      void
+      make_velocity_constraints(double t, dealii::AffineConstraints<double> &c) const;
+      void
+      assemble_pressure_matrices();
+      void
+      assemble_and_solve_momentum(StepStatistics &stats, double dt, bool bdf2);
+      void
+      project_and_update_pressure(StepStatistics &stats, double dt, bool bdf2);
+      void
+      check_finite() const;
+
+      const FluidParameters &parameters;
+      MPI_Comm               communicator;
+
+      dealii::parallel::distributed::Triangulation<dim> triangulation;
+      dealii::MappingQCache<dim> mapping; // support points of MappingQ(degree), cached per cell
+      dealii::FESystem<dim>                             fe_u;
+      dealii::FE_Q<dim>                                 fe_p;
+      dealii::DoFHandler<dim>                           dof_u, dof_p;
+
+      dealii::IndexSet owned_u, relevant_u, owned_p, relevant_p;
+      dealii::AffineConstraints<double> constraints_u;   // hanging, periodic, Dirichlet at t^{n+1}
+      dealii::AffineConstraints<double> constraints_phi; // hanging, periodic, phi = 0 on outflow
+      dealii::AffineConstraints<double> constraints_p;   // hanging, periodic
+
+      dealii::TrilinosWrappers::SparseMatrix momentum_matrix, phi_laplace, p_mass;
+      std::unique_ptr<dealii::TrilinosWrappers::PreconditionBase> momentum_preconditioner;
+      dealii::TrilinosWrappers::PreconditionAMG                   phi_amg;
+      dealii::TrilinosWrappers::PreconditionJacobi                mass_jacobi;
+      unsigned int                                                steps_since_amg = 0;
+
+      // time levels (ghosted): u~^n, u~^{n-1}, p^n, phi^n, phi^{n-1}; psi = c phi is the
+      // velocity correction u^n = u~^n - grad psi^n with c = dt (BDF1) or 2dt/3 (BDF2)
+      dealii::TrilinosWrappers::MPI::Vector u_n, u_nm1, p_n, phi_n, phi_nm1;
+      double psi_factor_n = 0, psi_factor_nm1 = 0;
+      // force test functions: 1 in component d at the DoFs of the force boundaries
+      std::vector<dealii::TrilinosWrappers::MPI::Vector> force_indicator;
+
+      std::unique_ptr<dealii::Function<dim>> body_force, exact_velocity, exact_pressure;
+      std::vector<std::unique_ptr<dealii::Function<dim>>> boundary_velocity;
+
+      double       current_time = 0;
+      unsigned int step         = 0;
+      bool         pure_neumann_pressure = false;
+      double       last_relative_change  = 0;
+      std::string  grid_description;
+      dealii::ConditionalOStream  pcout;
+      mutable dealii::TimerOutput timer_output;
+    };
+  } // namespace fluid
+} // namespace valvefsi
+
+#endif

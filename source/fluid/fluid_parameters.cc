@@ -1,0 +1,550 @@
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/parameters.h>
+#include <valvefsi/core/problem.h>
+#include <valvefsi/fluid/fluid_parameters.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace valvefsi
+{
+  namespace fluid
+  {
+    namespace
+    {
+      using dealii::Patterns::Anything;
+      using dealii::Patterns::Bool;
+      using dealii::Patterns::Double;
+      using dealii::Patterns::Integer;
+      using dealii::Patterns::Selection;
+
+      constexpr unsigned int n_velocity_boundaries = 4;
+
+      std::vector<double>
+      parse_numbers(const std::string &text, const std::string &key)
+      {
+        std::vector<double> v;
+        for (const auto &piece : split(text, ','))
+          v.push_back(parse_double(piece, key));
+        return v;
+      }
+
+      std::vector<unsigned int>
+      ids_of(const std::string &text, const std::string &key)
+      {
+        std::vector<unsigned int> v;
+        for (const int i : parse_ids(text, key))
+          v.push_back(static_cast<unsigned int>(i));
+        return v;
+      }
+
+      void
+      declare_expression(dealii::ParameterHandler &prm,
+                         const std::string        &name,
+                         const std::string        &default_value,
+                         const std::string        &doc)
+      {
+        prm.declare_entry(name, default_value, Anything(), doc);
+      }
+
+      std::vector<std::vector<double>>
+      parse_points(const std::string &text, const std::string &key, const unsigned int dim)
+      {
+        std::vector<std::vector<double>> points;
+        for (const auto &item : split(text, ';'))
+          {
+            auto p = parse_numbers(item, key);
+            if (p.size() != dim)
+              throw InputError("parameter '" + key + "': point '" + item + "' needs " +
+                               std::to_string(dim) + " coordinates");
+            points.push_back(p);
+          }
+        return points;
+      }
+
+      void
+      declare(dealii::ParameterHandler &prm)
+      {
+        prm.enter_subsection("fluid");
+        {
+          prm.declare_entry("kinematic viscosity",
+                            "1e-3",
+                            Double(0),
+                            "Kinematic viscosity nu [m^2/s] (> 0).");
+          prm.declare_entry("density",
+                            "1",
+                            Double(0),
+                            "Density rho [kg/m^3]; scales forces and pressure to physical units "
+                            "(the solver works with the kinematic pressure p/rho).");
+          prm.declare_entry("velocity degree",
+                            "2",
+                            Integer(2, 4),
+                            "Polynomial degree k+1 of the Taylor-Hood pair Q(k+1)/Qk.");
+          prm.declare_entry("mapping degree",
+                            "0",
+                            Integer(0, 4),
+                            "Degree of the MappingQ on curved cells; 0 uses the velocity degree.");
+
+          prm.enter_subsection("mesh");
+          prm.declare_entry("type",
+                            "hyper rectangle",
+                            Selection("hyper rectangle|cavity|channel with cylinder|tank|pipe|file"),
+                            "hyper rectangle: box lower..upper with 'subdivisions' cells, boundary "
+                            "ids 0..2dim-1 (x-, x+, y-, y+, z-, z+). cavity: unit square/cube, ids "
+                            "as hyper rectangle (lid = id 3). channel with cylinder: the DFG "
+                            "benchmark geometry (GridGenerator::channel_with_cylinder; ids 0 "
+                            "inflow, 1 outflow, 2 cylinder, 3 walls). tank: box with a uniform "
+                            "region of interest, stretched by tanh towards the walls (thesis 4.2), "
+                            "ids as hyper rectangle. pipe: 3D cylinder along x of 'radius' and "
+                            "'length' starting at x=0 (ids 0 wall, 1 inlet, 2 outlet). file: read "
+                            "'file' (gmsh .msh, .ucd/.inp or .vtk), ids from the file.");
+          prm.declare_entry("file", "", Anything(), "Mesh file for type = file (relative to the "
+                                                     "scene file).");
+          prm.declare_entry("initial refinement", "0", Integer(0, 12), "Global refinements.");
+          prm.declare_entry("lower corner", "0, 0, 0", Anything(), "hyper rectangle / tank: "
+                                                                    "lower corner (dim numbers "
+                                                                    "are used).");
+          prm.declare_entry("upper corner", "1, 1, 1", Anything(), "hyper rectangle / tank: upper "
+                                                                    "corner.");
+          prm.declare_entry("subdivisions", "1, 1, 1", Anything(), "hyper rectangle / tank: "
+                                                                    "cells per direction before "
+                                                                    "refinement.");
+          prm.declare_entry("region of interest lower", "0, 0, 0", Anything(),
+                            "tank: lower corner of the uniformly resolved region.");
+          prm.declare_entry("region of interest upper", "0, 0, 0", Anything(),
+                            "tank: upper corner of the uniformly resolved region.");
+          prm.declare_entry("stretching", "2", Double(0.01, 20),
+                            "tank: tanh stretching strength outside the region of interest.");
+          prm.declare_entry("radius", "1", Double(0), "pipe: radius.");
+          prm.declare_entry("length", "1", Double(0), "pipe: length along x.");
+          prm.declare_entry("axial cells", "4", Integer(1), "pipe: cells along the axis.");
+          prm.declare_entry("shell region width", "0.03", Double(0, 0.05),
+                            "channel with cylinder: width of the layer of shells around the "
+                            "cylinder.");
+          prm.declare_entry("number of shells", "2", Integer(1), "channel with cylinder: shells "
+                                                                  "around the cylinder.");
+          prm.declare_entry("skewness", "2", Double(0), "channel with cylinder: concentration of "
+                                                         "the shells at the cylinder.");
+          prm.leave_subsection();
+
+          prm.enter_subsection("time stepping");
+          prm.declare_entry("scheme",
+                            "bdf2",
+                            Selection("bdf2|bdf1"),
+                            "Incremental pressure correction in rotational form (Guermond, Minev "
+                            "& Shen 2006) with BDF2 (second order; the first step is BDF1) or "
+                            "BDF1.");
+          prm.declare_entry("time step", "1e-2", Double(0), "dt [s].");
+          prm.declare_entry("end time", "1", Double(0), "Final time [s].");
+          prm.declare_entry("maximum steps", "1000000000", Integer(1), "Stop after this many "
+                                                                        "steps.");
+          prm.declare_entry("steady state tolerance",
+                            "0",
+                            Double(0),
+                            "If > 0, stop when max|u^{n+1}-u^n| / (dt max|u^{n+1}|) drops below "
+                            "it (steady problems such as DFG 2D-1).");
+          prm.leave_subsection();
+
+          prm.enter_subsection("initial condition");
+          declare_expression(prm, "velocity", "", "u(x, 0): dim components separated by ';' "
+                                                   "(muParser, variables x, y, z, t); empty = 0.");
+          declare_expression(prm, "pressure", "", "Kinematic pressure p/rho at t = 0 (empty = 0). "
+                                                   "With an exact solution, both default to it.");
+          prm.declare_entry("constants", "", Anything(), "Constants 'a=1, b=2' of the expressions "
+                                                          "in this subsection.");
+          prm.leave_subsection();
+
+          prm.enter_subsection("exact solution");
+          declare_expression(prm, "velocity", "", "Exact velocity (for error norms); empty = none.");
+          declare_expression(prm, "pressure", "", "Exact kinematic pressure (compared after "
+                                                   "removing the mean).");
+          prm.declare_entry("constants", "", Anything(), "Constants of these expressions.");
+          prm.leave_subsection();
+
+          prm.enter_subsection("body force");
+          declare_expression(prm, "function", "", "Body force per unit mass f(x, t), dim "
+                                                   "components; empty = 0.");
+          prm.declare_entry("constants", "", Anything(), "Constants of the expression.");
+          prm.leave_subsection();
+
+          prm.enter_subsection("boundary conditions");
+          prm.declare_entry("no slip", "", Anything(), "Boundary ids with u = 0.");
+          prm.declare_entry("slip", "", Anything(), "Boundary ids with u.n = 0 (free slip).");
+          prm.declare_entry("traction free",
+                            "",
+                            Anything(),
+                            "Boundary ids with the do-nothing outflow condition nu du/dn - p n = "
+                            "0 (the pressure increment is set to zero there).");
+          prm.declare_entry("periodic",
+                            "",
+                            Anything(),
+                            "'id1 : id2 : direction ; ...' periodic pairs (direction x, y or z); "
+                            "faces with id1 are mapped onto faces with id2 by a translation.");
+          for (unsigned int i = 1; i <= n_velocity_boundaries; ++i)
+            {
+              prm.enter_subsection("velocity " + std::to_string(i));
+              prm.declare_entry("boundary ids", "", Anything(), "Boundary ids with this velocity.");
+              prm.declare_entry("function",
+                                "",
+                                Anything(),
+                                "u(x, t): dim components separated by ';' (muParser, variables x, "
+                                "y, z, t).");
+              prm.declare_entry("constants", "", Anything(), "Constants 'a=1, b=2'.");
+              prm.declare_entry("waveform file",
+                                "",
+                                Anything(),
+                                "Optional CSV file (header row, then time, value, ...): the "
+                                "function is multiplied by the value interpolated linearly at t.");
+              prm.declare_entry("waveform column", "1", Integer(1), "Column of the value.");
+              prm.declare_entry("waveform periodic",
+                                "true",
+                                Bool(),
+                                "Repeat the waveform with the period of its time span.");
+              prm.leave_subsection();
+            }
+          prm.leave_subsection();
+
+          prm.enter_subsection("linear solvers");
+          prm.declare_entry("momentum preconditioner",
+                            "ilu",
+                            Selection("ilu|amg|jacobi"),
+                            "Preconditioner of GMRES for the momentum step (Trilinos).");
+          prm.declare_entry("momentum tolerance", "1e-10", Double(0), "Relative residual.");
+          prm.declare_entry("pressure tolerance", "1e-10", Double(0), "Relative residual of the "
+                                                                       "pressure Poisson (CG + "
+                                                                       "ML AMG).");
+          prm.declare_entry("maximum iterations", "2000", Integer(1), "Per linear solve.");
+          prm.declare_entry("preconditioner rebuild interval",
+                            "10",
+                            Integer(1),
+                            "Momentum ILU or AMG: rebuilt every this many steps and after mesh "
+                            "changes, reused in between (GMRES still solves each step's matrix to "
+                            "the tolerance).");
+          prm.leave_subsection();
+
+          prm.enter_subsection("mesh adaptation");
+          prm.declare_entry("enable", "false", Bool(), "Adapt the mesh during the run.");
+          prm.declare_entry("indicator", "kelly", Selection("kelly|vorticity"),
+                            "kelly: Kelly estimator of the velocity; vorticity: |curl u| h^(dim/2)"
+                            " per cell.");
+          prm.declare_entry("interval", "10", Integer(1), "Adapt every this many steps.");
+          prm.declare_entry("refine fraction", "0.3", Double(0, 1), "Fixed fraction of the "
+                                                                     "indicator to refine.");
+          prm.declare_entry("coarsen fraction", "0.1", Double(0, 1), "Fixed fraction to coarsen.");
+          prm.declare_entry("minimum level", "0", Integer(0), "Coarsest refinement level.");
+          prm.declare_entry("maximum level", "4", Integer(0), "Finest refinement level.");
+          prm.leave_subsection();
+
+          prm.enter_subsection("monitors");
+          prm.declare_entry("force boundaries",
+                            "",
+                            Anything(),
+                            "Boundary ids on which drag and lift (and their coefficients "
+                            "c = 2F/(rho U^2 A)) are computed (volume-integral form).");
+          prm.declare_entry("reference velocity", "1", Double(0), "U of the force coefficients.");
+          prm.declare_entry("reference length",
+                            "1",
+                            Double(0),
+                            "A of the force coefficients: a length in 2D, an area in 3D.");
+          prm.declare_entry("pressure points",
+                            "",
+                            Anything(),
+                            "Two points 'x,y ; x,y' (3 coordinates in 3D): the column dp is p(a) "
+                            "- p(b) in physical units (rho p).");
+          prm.declare_entry("velocity points", "", Anything(), "Points whose velocity is "
+                                                                "monitored.");
+          prm.declare_entry("interval", "1", Integer(1), "Write a monitor row every N steps.");
+          prm.leave_subsection();
+
+          prm.enter_subsection("output");
+          prm.declare_entry("interval", "0", Integer(0), "Write fields every N steps (0: initial "
+                                                          "and final state only).");
+          prm.declare_entry("time interval", "0", Double(0), "Write fields every this much "
+                                                              "simulated time (0: off).");
+          prm.declare_entry("subdivisions", "0", Integer(0, 8),
+                            "Patch subdivisions per cell (0: velocity degree).");
+          prm.leave_subsection();
+
+          prm.enter_subsection("checks");
+          prm.declare_entry("values",
+                            "",
+                            Anything(),
+                            "'column : expected : tolerance ; ...' with column a monitor column "
+                            "name, optionally 'max(column)' or 'min(column)' over the run; the "
+                            "final value otherwise. Relative tolerance (absolute if expected = 0). "
+                            "A failed check exits with status 4.");
+          prm.leave_subsection();
+        }
+        prm.leave_subsection();
+      }
+
+      const bool registered = ModuleParameters::add("fluid", declare);
+
+      Expression
+      expression(dealii::ParameterHandler &prm,
+                 const std::string        &name,
+                 const std::string        &constants,
+                 const std::string        &path)
+      {
+        return Expression{prm.get(name), prm.get(constants), path + "/" + name};
+      }
+    } // namespace
+
+    void
+    declare_fluid_parameters(dealii::ParameterHandler &prm)
+    {
+      (void)registered;
+      declare(prm);
+    }
+
+    FluidParameters
+    parse_fluid_parameters(dealii::ParameterHandler &prm, const unsigned int dim)
+    {
+      FluidParameters f;
+      f.dimension = dim;
+      prm.enter_subsection("fluid");
+      f.viscosity = prm.get_double("kinematic viscosity");
+      if (!(f.viscosity > 0))
+        throw InputError("parameter 'fluid/kinematic viscosity': must be > 0 (got " +
+                         prm.get("kinematic viscosity") + ")");
+      f.density = prm.get_double("density");
+      if (!(f.density > 0))
+        throw InputError("parameter 'fluid/density': must be > 0");
+      f.velocity_degree = prm.get_integer("velocity degree");
+      f.mapping_degree  = prm.get_integer("mapping degree");
+      if (f.mapping_degree == 0)
+        f.mapping_degree = f.velocity_degree;
+
+      auto &m = f.mesh;
+      prm.enter_subsection("mesh");
+      m.type               = prm.get("type");
+      m.file               = prm.get("file");
+      m.initial_refinement = prm.get_integer("initial refinement");
+      const auto corner    = [&](const std::string &key) {
+        auto v = parse_numbers(prm.get(key), "fluid/mesh/" + key);
+        if (v.size() < dim)
+          throw InputError("parameter 'fluid/mesh/" + key + "': needs " + std::to_string(dim) +
+                           " numbers");
+        v.resize(dim);
+        return v;
+      };
+      m.lower     = corner("lower corner");
+      m.upper     = corner("upper corner");
+      m.roi_lower = corner("region of interest lower");
+      m.roi_upper = corner("region of interest upper");
+      for (const double s : corner("subdivisions"))
+        {
+          if (s < 1 || s != std::floor(s))
+            throw InputError("parameter 'fluid/mesh/subdivisions': positive integers expected");
+          m.subdivisions.push_back(static_cast<unsigned int>(s));
+        }
+      for (unsigned int d = 0; d < dim; ++d)
+        if (!(m.upper[d] > m.lower[d]))
+          throw InputError("parameters 'fluid/mesh/lower corner', 'upper corner': upper must "
+                           "exceed lower in every direction");
+      if (m.type == "tank")
+        for (unsigned int d = 0; d < dim; ++d)
+          if (!(m.lower[d] < m.roi_lower[d] && m.roi_lower[d] < m.roi_upper[d] &&
+                m.roi_upper[d] < m.upper[d]))
+            throw InputError("fluid/mesh: the tank's region of interest must lie strictly inside "
+                             "lower corner .. upper corner in every direction");
+      m.stretching         = prm.get_double("stretching");
+      m.radius             = prm.get_double("radius");
+      m.length             = prm.get_double("length");
+      m.axial_cells        = prm.get_integer("axial cells");
+      m.shell_region_width = prm.get_double("shell region width");
+      m.n_shells           = prm.get_integer("number of shells");
+      m.skewness           = prm.get_double("skewness");
+      if (m.type == "pipe" && dim != 3)
+        throw InputError("fluid/mesh/type = pipe needs dimension = 3");
+      if (m.type == "file")
+        {
+          if (m.file.empty())
+            throw InputError("parameter 'fluid/mesh/file': type = file needs a file name");
+          std::filesystem::path p(m.file);
+          if (p.is_relative())
+            p = std::filesystem::path(scene_directory()) / p;
+          m.file = p.string();
+          if (!std::filesystem::exists(m.file))
+            throw InputError("parameter 'fluid/mesh/file': " + m.file + ": no such file");
+        }
+      prm.leave_subsection();
+
+      auto &t = f.time;
+      prm.enter_subsection("time stepping");
+      t.scheme           = prm.get("scheme");
+      t.time_step        = prm.get_double("time step");
+      t.end_time         = prm.get_double("end time");
+      t.max_steps        = prm.get_integer("maximum steps");
+      t.steady_tolerance = prm.get_double("steady state tolerance");
+      if (!(t.time_step > 0))
+        throw InputError("parameter 'fluid/time stepping/time step': must be > 0");
+      prm.leave_subsection();
+
+      prm.enter_subsection("initial condition");
+      f.initial_velocity = expression(prm, "velocity", "constants", "fluid/initial condition");
+      f.initial_pressure = expression(prm, "pressure", "constants", "fluid/initial condition");
+      prm.leave_subsection();
+      prm.enter_subsection("exact solution");
+      f.exact_velocity = expression(prm, "velocity", "constants", "fluid/exact solution");
+      f.exact_pressure = expression(prm, "pressure", "constants", "fluid/exact solution");
+      prm.leave_subsection();
+      if (f.initial_velocity.empty() && !f.exact_velocity.empty())
+        f.initial_velocity = f.exact_velocity;
+      if (f.initial_pressure.empty() && !f.exact_pressure.empty())
+        f.initial_pressure = f.exact_pressure;
+      prm.enter_subsection("body force");
+      f.body_force = expression(prm, "function", "constants", "fluid/body force");
+      prm.leave_subsection();
+
+      auto &b = f.boundaries;
+      prm.enter_subsection("boundary conditions");
+      const std::string bc = "fluid/boundary conditions/";
+      b.no_slip            = ids_of(prm.get("no slip"), bc + "no slip");
+      b.slip               = ids_of(prm.get("slip"), bc + "slip");
+      b.traction_free      = ids_of(prm.get("traction free"), bc + "traction free");
+      for (const auto &item : split(prm.get("periodic"), ';'))
+        {
+          const auto parts = split(item, ':');
+          if (parts.size() != 3)
+            throw InputError("parameter '" + bc + "periodic': entry '" + item +
+                             "' must read 'id1 : id2 : direction'");
+          const auto a = ids_of(parts[0], bc + "periodic");
+          const auto c = ids_of(parts[1], bc + "periodic");
+          const std::string dir = parts[2];
+          const unsigned int d  = dir == "x" ? 0 : dir == "y" ? 1 : dir == "z" ? 2 : 99;
+          if (a.size() != 1 || c.size() != 1 || d >= dim)
+            throw InputError("parameter '" + bc + "periodic': entry '" + item +
+                             "' must read 'id1 : id2 : direction' with direction x, y" +
+                             (dim == 3 ? ", z" : ""));
+          b.periodic.push_back({{a[0], c[0], d}});
+        }
+      for (unsigned int i = 1; i <= n_velocity_boundaries; ++i)
+        {
+          const std::string path = bc + "velocity " + std::to_string(i);
+          prm.enter_subsection("velocity " + std::to_string(i));
+          VelocityBoundary v;
+          v.ids = ids_of(prm.get("boundary ids"), path + "/boundary ids");
+          v.function        = expression(prm, "function", "constants", path);
+          v.waveform_file   = prm.get("waveform file");
+          v.waveform_column = prm.get_integer("waveform column");
+          v.waveform_periodic = prm.get_bool("waveform periodic");
+          prm.leave_subsection();
+          if (v.ids.empty())
+            {
+              if (!v.function.empty())
+                throw InputError("parameter '" + path + "/function' is set but 'boundary ids' "
+                                 "is empty");
+              continue;
+            }
+          if (v.function.empty())
+            throw InputError("parameter '" + path + "/function': the boundary ids of this "
+                             "subsection need a velocity function");
+          if (!v.waveform_file.empty())
+            {
+              std::filesystem::path p(v.waveform_file);
+              if (p.is_relative())
+                p = std::filesystem::path(scene_directory()) / p;
+              v.waveform_file = p.string();
+            }
+          b.velocity.push_back(v);
+        }
+      prm.leave_subsection();
+      // every id at most once
+      {
+        std::vector<std::pair<unsigned int, std::string>> all;
+        for (auto id : b.no_slip)
+          all.emplace_back(id, "no slip");
+        for (auto id : b.slip)
+          all.emplace_back(id, "slip");
+        for (auto id : b.traction_free)
+          all.emplace_back(id, "traction free");
+        for (const auto &p : b.periodic)
+          {
+            all.emplace_back(p[0], "periodic");
+            all.emplace_back(p[1], "periodic");
+          }
+        for (const auto &v : b.velocity)
+          for (auto id : v.ids)
+            all.emplace_back(id, "velocity");
+        for (std::size_t i = 0; i < all.size(); ++i)
+          for (std::size_t j = i + 1; j < all.size(); ++j)
+            if (all[i].first == all[j].first)
+              throw InputError("fluid/boundary conditions: boundary id " +
+                               std::to_string(all[i].first) + " is given twice ('" +
+                               all[i].second + "' and '" + all[j].second + "')");
+      }
+
+      auto &s = f.solver;
+      prm.enter_subsection("linear solvers");
+      s.momentum_preconditioner = prm.get("momentum preconditioner");
+      s.momentum_tolerance      = prm.get_double("momentum tolerance");
+      s.pressure_tolerance      = prm.get_double("pressure tolerance");
+      s.max_iterations          = prm.get_integer("maximum iterations");
+      s.preconditioner_rebuild_interval = prm.get_integer("preconditioner rebuild interval");
+      prm.leave_subsection();
+
+      auto &a = f.adaptation;
+      prm.enter_subsection("mesh adaptation");
+      a.enabled          = prm.get_bool("enable");
+      a.indicator        = prm.get("indicator");
+      a.interval         = prm.get_integer("interval");
+      a.refine_fraction  = prm.get_double("refine fraction");
+      a.coarsen_fraction = prm.get_double("coarsen fraction");
+      a.min_level        = prm.get_integer("minimum level");
+      a.max_level        = prm.get_integer("maximum level");
+      if (a.enabled && a.min_level > a.max_level)
+        throw InputError("fluid/mesh adaptation: minimum level exceeds maximum level");
+      if (a.refine_fraction + a.coarsen_fraction > 1)
+        throw InputError("fluid/mesh adaptation: refine + coarsen fractions exceed 1");
+      prm.leave_subsection();
+
+      auto &mo = f.monitors;
+      prm.enter_subsection("monitors");
+      mo.force_boundaries   = ids_of(prm.get("force boundaries"), "fluid/monitors/force boundaries");
+      mo.reference_velocity = prm.get_double("reference velocity");
+      mo.reference_length   = prm.get_double("reference length");
+      if (!(mo.reference_velocity > 0 && mo.reference_length > 0))
+        throw InputError("fluid/monitors: reference velocity and length must be > 0");
+      mo.pressure_points =
+        parse_points(prm.get("pressure points"), "fluid/monitors/pressure points", dim);
+      if (!mo.pressure_points.empty() && mo.pressure_points.size() != 2)
+        throw InputError("parameter 'fluid/monitors/pressure points': give exactly two points");
+      mo.velocity_points =
+        parse_points(prm.get("velocity points"), "fluid/monitors/velocity points", dim);
+      mo.interval = prm.get_integer("interval");
+      prm.leave_subsection();
+
+      prm.enter_subsection("output");
+      f.output.interval      = prm.get_integer("interval");
+      f.output.time_interval = prm.get_double("time interval");
+      f.output.subdivisions  = prm.get_integer("subdivisions");
+      prm.leave_subsection();
+
+      prm.enter_subsection("checks");
+      for (const auto &item : split(prm.get("values"), ';'))
+        {
+          const auto parts = split(item, ':');
+          if (parts.size() != 3)
+            throw InputError("parameter 'fluid/checks/values': entry '" + item +
+                             "' must read 'column : expected : tolerance'");
+          Check c;
+          c.column = parts[0];
+          for (const std::string r : {"max", "min"})
+            if (c.column.rfind(r + "(", 0) == 0 && c.column.back() == ')')
+              {
+                c.reduction = r;
+                c.column    = c.column.substr(r.size() + 1, c.column.size() - r.size() - 2);
+              }
+          c.expected  = parse_double(parts[1], "fluid/checks/values");
+          c.tolerance = parse_double(parts[2], "fluid/checks/values");
+          f.checks.push_back(c);
+        }
+      prm.leave_subsection();
+      prm.leave_subsection();
+      return f;
+    }
+  } // namespace fluid
+} // namespace valvefsi

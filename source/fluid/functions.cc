@@ -1,0 +1,419 @@
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/parameters.h>
+#include <valvefsi/fluid/functions.h>
+
+#include <deal.II/base/function_parser.h>
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace valvefsi
+{
+  namespace fluid
+  {
+    // ------------------------------------------------------------------ waveform
+    Waveform::Waveform(const std::string &file, const unsigned int column, const bool periodic)
+      : periodic(periodic)
+    {
+      std::ifstream in(file);
+      if (!in)
+        throw InputError(file + ": cannot open the waveform file");
+      std::string  line;
+      unsigned int line_number = 0;
+      while (std::getline(in, line))
+        {
+          ++line_number;
+          if (line.empty() || line[0] == '#')
+            continue;
+          const auto fields = split(line, ',');
+          if (fields.empty())
+            continue;
+          // a header row is a first row that does not start with a number
+          char *end = nullptr;
+          std::strtod(fields[0].c_str(), &end);
+          if (times.empty() && end == fields[0].c_str())
+            continue;
+          const std::string where = file + ":" + std::to_string(line_number);
+          if (fields.size() <= column)
+            throw InputError(where + ": no column " + std::to_string(column) + " in this row");
+          const double t = parse_double(fields[0], where);
+          const double v = parse_double(fields[column], where);
+          if (!times.empty() && !(t > times.back()))
+            throw InputError(where + ": times must increase");
+          times.push_back(t);
+          values.push_back(v);
+        }
+      if (times.size() < 2)
+        throw InputError(file + ": a waveform needs at least two rows of numbers");
+    }
+
+    double
+    Waveform::value(double t) const
+    {
+      if (periodic)
+        {
+          const double T = period();
+          t = times.front() + std::fmod(t - times.front(), T);
+          if (t < times.front())
+            t += T;
+        }
+      if (t <= times.front())
+        return values.front();
+      if (t >= times.back())
+        return values.back();
+      const auto   it = std::upper_bound(times.begin(), times.end(), t);
+      const auto   i  = static_cast<std::size_t>(it - times.begin());
+      const double s  = (t - times[i - 1]) / (times[i] - times[i - 1]);
+      return (1 - s) * values[i - 1] + s * values[i];
+    }
+
+    // ------------------------------------------------------------------ parsed functions
+    namespace
+    {
+      std::map<std::string, double>
+      parse_constants(const Expression &e)
+      {
+        std::map<std::string, double> c;
+        c["pi"] = M_PI;
+        for (const auto &item : split(e.constants, ','))
+          {
+            const auto eq = item.find('=');
+            if (eq == std::string::npos)
+              throw InputError("constants of '" + e.key + "': entry '" + item +
+                               "' must read 'name = value'");
+            const auto name = split(item.substr(0, eq), ' ');
+            if (name.size() != 1)
+              throw InputError("constants of '" + e.key + "': bad name in '" + item + "'");
+            c[name[0]] = parse_double(item.substr(eq + 1), e.key + " (constant " + name[0] + ")");
+          }
+        return c;
+      }
+
+      template <int dim>
+      class ScaledByWaveform : public dealii::Function<dim>
+      {
+      public:
+        ScaledByWaveform(std::unique_ptr<dealii::Function<dim>> f, Waveform w)
+          : dealii::Function<dim>(f->n_components)
+          , f(std::move(f))
+          , w(std::move(w))
+        {}
+        double
+        value(const dealii::Point<dim> &p, const unsigned int c) const override
+        {
+          f->set_time(this->get_time());
+          return w.value(this->get_time()) * f->value(p, c);
+        }
+        void
+        vector_value(const dealii::Point<dim> &p, dealii::Vector<double> &v) const override
+        {
+          f->set_time(this->get_time());
+          f->vector_value(p, v);
+          v *= w.value(this->get_time());
+        }
+
+      private:
+        std::unique_ptr<dealii::Function<dim>> f;
+        Waveform                               w;
+      };
+    } // namespace
+
+    template <int dim>
+    std::unique_ptr<dealii::Function<dim>>
+    make_function(const Expression &e, const unsigned int n_components)
+    {
+      if (e.empty())
+        return std::make_unique<dealii::Functions::ZeroFunction<dim>>(n_components);
+      std::vector<std::string> components;
+      {
+        // keep empty pieces out, but count separators faithfully
+        std::stringstream s(e.expression);
+        std::string       piece;
+        while (std::getline(s, piece, ';'))
+          components.push_back(piece);
+      }
+      if (components.size() != n_components)
+        throw InputError("parameter '" + e.key + "': '" + e.expression + "' has " +
+                         std::to_string(components.size()) + " components separated by ';', " +
+                         std::to_string(n_components) + " expected");
+      const std::string vars = dim == 2 ? "x,y,t" : "x,y,z,t";
+      auto              f    = std::make_unique<dealii::FunctionParser<dim>>(n_components);
+      try
+        {
+          f->initialize(vars, components, parse_constants(e), true);
+          // muParser compiles lazily: evaluate once so that errors surface now
+          f->set_time(0);
+          for (unsigned int c = 0; c < n_components; ++c)
+            f->value(dealii::Point<dim>(), c);
+        }
+      catch (const InputError &)
+        {
+          throw;
+        }
+      catch (const std::exception &x)
+        {
+          std::string msg = x.what();
+          const auto  pos = msg.find("Additional information:");
+          if (pos != std::string::npos)
+            msg = msg.substr(pos + 23);
+          while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
+            msg.pop_back();
+          throw InputError("parameter '" + e.key + "': cannot evaluate '" + e.expression +
+                           "' (variables " + vars + "):" + msg);
+        }
+      return f;
+    }
+
+    template <int dim>
+    std::unique_ptr<dealii::Function<dim>>
+    make_boundary_velocity(const VelocityBoundary &b)
+    {
+      auto f = make_function<dim>(b.function, dim);
+      if (b.waveform_file.empty())
+        return f;
+      return std::make_unique<ScaledByWaveform<dim>>(std::move(f),
+                                                     Waveform(b.waveform_file,
+                                                              b.waveform_column,
+                                                              b.waveform_periodic));
+    }
+
+    // ------------------------------------------------------------------ grids
+    namespace
+    {
+      /// One coordinate of the tank map: uniform (slope 1) on the region of interest, tanh
+      /// stretched outside with matching slope, so that spacing varies smoothly.
+      struct StretchedAxis
+      {
+        double a, b;        // region of interest in physical space
+        double lo, hi;      // domain ends
+        double beta;        // stretching strength
+        double e_lo, e_hi;  // extents of the stretched zones in the computational coordinate
+
+        StretchedAxis(double lo, double a, double b, double hi, double beta)
+          : a(a)
+          , b(b)
+          , lo(lo)
+          , hi(hi)
+          , beta(beta)
+        {
+          const double g = beta / (std::cosh(beta) * std::cosh(beta) * std::tanh(beta));
+          e_lo           = (a - lo) * g;
+          e_hi           = (hi - b) * g;
+        }
+        // computational coordinate xi in [a - e_lo, b + e_hi]
+        double
+        forward(const double xi) const
+        {
+          if (xi > b)
+            {
+              const double eta = std::min((xi - b) / e_hi, 1.0);
+              return b + (hi - b) * (1 - std::tanh(beta * (1 - eta)) / std::tanh(beta));
+            }
+          if (xi < a)
+            {
+              const double eta = std::min((a - xi) / e_lo, 1.0);
+              return a - (a - lo) * (1 - std::tanh(beta * (1 - eta)) / std::tanh(beta));
+            }
+          return xi;
+        }
+        double
+        backward(const double x) const
+        {
+          if (x > b)
+            {
+              const double r = std::clamp(1 - (x - b) / (hi - b), 0.0, 1.0);
+              return b + e_hi * (1 - std::atanh(r * std::tanh(beta)) / beta);
+            }
+          if (x < a)
+            {
+              const double r = std::clamp(1 - (a - x) / (a - lo), 0.0, 1.0);
+              return a - e_lo * (1 - std::atanh(r * std::tanh(beta)) / beta);
+            }
+          return x;
+        }
+      };
+
+      template <int dim>
+      class TankManifold : public dealii::ChartManifold<dim, dim, dim>
+      {
+      public:
+        explicit TankManifold(std::vector<StretchedAxis> axes)
+          : axes(std::move(axes))
+        {}
+        dealii::Point<dim>
+        pull_back(const dealii::Point<dim> &x) const override
+        {
+          dealii::Point<dim> xi;
+          for (unsigned int d = 0; d < dim; ++d)
+            xi[d] = axes[d].backward(x[d]);
+          return xi;
+        }
+        dealii::Point<dim>
+        push_forward(const dealii::Point<dim> &xi) const override
+        {
+          dealii::Point<dim> x;
+          for (unsigned int d = 0; d < dim; ++d)
+            x[d] = axes[d].forward(xi[d]);
+          return x;
+        }
+        std::unique_ptr<dealii::Manifold<dim, dim>>
+        clone() const override
+        {
+          return std::make_unique<TankManifold<dim>>(axes);
+        }
+
+      private:
+        std::vector<StretchedAxis> axes;
+      };
+
+      template <int dim>
+      void
+      read_grid_file(const std::string &file, dealii::Triangulation<dim> &tria)
+      {
+        dealii::GridIn<dim> in(tria);
+        const std::string   ext = std::filesystem::path(file).extension().string();
+        std::ifstream       stream(file);
+        if (!stream)
+          throw InputError(file + ": cannot open the mesh file");
+        try
+          {
+            if (ext == ".msh")
+              in.read_msh(stream);
+            else if (ext == ".inp" || ext == ".ucd")
+              in.read_ucd(stream);
+            else if (ext == ".vtk")
+              in.read_vtk(stream);
+            else
+              throw InputError(file + ": unknown mesh format '" + ext +
+                               "' (use .msh, .inp/.ucd or .vtk)");
+          }
+        catch (const InputError &)
+          {
+            throw;
+          }
+        catch (const std::exception &e)
+          {
+            std::string msg = e.what();
+            const auto  pos = msg.find("Additional information:");
+            if (pos != std::string::npos)
+              msg = msg.substr(pos + 23);
+            while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
+              msg.pop_back();
+            throw InputError(file + ": cannot read the mesh:" + msg);
+          }
+        if (tria.n_active_cells() == 0)
+          throw InputError(file + ": the mesh has no cells");
+      }
+    } // namespace
+
+    template <int dim>
+    std::string
+    make_fluid_grid(const MeshParameters &m, dealii::Triangulation<dim> &tria)
+    {
+      std::ostringstream description;
+      dealii::Point<dim> lower, upper;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          lower[d] = m.lower[d];
+          upper[d] = m.upper[d];
+        }
+      if (m.type == "hyper rectangle" || m.type == "cavity")
+        {
+          if (m.type == "cavity")
+            {
+              lower = dealii::Point<dim>();
+              for (unsigned int d = 0; d < dim; ++d)
+                upper[d] = 1;
+            }
+          std::vector<unsigned int> subdivisions(m.subdivisions.begin(),
+                                                 m.subdivisions.begin() + dim);
+          if (m.type == "cavity")
+            std::fill(subdivisions.begin(), subdivisions.end(), 1u);
+          dealii::GridGenerator::subdivided_hyper_rectangle(tria, subdivisions, lower, upper, true);
+          description << m.type;
+        }
+      else if (m.type == "tank")
+        {
+          std::vector<StretchedAxis> axes;
+          dealii::Point<dim>         xi_lower, xi_upper;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              axes.emplace_back(m.lower[d], m.roi_lower[d], m.roi_upper[d], m.upper[d],
+                                m.stretching);
+              xi_lower[d] = m.roi_lower[d] - axes[d].e_lo;
+              xi_upper[d] = m.roi_upper[d] + axes[d].e_hi;
+            }
+          std::vector<unsigned int> subdivisions(m.subdivisions.begin(),
+                                                 m.subdivisions.begin() + dim);
+          dealii::GridGenerator::subdivided_hyper_rectangle(tria, subdivisions, xi_lower, xi_upper,
+                                                            true);
+          TankManifold<dim> manifold(axes);
+          dealii::GridTools::transform([&](const dealii::Point<dim> &xi) {
+            return manifold.push_forward(xi);
+          },
+                                       tria);
+          tria.set_all_manifold_ids(0);
+          tria.set_manifold(0, manifold);
+          description << "tank (tanh stretching " << m.stretching << ")";
+        }
+      else if (m.type == "channel with cylinder")
+        {
+          dealii::GridGenerator::channel_with_cylinder(tria, m.shell_region_width, m.n_shells,
+                                                       m.skewness, true);
+          description << "channel with cylinder (DFG)";
+        }
+      else if (m.type == "pipe")
+        {
+          if constexpr (dim == 3)
+            {
+              dealii::GridGenerator::subdivided_cylinder(tria, m.axial_cells, m.radius,
+                                                         0.5 * m.length);
+              dealii::Tensor<1, dim> shift;
+              shift[0] = 0.5 * m.length;
+              dealii::GridTools::shift(shift, tria);
+              tria.set_all_manifold_ids(1);
+              for (const auto &cell : tria.active_cell_iterators())
+                for (const auto &face : cell->face_iterators())
+                  if (face->at_boundary() && face->boundary_id() == 0)
+                    face->set_all_manifold_ids(0);
+              tria.set_manifold(0, dealii::CylindricalManifold<dim>(0));
+              dealii::TransfiniteInterpolationManifold<dim> transfinite;
+              transfinite.initialize(tria);
+              tria.set_manifold(1, transfinite);
+              description << "pipe (radius " << m.radius << ", length " << m.length << ")";
+            }
+        }
+      else if (m.type == "file")
+        {
+          read_grid_file(m.file, tria);
+          description << "file " << std::filesystem::path(m.file).filename().string();
+        }
+      else
+        throw InputError("fluid/mesh/type: unknown type '" + m.type + "'");
+      description << ", " << m.initial_refinement << " global refinements";
+      return description.str();
+    }
+
+    template std::unique_ptr<dealii::Function<2>>
+    make_function<2>(const Expression &, unsigned int);
+    template std::unique_ptr<dealii::Function<3>>
+    make_function<3>(const Expression &, unsigned int);
+    template std::unique_ptr<dealii::Function<2>>
+    make_boundary_velocity<2>(const VelocityBoundary &);
+    template std::unique_ptr<dealii::Function<3>>
+    make_boundary_velocity<3>(const VelocityBoundary &);
+    template std::string
+    make_fluid_grid<2>(const MeshParameters &, dealii::Triangulation<2> &);
+    template std::string
+    make_fluid_grid<3>(const MeshParameters &, dealii::Triangulation<3> &);
+  } // namespace fluid
+} // namespace valvefsi
