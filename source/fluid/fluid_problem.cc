@@ -239,7 +239,7 @@ namespace valvefsi
         std::vector<std::string>
         monitor_columns() const
         {
-          std::vector<std::string> c = {"time", "step"};
+          std::vector<std::string> c = {"time", "step", "cells"};
           const char              *axis[] = {"x", "y", "z"};
           if (!parameters.monitors.force_boundaries.empty())
             {
@@ -269,7 +269,9 @@ namespace valvefsi
         monitor_row() const
         {
           const auto          q = solver.compute_quantities();
-          std::vector<double> r = {solver.time(), double(solver.step_number())};
+          std::vector<double> r = {solver.time(),
+                                   double(solver.step_number()),
+                                   double(solver.n_cells())};
           if (!parameters.monitors.force_boundaries.empty())
             {
               for (unsigned int d = 0; d < dim; ++d)

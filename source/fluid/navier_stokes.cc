@@ -500,7 +500,9 @@ namespace valvefsi
       constraints_u.set_zero(u);
       const double  rhs_norm = rhs.l2_norm();
       SolverControl control(parameters.solver.max_iterations,
-                            std::max(parameters.solver.momentum_tolerance * rhs_norm, 1e-300));
+                            std::max(parameters.solver.momentum_tolerance * rhs_norm, 1e-300),
+                            false,
+                            false);
       try
         {
           TrilinosWrappers::SolverGMRES::AdditionalData gmres_data(false, 50);
@@ -583,7 +585,9 @@ namespace valvefsi
       {
         SolverControl control(parameters.solver.max_iterations,
                               std::max(parameters.solver.pressure_tolerance * rhs_phi.l2_norm(),
-                                       1e-300));
+                                       1e-300),
+                              false,
+                              false);
         try
           {
             TrilinosWrappers::SolverCG cg(control);
@@ -600,7 +604,9 @@ namespace valvefsi
       constraints_phi.distribute(phi);
       {
         SolverControl control(parameters.solver.max_iterations,
-                              std::max(1e-12 * rhs_div.l2_norm(), 1e-300));
+                              std::max(1e-12 * rhs_div.l2_norm(), 1e-300),
+                              false,
+                              false);
         try
           {
             TrilinosWrappers::SolverCG cg(control);
