@@ -5,6 +5,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -161,6 +162,19 @@ namespace valvefsi
           declare_expression(prm, "pressure", "", "Exact kinematic pressure (compared after "
                                                    "removing the mean).");
           prm.declare_entry("constants", "", Anything(), "Constants of these expressions.");
+          prm.declare_entry("built-in",
+                            "none",
+                            Selection("none|womersley"),
+                            "A built-in exact solution instead of the expressions. womersley: "
+                            "flow driven by the pressure gradient -dp/dx = A cos(omega t), in a "
+                            "pipe of radius R around the x axis (3D, u = Re{A/(i omega) (1 - "
+                            "J0(i^1.5 alpha r/R)/J0(i^1.5 alpha)) e^(i omega t)}, alpha = R "
+                            "sqrt(omega/nu)) or between plates at y = -R, R (2D, cosh instead of "
+                            "J0). The gradient enters as the body force (set automatically if "
+                            "the body force is empty); the kinematic pressure is zero.");
+          prm.declare_entry("radius", "1", Double(0), "womersley: R.");
+          prm.declare_entry("amplitude", "1", Double(), "womersley: A [m/s^2].");
+          prm.declare_entry("angular frequency", "1", Double(0), "womersley: omega [1/s].");
           prm.leave_subsection();
 
           prm.enter_subsection("body force");
@@ -256,6 +270,20 @@ namespace valvefsi
           prm.declare_entry("velocity points", "", Anything(), "Points whose velocity is "
                                                                 "monitored.");
           prm.declare_entry("interval", "1", Integer(1), "Write a monitor row every N steps.");
+          prm.declare_entry("line samples",
+                            "",
+                            Anything(),
+                            "'name : x,y : x,y : n ; ...' straight lines sampled at n equidistant "
+                            "points into profile_<name>.csv (s, coordinates, velocity, pressure) "
+                            "whenever fields are written.");
+          prm.declare_entry("profile references",
+                            "",
+                            Anything(),
+                            "'line : component : file : coordinate column : value column ; ...' "
+                            "compares the component (ux, uy, uz or p) on a sampled line with a "
+                            "CSV table (file relative to the scene file; rows give a coordinate "
+                            "x, y or z along the line and the reference value); the monitor "
+                            "column dev_<line>_<component> is the maximum absolute deviation.");
           prm.leave_subsection();
 
           prm.enter_subsection("output");
@@ -272,9 +300,14 @@ namespace valvefsi
                             "",
                             Anything(),
                             "'column : expected : tolerance ; ...' with column a monitor column "
-                            "name, optionally 'max(column)' or 'min(column)' over the run; the "
+                            "name, optionally 'max(column)' or 'min(column)' over the rows from "
+                            "'start time' on, or 'strouhal(column)': the frequency of the "
+                            "column's oscillation (mean crossings from 'start time' on) times "
+                            "reference length / reference velocity of subsection monitors; the "
                             "final value otherwise. Relative tolerance (absolute if expected = 0). "
                             "A failed check exits with status 4.");
+          prm.declare_entry("start time", "0", Double(0), "Start of the window of max, min and "
+                                                           "strouhal checks.");
           prm.leave_subsection();
         }
         prm.leave_subsection();
@@ -390,6 +423,13 @@ namespace valvefsi
       prm.enter_subsection("exact solution");
       f.exact_velocity = expression(prm, "velocity", "constants", "fluid/exact solution");
       f.exact_pressure = expression(prm, "pressure", "constants", "fluid/exact solution");
+      f.exact_builtin       = prm.get("built-in");
+      f.womersley_radius    = prm.get_double("radius");
+      f.womersley_amplitude = prm.get_double("amplitude");
+      f.womersley_omega     = prm.get_double("angular frequency");
+      if (f.exact_builtin != "none" && !(f.exact_velocity.empty() && f.exact_pressure.empty()))
+        throw InputError("fluid/exact solution: give either 'built-in' or the expressions, not "
+                         "both");
       prm.leave_subsection();
       if (f.initial_velocity.empty() && !f.exact_velocity.empty())
         f.initial_velocity = f.exact_velocity;
@@ -398,6 +438,15 @@ namespace valvefsi
       prm.enter_subsection("body force");
       f.body_force = expression(prm, "function", "constants", "fluid/body force");
       prm.leave_subsection();
+      if (f.exact_builtin == "womersley" && f.body_force.empty())
+        {
+          f.body_force.expression = "A*cos(omega*t)";
+          for (unsigned int d = 1; d < dim; ++d)
+            f.body_force.expression += "; 0";
+          f.body_force.constants = "A = " + std::to_string(f.womersley_amplitude) +
+                                   ", omega = " + std::to_string(f.womersley_omega);
+          f.body_force.key = "fluid/body force/function";
+        }
 
       auto &b = f.boundaries;
       prm.enter_subsection("boundary conditions");
@@ -515,6 +564,49 @@ namespace valvefsi
       mo.velocity_points =
         parse_points(prm.get("velocity points"), "fluid/monitors/velocity points", dim);
       mo.interval = prm.get_integer("interval");
+      for (const auto &item : split(prm.get("line samples"), ';'))
+        {
+          const std::string key   = "fluid/monitors/line samples";
+          const auto        parts = split(item, ':');
+          if (parts.size() != 4)
+            throw InputError("parameter '" + key + "': entry '" + item +
+                             "' must read 'name : point : point : number of points'");
+          MonitorParameters::Line line;
+          line.name = parts[0];
+          line.a    = parse_points(parts[1], key, dim)[0];
+          line.b    = parse_points(parts[2], key, dim)[0];
+          const double n = parse_double(parts[3], key);
+          if (n < 2 || n != std::floor(n))
+            throw InputError("parameter '" + key + "': entry '" + item +
+                             "' needs an integer number of points >= 2");
+          line.n_points = static_cast<unsigned int>(n);
+          mo.lines.push_back(line);
+        }
+      for (const auto &item : split(prm.get("profile references"), ';'))
+        {
+          const std::string key   = "fluid/monitors/profile references";
+          const auto        parts = split(item, ':');
+          if (parts.size() != 5)
+            throw InputError("parameter '" + key + "': entry '" + item +
+                             "' must read 'line : component : file : coordinate column : value "
+                             "column'");
+          MonitorParameters::ProfileReference r{parts[0], parts[1], parts[2], parts[3], parts[4]};
+          if (std::none_of(mo.lines.begin(), mo.lines.end(), [&](const auto &l) {
+                return l.name == r.line;
+              }))
+            throw InputError("parameter '" + key + "': no line sample named '" + r.line + "'");
+          if (r.component != "ux" && r.component != "uy" && r.component != "uz" &&
+              r.component != "p")
+            throw InputError("parameter '" + key + "': component '" + r.component +
+                             "' is not ux, uy, uz or p");
+          std::filesystem::path f(r.file);
+          if (f.is_relative())
+            f = std::filesystem::path(scene_directory()) / f;
+          r.file = f.string();
+          if (!std::filesystem::exists(r.file))
+            throw InputError("parameter '" + key + "': " + r.file + ": no such file");
+          mo.references.push_back(r);
+        }
       prm.leave_subsection();
 
       prm.enter_subsection("output");
@@ -532,7 +624,7 @@ namespace valvefsi
                              "' must read 'column : expected : tolerance'");
           Check c;
           c.column = parts[0];
-          for (const std::string r : {"max", "min"})
+          for (const std::string r : {"max", "min", "strouhal"})
             if (c.column.rfind(r + "(", 0) == 0 && c.column.back() == ')')
               {
                 c.reduction = r;
@@ -542,6 +634,7 @@ namespace valvefsi
           c.tolerance = parse_double(parts[2], "fluid/checks/values");
           f.checks.push_back(c);
         }
+      f.check_start_time = prm.get_double("start time");
       prm.leave_subsection();
       prm.leave_subsection();
       return f;

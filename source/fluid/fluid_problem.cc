@@ -2,6 +2,7 @@
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/output.h>
 #include <valvefsi/core/problem.h>
+#include <valvefsi/fluid/functions.h>
 #include <valvefsi/fluid/navier_stokes.h>
 
 #include <deal.II/base/mpi.h>
@@ -12,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -37,6 +39,27 @@ namespace valvefsi
         return s.str();
       }
 
+      /// Frequency of an oscillating signal from its upward crossings of the mean (linear
+      /// interpolation between samples); NaN with fewer than two crossings.
+      double
+      oscillation_frequency(const std::vector<double> &t, const std::vector<double> &v)
+      {
+        if (v.size() < 3)
+          return std::numeric_limits<double>::quiet_NaN();
+        double mean = 0;
+        for (const double x : v)
+          mean += x;
+        mean /= v.size();
+        std::vector<double> crossings;
+        for (std::size_t i = 1; i < v.size(); ++i)
+          if (v[i - 1] < mean && v[i] >= mean)
+            crossings.push_back(t[i - 1] +
+                                (mean - v[i - 1]) / (v[i] - v[i - 1]) * (t[i] - t[i - 1]));
+        if (crossings.size() < 2)
+          return std::numeric_limits<double>::quiet_NaN();
+        return (crossings.size() - 1) / (crossings.back() - crossings.front());
+      }
+
       template <int dim>
       class Driver : public DriverBase
       {
@@ -50,6 +73,8 @@ namespace valvefsi
             pressure_points.emplace_back(to_point(x));
           for (const auto &x : parameters.monitors.velocity_points)
             velocity_points.emplace_back(to_point(x));
+          for (const auto &r : parameters.monitors.references)
+            references.push_back(load_reference(r));
           // every checked column must exist
           const auto columns = monitor_columns();
           for (const auto &c : parameters.checks)
@@ -90,12 +115,15 @@ namespace valvefsi
             csv = std::make_unique<CsvMonitor>(context.output_directory + "/monitor.csv", columns);
           PvdSeries pvd(context.output_directory + "/fluid.pvd");
           unsigned int output_index = 0;
+          double       last_output_time = 0;
           double       next_output_time = parameters.output.time_interval;
           const auto   write_fields = [&]() {
             const std::string name =
               solver.write_output(context.output_directory, "fluid", output_index++);
+            last_output_time = solver.time();
             if (context.is_root)
               pvd.add(solver.time(), name);
+            write_profiles(context);
           };
           write_fields();
 
@@ -123,7 +151,8 @@ namespace valvefsi
                 }
               catch (const SolverError &e)
                 {
-                  throw SolverError(std::string(e.what()) + ". Fields written up to t = " +
+                  throw SolverError(std::string(e.what()) + ". The fields written last (t = " +
+                                    format(last_output_time) + ") and the monitor rows up to t = " +
                                     format(solver.time()) + " stay in " +
                                     context.output_directory);
                 }
@@ -179,10 +208,27 @@ namespace valvefsi
           std::vector<std::string> failures;
           for (const auto &c : parameters.checks)
             {
-              const auto  &values = history[c.column];
-              const double v = c.reduction == "max" ? *std::max_element(values.begin(), values.end()) :
-                               c.reduction == "min" ? *std::min_element(values.begin(), values.end()) :
-                                                      values.back();
+              const auto          &times = history["time"];
+              const auto          &all   = history[c.column];
+              std::vector<double>  window_t, window;
+              for (std::size_t i = 0; i < all.size(); ++i)
+                if (times[i] >= parameters.check_start_time - 1e-12)
+                  {
+                    window_t.push_back(times[i]);
+                    window.push_back(all[i]);
+                  }
+              double v = std::numeric_limits<double>::quiet_NaN();
+              if (c.reduction == "final")
+                v = all.back();
+              else if (window.empty())
+                v = std::numeric_limits<double>::quiet_NaN();
+              else if (c.reduction == "max")
+                v = *std::max_element(window.begin(), window.end());
+              else if (c.reduction == "min")
+                v = *std::min_element(window.begin(), window.end());
+              else
+                v = oscillation_frequency(window_t, window) *
+                    parameters.monitors.reference_length / parameters.monitors.reference_velocity;
               const double err = c.expected != 0 ? std::abs(v - c.expected) / std::abs(c.expected) :
                                                    std::abs(v);
               const bool   ok  = std::isfinite(v) && err <= c.tolerance;
@@ -236,6 +282,17 @@ namespace valvefsi
           return p;
         }
 
+        bool
+        has_exact() const
+        {
+          return !parameters.exact_velocity.empty() || parameters.exact_builtin != "none";
+        }
+        bool
+        has_exact_pressure() const
+        {
+          return !parameters.exact_pressure.empty() || parameters.exact_builtin != "none";
+        }
+
         std::vector<std::string>
         monitor_columns() const
         {
@@ -253,14 +310,17 @@ namespace valvefsi
           for (unsigned int i = 0; i < velocity_points.size(); ++i)
             for (unsigned int d = 0; d < dim; ++d)
               c.push_back("u" + std::string(axis[d]) + "_" + std::to_string(i + 1));
+          for (const auto &r : references)
+            c.push_back("dev_" + r.line + "_" + r.component_name);
           for (const char *name : {"kinetic_energy", "enstrophy", "divergence_l2", "max_cfl"})
             c.push_back(name);
-          if (!parameters.exact_velocity.empty())
+          if (has_exact())
             {
               c.push_back("velocity_error");
               c.push_back("relative_velocity_error");
+              c.push_back("max_velocity_error");
             }
-          if (!parameters.exact_pressure.empty())
+          if (has_exact_pressure())
             c.push_back("pressure_error");
           return c;
         }
@@ -291,23 +351,120 @@ namespace valvefsi
             for (const auto &v : solver.point_values(velocity_points))
               for (unsigned int d = 0; d < dim; ++d)
                 r.push_back(v[d]);
+          for (const auto &ref : references)
+            {
+              const auto values = solver.point_values(ref.points);
+              double     dev    = 0;
+              for (std::size_t i = 0; i < values.size(); ++i)
+                dev = std::max(dev, std::abs(values[i][ref.component] - ref.values[i]));
+              r.push_back(dev);
+            }
           r.push_back(q.kinetic_energy);
           r.push_back(q.enstrophy);
           r.push_back(q.divergence_l2);
           r.push_back(q.max_cfl);
-          if (!parameters.exact_velocity.empty())
+          if (has_exact())
             {
               r.push_back(q.velocity_error);
               r.push_back(q.exact_velocity_norm > 0 ? q.velocity_error / q.exact_velocity_norm :
                                                       q.velocity_error);
+              r.push_back(q.max_velocity_error);
             }
-          if (!parameters.exact_pressure.empty())
+          if (has_exact_pressure())
             r.push_back(q.pressure_error);
           return r;
         }
 
+        struct Reference
+        {
+          std::string                     line, component_name;
+          unsigned int                    component = 0;
+          std::vector<dealii::Point<dim>> points;
+          std::vector<double>             values;
+        };
+
+        Reference
+        load_reference(const MonitorParameters::ProfileReference &r) const
+        {
+          const std::string key   = "fluid/monitors/profile references";
+          const auto        table = read_csv_table(r.file);
+          for (const auto &column : {r.coordinate_column, r.value_column})
+            if (table.count(column) == 0)
+              throw InputError("parameter '" + key + "': " + r.file + " has no column '" +
+                               column + "'");
+          const std::string &axis_name = r.coordinate_column;
+          const unsigned int axis = axis_name == "x" ? 0 : axis_name == "y" ? 1 :
+                                    axis_name == "z" ? 2 : 99;
+          if (axis >= dim)
+            throw InputError("parameter '" + key + "': the coordinate column must be named x, y" +
+                             std::string(dim == 3 ? " or z" : "") + " (got '" + axis_name + "')");
+          const auto line = std::find_if(parameters.monitors.lines.begin(),
+                                         parameters.monitors.lines.end(),
+                                         [&](const auto &l) { return l.name == r.line; });
+          const auto a = to_point(line->a), b = to_point(line->b);
+          if (std::abs(b[axis] - a[axis]) < 1e-14)
+            throw InputError("parameter '" + key + "': line '" + r.line +
+                             "' does not advance along " + axis_name);
+          Reference ref;
+          ref.line      = r.line;
+          ref.component = r.component == "ux" ? 0 : r.component == "uy" ? 1 :
+                          r.component == "uz" ? 2 : dim;
+          if (ref.component > dim)
+            throw InputError("parameter '" + key + "': no component " + r.component + " in 2D");
+          ref.component_name = r.component;
+          const auto &coordinates = table.at(r.coordinate_column);
+          const auto &values      = table.at(r.value_column);
+          for (std::size_t i = 0; i < coordinates.size(); ++i)
+            {
+              const double t = (coordinates[i] - a[axis]) / (b[axis] - a[axis]);
+              if (t < -1e-12 || t > 1 + 1e-12)
+                continue;
+              ref.points.push_back(a + t * (b - a));
+              ref.values.push_back(values[i]);
+            }
+          if (ref.points.empty())
+            throw InputError("parameter '" + key + "': no row of " + r.file +
+                             " lies on line '" + r.line + "'");
+          return ref;
+        }
+
+        void
+        write_profiles(const RunContext &context) const
+        {
+          for (const auto &line : parameters.monitors.lines)
+            {
+              const auto a = to_point(line.a), b = to_point(line.b);
+              std::vector<dealii::Point<dim>> points;
+              for (unsigned int i = 0; i < line.n_points; ++i)
+                points.push_back(a + (double(i) / (line.n_points - 1)) * (b - a));
+              const auto values = solver.point_values(points);
+              if (!context.is_root)
+                continue;
+              std::ostringstream s;
+              s << std::setprecision(10) << "s";
+              const char *axis[] = {"x", "y", "z"};
+              for (unsigned int d = 0; d < dim; ++d)
+                s << "," << axis[d];
+              for (unsigned int d = 0; d < dim; ++d)
+                s << ",u" << axis[d];
+              s << ",p\n";
+              for (unsigned int i = 0; i < points.size(); ++i)
+                {
+                  s << (points[i] - a).norm();
+                  for (unsigned int d = 0; d < dim; ++d)
+                    s << "," << points[i][d];
+                  for (unsigned int d = 0; d <= dim; ++d)
+                    s << "," << values[i][d];
+                  s << "\n";
+                }
+              write_file_atomically(context.output_directory + "/profile_" + line.name + ".csv",
+                                    s.str());
+            }
+        }
+
         FluidParameters                 parameters;
         NavierStokes<dim>               solver;
+        std::vector<Reference>          references;
         std::vector<dealii::Point<dim>> pressure_points, velocity_points;
       };
     } // namespace

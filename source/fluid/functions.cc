@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -74,6 +75,42 @@ namespace valvefsi
       const auto   i  = static_cast<std::size_t>(it - times.begin());
       const double s  = (t - times[i - 1]) / (times[i] - times[i - 1]);
       return (1 - s) * values[i - 1] + s * values[i];
+    }
+
+    std::map<std::string, std::vector<double>>
+    read_csv_table(const std::string &file)
+    {
+      std::ifstream in(file);
+      if (!in)
+        throw InputError(file + ": cannot open the table");
+      std::vector<std::string>                   names;
+      std::map<std::string, std::vector<double>> table;
+      std::string                                line;
+      unsigned int                               line_number = 0;
+      while (std::getline(in, line))
+        {
+          ++line_number;
+          if (line.empty() || line[0] == '#')
+            continue;
+          const auto fields = split(line, ',');
+          if (fields.empty())
+            continue;
+          if (names.empty())
+            {
+              names = fields;
+              continue;
+            }
+          if (fields.size() != names.size())
+            throw InputError(file + ":" + std::to_string(line_number) + ": " +
+                             std::to_string(fields.size()) + " fields, the header has " +
+                             std::to_string(names.size()));
+          for (std::size_t i = 0; i < fields.size(); ++i)
+            table[names[i]].push_back(
+              parse_double(fields[i], file + ":" + std::to_string(line_number)));
+        }
+      if (table.empty())
+        throw InputError(file + ": no data rows");
+      return table;
     }
 
     // ------------------------------------------------------------------ parsed functions
@@ -171,6 +208,80 @@ namespace valvefsi
                            "' (variables " + vars + "):" + msg);
         }
       return f;
+    }
+
+    namespace
+    {
+      /// Bessel J0 of a complex argument by its power series (|z| < 30 keeps the cancellation
+      /// below 1e-4 relative; the Womersley numbers of blood vessels are below 25).
+      std::complex<double>
+      bessel_j0(const std::complex<double> z)
+      {
+        const std::complex<double> q = -0.25 * z * z;
+        std::complex<double>       term(1, 0), sum(1, 0);
+        for (int k = 1; k < 200; ++k)
+          {
+            term *= q / double(k * k);
+            sum += term;
+            if (std::abs(term) < 1e-17 * std::abs(sum))
+              break;
+          }
+        return sum;
+      }
+
+      template <int dim>
+      class Womersley : public dealii::Function<dim>
+      {
+      public:
+        Womersley(double R, double A, double omega, double nu)
+          : dealii::Function<dim>(dim)
+          , R(R)
+          , A(A)
+          , omega(omega)
+        {
+          const double               alpha = R * std::sqrt(omega / nu);
+          const std::complex<double> i(0, 1);
+          // pipe: lambda = i^(3/2) alpha / R, channel: kappa = sqrt(i omega / nu)
+          lambda = std::exp(i * (0.75 * M_PI)) * alpha / R;
+          kappa  = std::sqrt(i * omega / nu);
+          wall   = dim == 3 ? bessel_j0(lambda * R) : std::cosh(kappa * R);
+        }
+        double
+        value(const dealii::Point<dim> &p, const unsigned int c) const override
+        {
+          if (c != 0)
+            return 0;
+          const std::complex<double> i(0, 1);
+          std::complex<double>       shape;
+          if (dim == 3)
+            {
+              const double r = std::sqrt(p[1] * p[1] + p[2] * p[2]);
+              shape          = bessel_j0(lambda * r) / wall;
+            }
+          else
+            shape = std::cosh(kappa * p[1]) / wall;
+          const std::complex<double> U = A / (i * omega) * (1.0 - shape);
+          return std::real(U * std::exp(i * omega * this->get_time()));
+        }
+
+      private:
+        double               R, A, omega;
+        std::complex<double> lambda, kappa, wall;
+      };
+    } // namespace
+
+    template <int dim>
+    std::unique_ptr<dealii::Function<dim>>
+    make_womersley_solution(const double radius,
+                            const double amplitude,
+                            const double omega,
+                            const double nu)
+    {
+      if (radius * std::sqrt(omega / nu) > 30)
+        throw InputError("fluid/exact solution: Womersley number R sqrt(omega/nu) = " +
+                         std::to_string(radius * std::sqrt(omega / nu)) +
+                         " exceeds 30, where the series of J0 loses accuracy");
+      return std::make_unique<Womersley<dim>>(radius, amplitude, omega, nu);
     }
 
     template <int dim>
@@ -407,6 +518,10 @@ namespace valvefsi
     make_function<2>(const Expression &, unsigned int);
     template std::unique_ptr<dealii::Function<3>>
     make_function<3>(const Expression &, unsigned int);
+    template std::unique_ptr<dealii::Function<2>>
+    make_womersley_solution<2>(double, double, double, double);
+    template std::unique_ptr<dealii::Function<3>>
+    make_womersley_solution<3>(double, double, double, double);
     template std::unique_ptr<dealii::Function<2>>
     make_boundary_velocity<2>(const VelocityBoundary &);
     template std::unique_ptr<dealii::Function<3>>

@@ -63,6 +63,14 @@ namespace valvefsi
       exact_pressure = parameters.exact_pressure.empty() ?
                          nullptr :
                          make_function<dim>(parameters.exact_pressure, 1);
+      if (parameters.exact_builtin == "womersley")
+        {
+          exact_velocity = make_womersley_solution<dim>(parameters.womersley_radius,
+                                                        parameters.womersley_amplitude,
+                                                        parameters.womersley_omega,
+                                                        parameters.viscosity);
+          exact_pressure = std::make_unique<Functions::ZeroFunction<dim>>(1);
+        }
       for (const auto &b : parameters.boundaries.velocity)
         boundary_velocity.push_back(make_boundary_velocity<dim>(b));
       // the initial condition is checked here too
@@ -243,7 +251,7 @@ namespace valvefsi
       momentum_preconditioner.reset();
       steps_since_amg = 0;
 
-      for (auto *v : {&u_n, &u_nm1})
+      for (auto *v : {&u_n, &u_nm1, &u_nm2})
         v->reinit(owned_u, relevant_u, communicator);
       for (auto *v : {&p_n, &phi_n, &phi_nm1})
         v->reinit(owned_p, relevant_p, communicator);
@@ -323,13 +331,18 @@ namespace valvefsi
       u0->set_time(0);
       p0->set_time(0);
       TrilinosWrappers::MPI::Vector u(owned_u, communicator), p(owned_p, communicator);
-      VectorTools::interpolate(mapping, dof_u, *u0, u);
+      // a built-in exact solution is also the initial state unless one is given
+      const bool builtin_start = parameters.initial_velocity.empty() && exact_velocity;
+      if (builtin_start)
+        exact_velocity->set_time(0);
+      VectorTools::interpolate(mapping, dof_u, builtin_start ? *exact_velocity : *u0, u);
       VectorTools::interpolate(mapping, dof_p, *p0, p);
       // the Dirichlet data at t = 0 win over the initial field on the boundary
       constraints_u.distribute(u);
       constraints_p.distribute(p);
       u_n   = u;
       u_nm1 = u;
+      u_nm2 = u;
       p_n   = p;
       phi_n   = 0;
       phi_nm1 = 0;
@@ -528,6 +541,7 @@ namespace valvefsi
         const double umax = u.linfty_norm();
         last_relative_change = umax > 0 ? change.linfty_norm() / (dt * umax) : 0;
       }
+      u_nm2 = u_nm1;
       u_nm1 = u_n;
       u_n   = u;
     }
@@ -723,7 +737,7 @@ namespace valvefsi
 
       parallel::distributed::SolutionTransfer<dim, TrilinosWrappers::MPI::Vector> transfer_u(dof_u),
         transfer_p(dof_p);
-      std::vector<const TrilinosWrappers::MPI::Vector *> in_u = {&u_n, &u_nm1};
+      std::vector<const TrilinosWrappers::MPI::Vector *> in_u = {&u_n, &u_nm1, &u_nm2};
       std::vector<const TrilinosWrappers::MPI::Vector *> in_p = {&p_n, &phi_n, &phi_nm1};
       triangulation.prepare_coarsening_and_refinement();
       transfer_u.prepare_for_coarsening_and_refinement(in_u);
@@ -732,10 +746,11 @@ namespace valvefsi
 
       setup_dofs();
       // the constraints of setup_dofs are those of t^n: right for the transferred fields
-      TrilinosWrappers::MPI::Vector u0(owned_u, communicator), u1(owned_u, communicator);
+      TrilinosWrappers::MPI::Vector u0(owned_u, communicator), u1(owned_u, communicator),
+        u2(owned_u, communicator);
       TrilinosWrappers::MPI::Vector q0(owned_p, communicator), q1(owned_p, communicator),
         q2(owned_p, communicator);
-      std::vector<TrilinosWrappers::MPI::Vector *> out_u = {&u0, &u1};
+      std::vector<TrilinosWrappers::MPI::Vector *> out_u = {&u0, &u1, &u2};
       std::vector<TrilinosWrappers::MPI::Vector *> out_p = {&q0, &q1, &q2};
       transfer_u.interpolate(out_u);
       transfer_p.interpolate(out_p);
@@ -746,6 +761,7 @@ namespace valvefsi
       constraints_phi.distribute(q2);
       u_n     = u0;
       u_nm1   = u1;
+      u_nm2   = u2;
       p_n     = q0;
       phi_n   = q1;
       phi_nm1 = q2;
@@ -777,7 +793,7 @@ namespace valvefsi
       const double                     nu = parameters.viscosity;
 
       double local[8] = {0, 0, 0, 0, 0, 0, 0, 0}; // E, enstrophy, div^2, eu^2, ep^2, ep, vol, |u_ex|^2
-      double umax = 0, cfl = 0;
+      double umax = 0, cfl = 0, max_error = 0;
       Tensor<1, dim> force;
       if (exact_velocity)
         exact_velocity->set_time(current_time);
@@ -785,6 +801,7 @@ namespace valvefsi
         exact_pressure->set_time(current_time);
       body_force->set_time(current_time);
       const bool have_history = step > 0;
+      const bool bdf2         = parameters.time.scheme == "bdf2";
 
       for (const auto &cell : dof_u.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -819,6 +836,7 @@ namespace valvefsi
                         n2 += exact_u[q][d] * exact_u[q][d];
                       }
                     local[3] += e2 * JxW;
+                    max_error = std::max(max_error, std::sqrt(e2));
                     local[7] += n2 * JxW;
                   }
                 if (exact_pressure)
@@ -846,6 +864,7 @@ namespace valvefsi
                 if (!touches)
                   continue;
                 fe[velocity].get_function_values(u_nm1, un1);
+                fe[velocity].get_function_values(u_nm2, un2);
                 body_force->vector_value_list(fe.get_quadrature_points(), f);
                 for (unsigned int d = 0; d < dim; ++d)
                   {
@@ -855,11 +874,11 @@ namespace valvefsi
                     double F = 0;
                     for (unsigned int q = 0; q < nq; ++q)
                       {
-                        // first-order difference of the last step: the force is used at
-                        // steady state or sampled in time where O(dt) is below the
-                        // reference precision
+                        // the time derivative of the scheme: BDF2 once two steps exist
                         const Tensor<1, dim> dudt =
-                          have_history ? (u[q] - un1[q]) / dt : Tensor<1, dim>();
+                          step >= 2 && bdf2 ? (1.5 * u[q] - 2.0 * un1[q] + 0.5 * un2[q]) / dt :
+                          have_history      ? (u[q] - un1[q]) / dt :
+                                              Tensor<1, dim>();
                         Tensor<1, dim> fq;
                         for (unsigned int k = 0; k < dim; ++k)
                           fq[k] = f[q][k];
@@ -885,6 +904,7 @@ namespace valvefsi
         {
           r.velocity_error      = std::sqrt(local[3]);
           r.exact_velocity_norm = std::sqrt(local[7]);
+          r.max_velocity_error  = Utilities::MPI::max(max_error, communicator);
         }
       if (exact_pressure)
         r.pressure_error = std::sqrt(std::max(local[4] - local[5] * local[5] / local[6], 0.0));

@@ -102,6 +102,19 @@ namespace valvefsi
       std::vector<std::vector<double>> pressure_points; // p(a) - p(b): exactly two points
       std::vector<std::vector<double>> velocity_points;
       unsigned int                     interval = 1;
+      struct Line
+      {
+        std::string         name;
+        std::vector<double> a, b;
+        unsigned int        n_points = 101;
+      };
+      std::vector<Line> lines; // sampled into profile_<name>.csv at every field output
+      struct ProfileReference
+      {
+        std::string line, component; // ux, uy, uz or p
+        std::string file, coordinate_column, value_column;
+      };
+      std::vector<ProfileReference> references; // column dev_<line>_<component>: max |u - ref|
     };
 
     struct OutputParameters
@@ -114,7 +127,7 @@ namespace valvefsi
     struct Check
     {
       std::string column;
-      std::string reduction = "final"; // final | max | min
+      std::string reduction = "final"; // final | max | min | strouhal
       double      expected  = 0;
       double      tolerance = 0; // relative; absolute if expected == 0
     };
@@ -135,8 +148,13 @@ namespace valvefsi
       OutputParameters     output;
       Expression           initial_velocity, initial_pressure;
       Expression           exact_velocity, exact_pressure;
+      // built-in exact solutions: "womersley" (pulsatile flow driven by -dp/dx = A cos(omega t):
+      // pipe of radius R along x in 3D, channel |y| < R in 2D)
+      std::string exact_builtin = "none";
+      double      womersley_radius = 1, womersley_amplitude = 1, womersley_omega = 1;
       Expression           body_force;
       std::vector<Check>   checks;
+      double               check_start_time = 0; // max/min/strouhal use rows with t >= this
     };
 
     void

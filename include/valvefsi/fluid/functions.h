@@ -7,6 +7,7 @@
 #include <deal.II/base/function.h>
 #include <deal.II/grid/tria.h>
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,12 +35,22 @@ namespace valvefsi
       bool                periodic;
     };
 
+    /// Named columns of a CSV file with a header row (lines starting with '#' are comments).
+    std::map<std::string, std::vector<double>>
+    read_csv_table(const std::string &file);
+
     /// A muParser function of x, y, (z), t with @p n_components components; the expression is
     /// checked here (syntax, number of components, one evaluation), errors name the parameter.
     /// An empty expression gives the zero function.
     template <int dim>
     std::unique_ptr<dealii::Function<dim>>
     make_function(const Expression &e, unsigned int n_components);
+
+    /// Womersley's pulsatile flow (see 'fluid/exact solution/built-in'): a pipe around the x
+    /// axis in 3D, a channel |y| < R in 2D; velocity components only.
+    template <int dim>
+    std::unique_ptr<dealii::Function<dim>>
+    make_womersley_solution(double radius, double amplitude, double omega, double nu);
 
     /// The Dirichlet velocity of a boundary: the function times the waveform (if any).
     template <int dim>

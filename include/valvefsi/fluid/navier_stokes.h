@@ -51,6 +51,7 @@ namespace valvefsi
       double max_cfl        = 0;   // max over cells of dt |u| / h, h = cell diameter / degree
       double velocity_error = -1, pressure_error = -1; // L2 errors against the exact solution
       double exact_velocity_norm = -1;
+      double max_velocity_error  = -1; // max over quadrature points of |u - u_exact|
     };
 
     template <int dim>
@@ -162,9 +163,10 @@ namespace valvefsi
       dealii::TrilinosWrappers::PreconditionJacobi                mass_jacobi;
       unsigned int                                                steps_since_amg = 0;
 
-      // time levels (ghosted): u~^n, u~^{n-1}, p^n, phi^n, phi^{n-1}; psi = c phi is the
+      // time levels (ghosted): u~^n, u~^{n-1}, u~^{n-2} (force monitor), p^n, phi^n, phi^{n-1};
+      // psi = c phi is the
       // velocity correction u^n = u~^n - grad psi^n with c = dt (BDF1) or 2dt/3 (BDF2)
-      dealii::TrilinosWrappers::MPI::Vector u_n, u_nm1, p_n, phi_n, phi_nm1;
+      dealii::TrilinosWrappers::MPI::Vector u_n, u_nm1, u_nm2, p_n, phi_n, phi_nm1;
       double psi_factor_n = 0, psi_factor_nm1 = 0;
       // force test functions: 1 in component d at the DoFs of the force boundaries
       std::vector<dealii::TrilinosWrappers::MPI::Vector> force_indicator;
