@@ -128,6 +128,13 @@ namespace valvefsi
                                                                   "around the cylinder.");
           prm.declare_entry("skewness", "2", Double(0), "channel with cylinder: concentration of "
                                                          "the shells at the cylinder.");
+          prm.declare_entry("cylinder position",
+                            "0.2",
+                            Double(0.15, 1.5),
+                            "channel with cylinder: x of the cylinder centre. deal.II builds the "
+                            "2D benchmark geometry (centre 0.2, length 2.2); a larger value "
+                            "stretches the inflow part and lengthens the channel by the same "
+                            "amount (0.5 gives the 3D benchmark channel of length 2.5).");
           prm.leave_subsection();
 
           prm.enter_subsection("time stepping");
@@ -283,7 +290,7 @@ namespace valvefsi
                             "compares the component (ux, uy, uz or p) on a sampled line with a "
                             "CSV table (file relative to the scene file; rows give a coordinate "
                             "x, y or z along the line and the reference value); the monitor "
-                            "column dev_<line>_<component> is the maximum absolute deviation.");
+                            "column dev_<line>_<value column> is the maximum absolute deviation.");
           prm.leave_subsection();
 
           prm.enter_subsection("output");
@@ -390,6 +397,7 @@ namespace valvefsi
       m.shell_region_width = prm.get_double("shell region width");
       m.n_shells           = prm.get_integer("number of shells");
       m.skewness           = prm.get_double("skewness");
+      m.cylinder_x         = prm.get_double("cylinder position");
       if (m.type == "pipe" && dim != 3)
         throw InputError("fluid/mesh/type = pipe needs dimension = 3");
       if (m.type == "file")

@@ -311,7 +311,7 @@ namespace valvefsi
             for (unsigned int d = 0; d < dim; ++d)
               c.push_back("u" + std::string(axis[d]) + "_" + std::to_string(i + 1));
           for (const auto &r : references)
-            c.push_back("dev_" + r.line + "_" + r.component_name);
+            c.push_back("dev_" + r.line + "_" + r.value_column);
           for (const char *name : {"kinetic_energy", "enstrophy", "divergence_l2", "max_cfl"})
             c.push_back(name);
           if (has_exact())
@@ -377,7 +377,7 @@ namespace valvefsi
 
         struct Reference
         {
-          std::string                     line, component_name;
+          std::string                     line, component_name, value_column;
           unsigned int                    component = 0;
           std::vector<dealii::Point<dim>> points;
           std::vector<double>             values;
@@ -412,6 +412,7 @@ namespace valvefsi
           if (ref.component > dim)
             throw InputError("parameter '" + key + "': no component " + r.component + " in 2D");
           ref.component_name = r.component;
+          ref.value_column   = r.value_column;
           const auto &coordinates = table.at(r.coordinate_column);
           const auto &values      = table.at(r.value_column);
           for (std::size_t i = 0; i < coordinates.size(); ++i)

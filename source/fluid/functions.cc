@@ -481,6 +481,31 @@ namespace valvefsi
           dealii::GridGenerator::channel_with_cylinder(tria, m.shell_region_width, m.n_shells,
                                                        m.skewness, true);
           description << "channel with cylinder (DFG)";
+          if (std::abs(m.cylinder_x - 0.2) > 1e-12)
+            {
+              // move the cylinder downstream: stretch x < 0.1 (no vertex of the shells around
+              // the cylinder lies there) and shift the rest
+              const double shift = m.cylinder_x - 0.2, x0 = 0.1;
+              dealii::GridTools::transform(
+                [&](const dealii::Point<dim> &p) {
+                  dealii::Point<dim> q = p;
+                  q[0] = p[0] < x0 ? p[0] * (x0 + shift) / x0 : p[0] + shift;
+                  return q;
+                },
+                tria);
+              dealii::Point<dim> centre;
+              centre[0] = m.cylinder_x;
+              centre[1] = 0.2;
+              if constexpr (dim == 2)
+                tria.set_manifold(0, dealii::PolarManifold<2>(centre));
+              else
+                tria.set_manifold(0, dealii::CylindricalManifold<3>(
+                                       dealii::Tensor<1, 3>({0., 0., 1.}), centre));
+              dealii::TransfiniteInterpolationManifold<dim> transfinite;
+              transfinite.initialize(tria);
+              tria.set_manifold(1, transfinite);
+              description << ", cylinder at x = " << m.cylinder_x;
+            }
         }
       else if (m.type == "pipe")
         {

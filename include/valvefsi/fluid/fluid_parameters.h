@@ -48,6 +48,7 @@ namespace valvefsi
       double       shell_region_width = 0.03;
       unsigned int n_shells           = 2;
       double       skewness           = 2.0;
+      double       cylinder_x         = 0.2; // centre; 0.5 with length 2.5 for DFG 3D
     };
 
     struct VelocityBoundary
