@@ -9,7 +9,10 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
+#include <omp.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -486,6 +489,11 @@ namespace valvefsi
       {
         const unsigned int dim = prm.get_integer("dimension");
         auto               p   = parse_fluid_parameters(prm, dim);
+        // Trilinos' Epetra runs OpenMP loops; with one MPI rank per core these threads only
+        // compete with the ranks (measured: 2 min system time in a 2.5 min run, no speed-up),
+        // so the fluid runs single-threaded per rank unless OMP_NUM_THREADS says otherwise
+        if (std::getenv("OMP_NUM_THREADS") == nullptr)
+          omp_set_num_threads(1);
         if (dim == 2)
           driver = std::make_unique<Driver<2>>(std::move(p));
         else
