@@ -117,6 +117,20 @@ namespace valvefsi
           if (context.is_root)
             csv = std::make_unique<CsvMonitor>(context.output_directory + "/monitor.csv", columns);
           PvdSeries pvd(context.output_directory + "/fluid.pvd");
+          // linear-solver work of every step
+          std::unique_ptr<CsvMonitor> solver_log;
+          if (context.is_root)
+            solver_log = std::make_unique<CsvMonitor>(
+              context.output_directory + "/solver_log.csv",
+              std::vector<std::string>{"time",
+                                       "step",
+                                       "momentum_iterations",
+                                       "momentum_residual",
+                                       "pressure_iterations",
+                                       "pressure_residual",
+                                       "projection_iterations",
+                                       "preconditioner_rebuilt",
+                                       "relative_change"});
           unsigned int output_index = 0;
           double       last_output_time = 0;
           double       next_output_time = parameters.output.time_interval;
@@ -159,6 +173,16 @@ namespace valvefsi
                                     format(solver.time()) + " stay in " +
                                     context.output_directory);
                 }
+              if (solver_log)
+                solver_log->add_row({solver.time(),
+                                     double(solver.step_number()),
+                                     double(stats.momentum_iterations),
+                                     stats.momentum_residual,
+                                     double(stats.pressure_iterations),
+                                     stats.pressure_residual,
+                                     double(stats.projection_iterations),
+                                     stats.amg_rebuilt ? 1.0 : 0.0,
+                                     solver.relative_change()});
               total_momentum += stats.momentum_iterations;
               total_pressure += stats.pressure_iterations;
               const unsigned int n = solver.step_number();

@@ -531,6 +531,7 @@ namespace valvefsi
                             "); reduce the time step or try another preconditioner");
         }
       stats.momentum_iterations = control.last_step();
+      stats.momentum_residual   = control.last_value();
       constraints_u.distribute(u);
 
       // change for steady-state detection
@@ -614,6 +615,7 @@ namespace valvefsi
                               " iterations");
           }
         stats.pressure_iterations = control.last_step();
+        stats.pressure_residual   = control.last_value();
       }
       constraints_phi.distribute(phi);
       {

@@ -36,7 +36,8 @@ namespace valvefsi
     struct StepStatistics
     {
       unsigned int momentum_iterations = 0, pressure_iterations = 0, projection_iterations = 0;
-      bool         amg_rebuilt         = false;
+      double       momentum_residual = 0, pressure_residual = 0; // final, absolute l2
+      bool         amg_rebuilt       = false; // momentum preconditioner rebuilt this step
     };
 
     /// Integral quantities of the current state (monitors).
