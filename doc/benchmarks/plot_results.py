@@ -88,6 +88,8 @@ for re, scene in [(100, 'cavity_re100'), (1000, 'cavity_re1000')]:
 
 # ------------------------------------------------------------------ DFG 2D-2 forces
 monitor = os.path.join(out, 'dfg_2d_2', 'monitor.csv')
+if not exists(monitor):
+    monitor = os.path.join(root, 'doc', 'dfg_2d_2_monitor.csv')  # the run of doc/fluid-benchmarks.md
 if exists(monitor):
     m = read(monitor)
     fig, ax = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
