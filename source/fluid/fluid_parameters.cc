@@ -386,10 +386,11 @@ namespace valvefsi
                            "exceed lower in every direction");
       if (m.type == "tank")
         for (unsigned int d = 0; d < dim; ++d)
-          if (!(m.lower[d] < m.roi_lower[d] && m.roi_lower[d] < m.roi_upper[d] &&
-                m.roi_upper[d] < m.upper[d]))
-            throw InputError("fluid/mesh: the tank's region of interest must lie strictly inside "
-                             "lower corner .. upper corner in every direction");
+          if (!(m.lower[d] <= m.roi_lower[d] && m.roi_lower[d] < m.roi_upper[d] &&
+                m.roi_upper[d] <= m.upper[d]))
+            throw InputError("fluid/mesh: the tank's region of interest must lie inside "
+                             "lower corner .. upper corner in every direction (it may touch the "
+                             "walls: no stretching on that side)");
       m.stretching         = prm.get_double("stretching");
       m.radius             = prm.get_double("radius");
       m.length             = prm.get_double("length");

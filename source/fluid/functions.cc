@@ -324,12 +324,12 @@ namespace valvefsi
         double
         forward(const double xi) const
         {
-          if (xi > b)
+          if (xi > b && e_hi > 0)
             {
               const double eta = std::min((xi - b) / e_hi, 1.0);
               return b + (hi - b) * (1 - std::tanh(beta * (1 - eta)) / std::tanh(beta));
             }
-          if (xi < a)
+          if (xi < a && e_lo > 0)
             {
               const double eta = std::min((a - xi) / e_lo, 1.0);
               return a - (a - lo) * (1 - std::tanh(beta * (1 - eta)) / std::tanh(beta));
@@ -339,12 +339,12 @@ namespace valvefsi
         double
         backward(const double x) const
         {
-          if (x > b)
+          if (x > b && hi > b)
             {
               const double r = std::clamp(1 - (x - b) / (hi - b), 0.0, 1.0);
               return b + e_hi * (1 - std::atanh(r * std::tanh(beta)) / beta);
             }
-          if (x < a)
+          if (x < a && a > lo)
             {
               const double r = std::clamp(1 - (a - x) / (a - lo), 0.0, 1.0);
               return a - e_lo * (1 - std::atanh(r * std::tanh(beta)) / beta);
@@ -465,6 +465,21 @@ namespace valvefsi
             }
           std::vector<unsigned int> subdivisions(m.subdivisions.begin(),
                                                  m.subdivisions.begin() + dim);
+          // the spacing grows by cosh^2(stretching) across each stretched zone: with fewer than
+          // three cells there the mesh jumps from fine to coarse, which the user should hear of
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              const double h = (xi_upper[d] - xi_lower[d]) /
+                               (subdivisions[d] << m.initial_refinement);
+              for (const double e : {axes[d].e_lo, axes[d].e_hi})
+                if (e > 0 && e / h < 3)
+                  throw InputError(
+                    "fluid/mesh (tank): direction " + std::to_string(d) + " has only " +
+                    std::to_string(e / h).substr(0, 4) +
+                    " cells in a stretched zone between the region of interest and the wall "
+                    "(at least 3 needed); increase 'subdivisions' or 'initial refinement', or "
+                    "lower 'stretching'");
+            }
           dealii::GridGenerator::subdivided_hyper_rectangle(tria, subdivisions, xi_lower, xi_upper,
                                                             true);
           TankManifold<dim> manifold(axes);
