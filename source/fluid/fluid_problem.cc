@@ -9,6 +9,7 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
+#include <dlfcn.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -513,11 +514,16 @@ namespace valvefsi
       {
         const unsigned int dim = prm.get_integer("dimension");
         auto               p   = parse_fluid_parameters(prm, dim);
-        // Trilinos' Epetra runs OpenMP loops; with one MPI rank per core these threads only
-        // compete with the ranks (measured: 2 min system time in a 2.5 min run, no speed-up),
-        // so the fluid runs single-threaded per rank unless OMP_NUM_THREADS says otherwise
+        // Epetra's OpenMP loops and OpenBLAS' pthreads (dense kernels inside ML/Ifpack) only
+        // compete with the MPI ranks and with each other here; their spinning cost a 3.9 s run
+        // 10 s more when the other core was busy. The fluid runs one thread per rank unless
+        // OMP_NUM_THREADS or OPENBLAS_NUM_THREADS say otherwise.
         if (std::getenv("OMP_NUM_THREADS") == nullptr)
           omp_set_num_threads(1);
+        if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr && std::getenv("OMP_NUM_THREADS") == nullptr)
+          if (auto *f = reinterpret_cast<void (*)(int)>(
+                dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+            f(1);
         if (dim == 2)
           driver = std::make_unique<Driver<2>>(std::move(p));
         else
