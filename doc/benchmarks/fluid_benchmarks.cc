@@ -231,7 +231,7 @@ main(int argc, char **argv)
   for (const std::string scheme : {"bdf1", "bdf2"})
     {
       double reference = -1;
-      for (const double dt : {0.01, 0.05, 0.1, 0.2, 0.4, 0.8})
+      for (const double dt : {0.01, 0.05, 0.1, 0.2, 0.25, 0.3, 0.4})
         {
           const auto res = run(tg,
                                {{{"fluid", "kinematic viscosity", "0.001"}},

@@ -60,21 +60,30 @@ start=$(date +%s.%N)
 (cd $work && ./step-35 > step35.log 2>&1)
 end=$(date +%s.%N)
 t35=$(python3 -c "print(f'{$end - $start:.2f}')")
-dofs35=$(grep -m1 "Number of active cells" $work/step35.log)
-echo "  wall $t35 s ($dofs35)"
+cells35=$(grep -m1 "Number of active cells" $work/step35.log | sed 's/.*: //')
+echo "  wall $t35 s, $cells35 cells"
+declare -A tv
 for np in 1 2; do
   start=$(date +%s.%N)
   mpirun -np $np --oversubscribe $build/valvefsi $scene > $work/valvefsi_$np.log 2>&1
   end=$(date +%s.%N)
-  t=$(python3 -c "print(f'{$end - $start:.2f}')")
-  dofs=$(grep "DoFs" $work/valvefsi_$np.log)
-  echo "valvefsi, $np MPI rank(s): wall $t s ($dofs)"
+  tv[$np]=$(python3 -c "print(f'{$end - $start:.2f}')")
+  echo "valvefsi, $np MPI rank(s): wall ${tv[$np]} s"
 done
-echo "| code | ranks | DoFs (u + p) | steps | wall [s] | per step [ms] |"
+dofs=$(grep "DoFs" $work/valvefsi_1.log | sed 's/.*: //')
+cells=$(grep "mesh:" $work/valvefsi_1.log | sed "s/.*, //; s/ cells//")
+echo
+echo "nsbench2.inp, 3 refinements, Re 100, dt = 5e-3, $steps steps, Q2/Q1 ($dofs), whole runs"
+echo "(setup, all steps, no field output), $(date -u +%Y-%m-%d), $(nproc --all) cores:"
+echo
+echo "| code | MPI ranks | cells | wall [s] | per step [ms] | speed-up vs step-35 |"
 echo "|---|---|---|---|---|---|"
-python3 - "$t35" "$steps" "$work" <<'PY'
-import sys,re
-t35=float(sys.argv[1]); steps=int(sys.argv[2]); work=sys.argv[3]
-print(f"| step-35 | 1 | see log | {steps} | {t35:.2f} | {1000*t35/steps:.1f} |")
+python3 - "$t35" "${tv[1]}" "${tv[2]}" "$steps" "$cells35" "$cells" <<'PY'
+import sys
+t35, t1, t2 = map(float, sys.argv[1:4]); steps = int(sys.argv[4])
+print(f"| step-35 (deal.II 9.4 tutorial) | 1 | {sys.argv[5]} | {t35:.1f} | {1000*t35/steps:.1f} | 1 |")
+print(f"| valvefsi | 1 | {sys.argv[6]} | {t1:.1f} | {1000*t1/steps:.1f} | {t35/t1:.2f} |")
+print(f"| valvefsi | 2 | {sys.argv[6]} | {t2:.1f} | {1000*t2/steps:.1f} | {t35/t2:.2f} |")
 PY
+echo
 echo "logs in $work"

@@ -9,8 +9,6 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
-#include <dlfcn.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -514,16 +512,6 @@ namespace valvefsi
       {
         const unsigned int dim = prm.get_integer("dimension");
         auto               p   = parse_fluid_parameters(prm, dim);
-        // Epetra's OpenMP loops and OpenBLAS' pthreads (dense kernels inside ML/Ifpack) only
-        // compete with the MPI ranks and with each other here; their spinning cost a 3.9 s run
-        // 10 s more when the other core was busy. The fluid runs one thread per rank unless
-        // OMP_NUM_THREADS or OPENBLAS_NUM_THREADS say otherwise.
-        if (std::getenv("OMP_NUM_THREADS") == nullptr)
-          omp_set_num_threads(1);
-        if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr && std::getenv("OMP_NUM_THREADS") == nullptr)
-          if (auto *f = reinterpret_cast<void (*)(int)>(
-                dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
-            f(1);
         if (dim == 2)
           driver = std::make_unique<Driver<2>>(std::move(p));
         else

@@ -33,7 +33,11 @@
 #include <deal.II/numerics/error_estimator.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <dlfcn.h>
+#include <omp.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace valvefsi
@@ -41,6 +45,25 @@ namespace valvefsi
   namespace fluid
   {
     using namespace dealii;
+
+    namespace
+    {
+      // Epetra's OpenMP loops and OpenBLAS' pthreads (dense kernels inside ML/Ifpack) only
+      // compete with the MPI ranks and with each other in this solver; their spinning made a
+      // 3.9 s run take 13.9 s when the other core was busy. One thread per rank unless
+      // OMP_NUM_THREADS or OPENBLAS_NUM_THREADS say otherwise.
+      void
+      one_thread_per_rank()
+      {
+        if (std::getenv("OMP_NUM_THREADS") != nullptr)
+          return;
+        omp_set_num_threads(1);
+        if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr)
+          if (auto *f = reinterpret_cast<void (*)(int)>(
+                dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+            f(1);
+      }
+    } // namespace
 
     template <int dim>
     NavierStokes<dim>::NavierStokes(const FluidParameters &parameters, MPI_Comm communicator)
@@ -56,6 +79,7 @@ namespace valvefsi
       , pcout(std::cout, Utilities::MPI::this_mpi_process(communicator) == 0)
       , timer_output(pcout, TimerOutput::never, TimerOutput::wall_times)
     {
+      one_thread_per_rank();
       body_force     = make_function<dim>(parameters.body_force, dim);
       exact_velocity = parameters.exact_velocity.empty() ?
                          nullptr :
