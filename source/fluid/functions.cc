@@ -116,6 +116,19 @@ namespace valvefsi
     // ------------------------------------------------------------------ parsed functions
     namespace
     {
+      /// The "additional information" of a deal.II exception (its banner is for developers).
+      std::string
+      additional_information(const std::exception &x)
+      {
+        std::string msg = x.what();
+        const auto  pos = msg.find("Additional information:");
+        if (pos != std::string::npos)
+          msg = msg.substr(pos + 23);
+        while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
+          msg.pop_back();
+        return msg;
+      }
+
       std::map<std::string, double>
       parse_constants(const Expression &e)
       {
@@ -198,14 +211,8 @@ namespace valvefsi
         }
       catch (const std::exception &x)
         {
-          std::string msg = x.what();
-          const auto  pos = msg.find("Additional information:");
-          if (pos != std::string::npos)
-            msg = msg.substr(pos + 23);
-          while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
-            msg.pop_back();
           throw InputError("parameter '" + e.key + "': cannot evaluate '" + e.expression +
-                           "' (variables " + vars + "):" + msg);
+                           "' (variables " + vars + "):" + additional_information(x));
         }
       return f;
     }
@@ -413,13 +420,7 @@ namespace valvefsi
           }
         catch (const std::exception &e)
           {
-            std::string msg = e.what();
-            const auto  pos = msg.find("Additional information:");
-            if (pos != std::string::npos)
-              msg = msg.substr(pos + 23);
-            while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
-              msg.pop_back();
-            throw InputError(file + ": cannot read the mesh:" + msg);
+            throw InputError(file + ": cannot read the mesh:" + additional_information(e));
           }
         if (tria.n_active_cells() == 0)
           throw InputError(file + ": the mesh has no cells");

@@ -103,6 +103,17 @@ namespace valvefsi
     }
 
     template <int dim>
+    typename DoFHandler<dim>::active_cell_iterator
+    NavierStokes<dim>::same_cell(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                                 const DoFHandler<dim>                                &other) const
+    {
+      return typename DoFHandler<dim>::active_cell_iterator(&triangulation,
+                                                            cell->level(),
+                                                            cell->index(),
+                                                            &other);
+    }
+
+    template <int dim>
     NavierStokes<dim>::~NavierStokes()
     {
       // matrices and preconditioners refer to the DoF handlers: release them first
@@ -428,10 +439,7 @@ namespace valvefsi
         if (cell->is_locally_owned())
           {
             fe.reinit(cell);
-            const typename DoFHandler<dim>::active_cell_iterator pcell(&triangulation,
-                                                                       cell->level(),
-                                                                       cell->index(),
-                                                                       &dof_p);
+            const auto pcell = same_cell(cell, dof_p);
             fe_pressure.reinit(pcell);
             fe[velocity].get_function_values(u_n, un);
             fe[velocity].get_function_values(u_nm1, unm1);
@@ -594,10 +602,7 @@ namespace valvefsi
         if (cell->is_locally_owned())
           {
             fe.reinit(cell);
-            const typename DoFHandler<dim>::active_cell_iterator ucell(&triangulation,
-                                                                       cell->level(),
-                                                                       cell->index(),
-                                                                       &dof_u);
+            const auto ucell = same_cell(cell, dof_u);
             fe_velocity.reinit(ucell);
             fe_velocity[velocity].get_function_divergences(u_n, div);
             local_phi = 0;
@@ -833,10 +838,7 @@ namespace valvefsi
         if (cell->is_locally_owned())
           {
             fe.reinit(cell);
-            const typename DoFHandler<dim>::active_cell_iterator pcell(&triangulation,
-                                                                       cell->level(),
-                                                                       cell->index(),
-                                                                       &dof_p);
+            const auto pcell = same_cell(cell, dof_p);
             fe_pressure.reinit(pcell);
             fe[velocity].get_function_values(u_n, u);
             fe[velocity].get_function_gradients(u_n, grad);
@@ -956,10 +958,7 @@ namespace valvefsi
                   FEValues<dim>         fe(mapping, fe_u, q, update_values);
                   FEValues<dim>         fp(mapping, fe_p, q, update_values);
                   fe.reinit(cp.first);
-                  const typename DoFHandler<dim>::active_cell_iterator pcell(&triangulation,
-                                                                             cp.first->level(),
-                                                                             cp.first->index(),
-                                                                             &dof_p);
+                  const auto pcell = same_cell(cp.first, dof_p);
                   fp.reinit(pcell);
                   std::vector<Vector<double>> uq(1, Vector<double>(dim));
                   std::vector<double>         pq(1);

@@ -143,6 +143,10 @@ namespace valvefsi
       project_and_update_pressure(StepStatistics &stats, double dt, bool bdf2);
       void
       check_finite() const;
+      /// The cell of @p other (velocity or pressure DoFs) on the same mesh cell as @p cell.
+      typename dealii::DoFHandler<dim>::active_cell_iterator
+      same_cell(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+                const dealii::DoFHandler<dim>                                &other) const;
 
       const FluidParameters &parameters;
       MPI_Comm               communicator;
