@@ -119,7 +119,8 @@ namespace valvefsi
         k.distance              = (p - k.closest).dot(n);
         // inside: the closest point is interior (not on an edge or vertex), i.e. the normal
         // projection of the node falls into the triangle
-        k.inside = k.xi > 0 && k.eta > 0 && k.xi + k.eta < 1;
+        constexpr double eps = 1e-12;
+        k.inside = k.xi > eps && k.eta > eps && k.xi + k.eta < 1 - eps;
         out.push_back(k);
       }
 
@@ -158,6 +159,8 @@ namespace valvefsi
       for (const auto &sp : spheres)
         h += 2 * sp.radius;
       h /= spheres.size();
+      if (!(h > 0))
+        h = 1; // degenerate triangles and zero search distance: any cell size will do
       Eigen::Vector3d origin = s.x[0];
       for (const auto &x : s.x)
         origin = origin.cwiseMin(x);
@@ -168,9 +171,13 @@ namespace valvefsi
            static_cast<std::int64_t>(std::floor((x[1] - origin[1]) / h)),
            static_cast<std::int64_t>(std::floor((x[2] - origin[2]) / h))}};
       };
+      // cell (i, j, k) packed into 21 bits each: exact below 2^21 cells per direction; beyond,
+      // distinct cells may share a bucket, which only adds tests (duplicates are removed below)
       const auto key = [](const std::int64_t i, const std::int64_t j, const std::int64_t k) {
-        return static_cast<std::uint64_t>(i) * 73856093u ^ static_cast<std::uint64_t>(j) << 21 ^
-               static_cast<std::uint64_t>(k) << 42;
+        constexpr std::uint64_t mask = (std::uint64_t(1) << 21) - 1;
+        return (static_cast<std::uint64_t>(i) & mask) |
+               (static_cast<std::uint64_t>(j) & mask) << 21 |
+               (static_cast<std::uint64_t>(k) & mask) << 42;
       };
       // two passes (count, fill) into one array: cell -> triangles (compressed rows)
       std::unordered_map<std::uint64_t, std::uint32_t> cell_index;
@@ -226,9 +233,14 @@ namespace valvefsi
               test_pair(s, node, t, search_distance, out, stats);
             }
         }
-      // a hash collision can list a triangle in a cell it does not touch (harmless: it is
-      // tested and rejected), never omit one
+      // shared buckets (see key) can list a triangle twice for a node: keep one of each pair
       sort_candidates(out);
+      out.erase(std::unique(out.begin(),
+                            out.end(),
+                            [](const Candidate &a, const Candidate &b) {
+                              return a.node == b.node && a.triangle == b.triangle;
+                            }),
+                out.end());
       if (statistics)
         *statistics = stats;
       return out;

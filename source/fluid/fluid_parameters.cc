@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 
 namespace valvefsi
 {
@@ -248,7 +250,7 @@ namespace valvefsi
           prm.enter_subsection("mesh adaptation");
           prm.declare_entry("enable", "false", Bool(), "Adapt the mesh during the run.");
           prm.declare_entry("indicator", "kelly", Selection("kelly|vorticity"),
-                            "kelly: Kelly estimator of the velocity; vorticity: |curl u| h^(dim/2)"
+                            "kelly: Kelly estimator of the velocity; vorticity: ||curl u||_L2(K) h_K"
                             " per cell.");
           prm.declare_entry("interval", "10", Integer(1), "Adapt every this many steps.");
           prm.declare_entry("refine fraction", "0.3", Double(0, 1), "Fixed fraction of the "
@@ -452,8 +454,10 @@ namespace valvefsi
           f.body_force.expression = "A*cos(omega*t)";
           for (unsigned int d = 1; d < dim; ++d)
             f.body_force.expression += "; 0";
-          f.body_force.constants = "A = " + std::to_string(f.womersley_amplitude) +
-                                   ", omega = " + std::to_string(f.womersley_omega);
+          std::ostringstream constants;
+          constants << std::setprecision(17) << "A = " << f.womersley_amplitude
+                    << ", omega = " << f.womersley_omega;
+          f.body_force.constants = constants.str();
           f.body_force.key = "fluid/body force/function";
         }
 
@@ -582,8 +586,12 @@ namespace valvefsi
                              "' must read 'name : point : point : number of points'");
           MonitorParameters::Line line;
           line.name = parts[0];
-          line.a    = parse_points(parts[1], key, dim)[0];
-          line.b    = parse_points(parts[2], key, dim)[0];
+          const auto a = parse_points(parts[1], key, dim), b = parse_points(parts[2], key, dim);
+          if (a.size() != 1 || b.size() != 1)
+            throw InputError("parameter '" + key + "': entry '" + item +
+                             "' needs one start and one end point");
+          line.a = a[0];
+          line.b = b[0];
           const double n = parse_double(parts[3], key);
           if (n < 2 || n != std::floor(n))
             throw InputError("parameter '" + key + "': entry '" + item +

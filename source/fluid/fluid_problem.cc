@@ -217,7 +217,7 @@ namespace valvefsi
               if (steady)
                 break;
             }
-          if (parameters.output.interval == 0 || solver.step_number() % parameters.output.interval)
+          if (last_output_time != solver.time())
             write_fields();
 
           // final state and checks
@@ -382,7 +382,11 @@ namespace valvefsi
               const auto values = solver.point_values(ref.points);
               double     dev    = 0;
               for (std::size_t i = 0; i < values.size(); ++i)
-                dev = std::max(dev, std::abs(values[i][ref.component] - ref.values[i]));
+                {
+                  const double d = std::abs(values[i][ref.component] - ref.values[i]);
+                  // a reference point outside the mesh makes the deviation NaN (a check fails)
+                  dev = std::isnan(d) ? d : std::isnan(dev) ? dev : std::max(dev, d);
+                }
               r.push_back(dev);
             }
           r.push_back(q.kinetic_energy);
@@ -433,10 +437,10 @@ namespace valvefsi
                              "' does not advance along " + axis_name);
           Reference ref;
           ref.line      = r.line;
+          if (r.component == "uz" && dim == 2)
+            throw InputError("parameter '" + key + "': no component uz in 2D");
           ref.component = r.component == "ux" ? 0 : r.component == "uy" ? 1 :
                           r.component == "uz" ? 2 : dim;
-          if (ref.component > dim)
-            throw InputError("parameter '" + key + "': no component " + r.component + " in 2D");
           ref.component_name = r.component;
           ref.value_column   = r.value_column;
           const auto &coordinates = table.at(r.coordinate_column);

@@ -214,6 +214,9 @@ namespace valvefsi
         {
           const std::set<types::boundary_id> slip(b.slip.begin(), b.slip.end());
           VectorTools::compute_no_normal_flux_constraints(dof_u, 0, slip, c, mapping);
+          // the normals at DoFs on partition boundaries are averaged over the cells each rank
+          // sees; make the constraints agree between ranks
+          c.make_consistent_in_parallel(owned_u, relevant_u, communicator);
         }
       c.close();
     }
@@ -255,15 +258,18 @@ namespace valvefsi
       if (pure_neumann_pressure)
         {
           // the pressure increment is defined up to a constant: pin the first unconstrained DoF
+          // the pressure increment is defined up to a constant: pin the lowest unconstrained DoF
+          // of all ranks
           types::global_dof_index pin = numbers::invalid_dof_index;
-          if (Utilities::MPI::this_mpi_process(communicator) == 0)
-            for (const auto i : owned_p)
-              if (!constraints_phi.is_constrained(i))
-                {
-                  pin = i;
-                  break;
-                }
-          pin = Utilities::MPI::broadcast(communicator, pin, 0);
+          for (const auto i : owned_p)
+            if (!constraints_phi.is_constrained(i))
+              {
+                pin = i;
+                break;
+              }
+          pin = Utilities::MPI::min(pin, communicator);
+          AssertThrow(pin != numbers::invalid_dof_index,
+                      ExcMessage("no unconstrained pressure DoF to fix the pressure constant"));
           if (relevant_p.is_element(pin))
             constraints_phi.add_line(pin);
         }
@@ -544,6 +550,17 @@ namespace valvefsi
         u = u_n;
       constraints_u.set_zero(u);
       const double  rhs_norm = rhs.l2_norm();
+      if (rhs_norm == 0)
+        {
+          // only the zero velocity solves a system with a zero right-hand side
+          u = 0;
+          constraints_u.distribute(u);
+          u_nm2 = u_nm1;
+          u_nm1 = u_n;
+          u_n   = u;
+          last_relative_change = 0;
+          return;
+        }
       SolverControl control(parameters.solver.max_iterations,
                             std::max(parameters.solver.momentum_tolerance * rhs_norm, 1e-300),
                             false,
@@ -626,6 +643,9 @@ namespace valvefsi
       TrilinosWrappers::MPI::Vector phi(owned_p, communicator), div_u(owned_p, communicator);
       phi = phi_n;
       constraints_phi.set_zero(phi);
+      if (rhs_phi.l2_norm() == 0)
+        phi = 0;
+      else
       {
         SolverControl control(parameters.solver.max_iterations,
                               std::max(parameters.solver.pressure_tolerance * rhs_phi.l2_norm(),
@@ -647,6 +667,9 @@ namespace valvefsi
         stats.pressure_residual   = control.last_value();
       }
       constraints_phi.distribute(phi);
+      if (rhs_div.l2_norm() == 0)
+        div_u = 0;
+      else
       {
         SolverControl control(parameters.solver.max_iterations,
                               std::max(1e-12 * rhs_div.l2_norm(), 1e-300),
@@ -787,9 +810,11 @@ namespace valvefsi
       transfer_p.interpolate(out_p);
       for (auto *v : out_u)
         constraints_u.distribute(*v);
-      constraints_p.distribute(q0);
-      constraints_phi.distribute(q1);
-      constraints_phi.distribute(q2);
+      // phi with the hanging-node/periodic constraints only: the pinned DoF of a pure-Neumann
+      // pressure moves with the mesh, and forcing the transferred increment to zero there
+      // would put a spike into the next pressure predictors
+      for (auto *q : {&q0, &q1, &q2})
+        constraints_p.distribute(*q);
       u_n     = u0;
       u_nm1   = u1;
       u_nm2   = u2;
@@ -951,9 +976,15 @@ namespace valvefsi
           double         found = 0;
           try
             {
-              const auto cp = GridTools::find_active_cell_around_point(mapping, dof_u, x);
-              if (cp.first.state() == IteratorState::valid && cp.first->is_locally_owned())
+              // a point on a partition boundary may be found in a ghost cell first: take a
+              // locally owned cell among all cells around it
+              auto cells = GridTools::find_all_active_cells_around_point(mapping, dof_u, x);
+              const auto owned = std::find_if(cells.begin(), cells.end(), [](const auto &c) {
+                return c.first->is_locally_owned();
+              });
+              if (owned != cells.end())
                 {
+                  const auto &cp = *owned;
                   const Quadrature<dim> q(GeometryInfo<dim>::project_to_unit_cell(cp.second));
                   FEValues<dim>         fe(mapping, fe_u, q, update_values);
                   FEValues<dim>         fp(mapping, fe_p, q, update_values);
