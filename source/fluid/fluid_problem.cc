@@ -157,6 +157,7 @@ namespace valvefsi
           unsigned int total_momentum = 0, total_pressure = 0;
           double       last_print     = 0;
           bool         steady         = false;
+          bool         cfl_warning    = false;
           const double eps            = 1e-9 * t.time_step;
           while (solver.time() < t.end_time - eps && solver.step_number() < t.max_steps)
             {
@@ -191,7 +192,20 @@ namespace valvefsi
                   !last && !steady)
                 solver.adapt_mesh();
               if (n % parameters.monitors.interval == 0 || last || steady)
-                row = record();
+                {
+                  row = record();
+                  const double cfl = history["max_cfl"].back();
+                  if (cfl > 1.5 && !cfl_warning && !context.test_mode)
+                    {
+                      cfl_warning = true;
+                      out << "  warning: max CFL " << format(cfl, 3) << " at t = "
+                          << format(solver.time())
+                          << ": the semi-implicit convection loses accuracy and stability above "
+                             "CFL ~1.5-2 (DFG 2D-2 at CFL 2.5 ran without blowing up but gave "
+                             "wrong forces); reduce the time step"
+                          << std::endl;
+                    }
+                }
               if ((parameters.output.interval > 0 && n % parameters.output.interval == 0) ||
                   (parameters.output.time_interval > 0 &&
                    solver.time() >= next_output_time - eps))
