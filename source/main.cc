@@ -42,23 +42,6 @@ namespace
     ModuleParameters::declare_all(prm);
   }
 
-  // deal.II exceptions carry a long banner; users need the "additional information" only
-  std::string
-  message_of(const std::exception &e)
-  {
-    if (const auto *d = dynamic_cast<const dealii::ExceptionBase *>(&e))
-      {
-        std::ostringstream s;
-        d->print_info(s);
-        std::string m = s.str();
-        while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
-          m.pop_back();
-        const auto b = m.find_first_not_of(" \n");
-        return b == std::string::npos ? m : m.substr(b);
-      }
-    return e.what();
-  }
-
   int
   run(const std::string &file,
       const bool         validate_only,
@@ -202,7 +185,7 @@ main(int argc, char **argv)
     {
       // deal.II's ParameterHandler reports bad lines, keys and values with file and line
       if (is_root)
-        std::cerr << "valvefsi: error in the input: " << message_of(e) << std::endl;
+        std::cerr << "valvefsi: error in the input: " << exception_message(e) << std::endl;
       return 2;
     }
 }

@@ -13,6 +13,7 @@
 #include <iomanip>
 #include <iostream>
 #include <random>
+#include <set>
 #include <sstream>
 
 using namespace valvefsi::contact;
@@ -24,7 +25,7 @@ main(int argc, char **argv)
   std::mt19937 rng(3);
   std::cout << "| nodes | triangles | pairs | control cells | control cells [s] | per node [us] | "
                "brute force [s] | per node [us] |\n|---|---|---|---|---|---|---|---|\n";
-  for (const int n : {23, 71, 224, 400, largest})
+  for (const int n : std::set<int>{23, 71, 224, 400, largest})
     {
       if (n > largest)
         continue;

@@ -12,6 +12,8 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include "benchmark_tools.h"
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -23,21 +25,7 @@ using namespace valvefsi;
 
 namespace
 {
-  using Override = std::array<std::string, 3>; // subsection path, key, value
-
-  void
-  set(dealii::ParameterHandler &prm, const Override &o)
-  {
-    std::vector<std::string> path;
-    std::stringstream        s(o[0]);
-    for (std::string piece; std::getline(s, piece, '/');)
-      path.push_back(piece);
-    for (const auto &p : path)
-      prm.enter_subsection(p);
-    prm.set(o[1], o[2]);
-    for (unsigned int i = 0; i < path.size(); ++i)
-      prm.leave_subsection();
-  }
+  using valvefsi_benchmarks::Override;
 
   struct Run
   {
@@ -54,12 +42,7 @@ namespace
   run(const std::string &scene, const std::vector<Override> &overrides, const bool steady = false)
   {
     dealii::ParameterHandler prm;
-    declare_global_parameters(prm);
-    ModuleParameters::declare_all(prm);
-    set_scene_directory(scene.substr(0, scene.find_last_of('/')));
-    prm.parse_input(scene);
-    for (const auto &o : overrides)
-      set(prm, o);
+    valvefsi_benchmarks::read_scene(prm, scene, overrides);
     const auto parameters = fluid::parse_fluid_parameters(prm, 2);
     Run        r;
     const auto start = std::chrono::steady_clock::now();

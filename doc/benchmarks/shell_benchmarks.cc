@@ -11,6 +11,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include "benchmark_tools.h"
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -36,20 +38,6 @@ namespace
     std::vector<std::array<std::string, 3>>                              extra       = {};
   };
 
-  void
-  set(dealii::ParameterHandler &prm, const std::array<std::string, 3> &o)
-  {
-    std::vector<std::string> path;
-    std::stringstream        s(o[0]);
-    for (std::string piece; std::getline(s, piece, '/');)
-      path.push_back(piece);
-    for (const auto &p : path)
-      prm.enter_subsection(p);
-    prm.set(o[1], o[2]);
-    for (unsigned int i = 0; i < path.size(); ++i)
-      prm.leave_subsection();
-  }
-
   struct Result
   {
     unsigned int dofs;
@@ -64,11 +52,7 @@ namespace
       const int                                      component)
   {
     dealii::ParameterHandler prm;
-    declare_global_parameters(prm);
-    ModuleParameters::declare_all(prm);
-    prm.parse_input(file);
-    for (const auto &o : overrides)
-      set(prm, o);
+    valvefsi_benchmarks::read_scene(prm, file, overrides);
     const auto start = std::chrono::steady_clock::now();
     ShellScene scene = parse_shell_scene(prm, ".");
     ShellModel model(scene.mesh, scene.material, scene.settings);

@@ -133,12 +133,38 @@ namespace valvefsi
         return !self_contact && s.node_body[node] == s.triangle_body[t];
       }
 
+      /// Excluded pairs, then the sphere test, then the exact test.
+      inline void
+      consider_pair(const SurfaceSet          &s,
+                    const std::vector<Sphere> &spheres,
+                    const int                  node,
+                    const int                  t,
+                    const double               search_distance,
+                    const bool                 self_contact,
+                    std::vector<Candidate>    &out,
+                    DetectionStatistics       &stats)
+      {
+        if (excluded(s, node, t, self_contact))
+          return;
+        ++stats.sphere_tests;
+        if ((s.x[node] - spheres[t].centre).squaredNorm() > spheres[t].radius * spheres[t].radius)
+          return;
+        test_pair(s, node, t, search_distance, out, stats);
+      }
+
+      /// Sort by (node, triangle) and keep one candidate per pair.
       void
       sort_candidates(std::vector<Candidate> &c)
       {
         std::sort(c.begin(), c.end(), [](const Candidate &a, const Candidate &b) {
           return a.node != b.node ? a.node < b.node : a.triangle < b.triangle;
         });
+        c.erase(std::unique(c.begin(),
+                            c.end(),
+                            [](const Candidate &a, const Candidate &b) {
+                              return a.node == b.node && a.triangle == b.triangle;
+                            }),
+                c.end());
       }
     } // namespace
 
@@ -223,24 +249,12 @@ namespace valvefsi
             continue;
           for (auto m = start[it->second]; m < start[it->second + 1]; ++m)
             {
-              const int t = static_cast<int>(members[m]);
-              if (excluded(s, node, t, self_contact))
-                continue;
-              ++stats.sphere_tests;
-              if ((s.x[node] - spheres[t].centre).squaredNorm() >
-                  spheres[t].radius * spheres[t].radius)
-                continue;
-              test_pair(s, node, t, search_distance, out, stats);
+              consider_pair(s, spheres, node, static_cast<int>(members[m]), search_distance,
+                            self_contact, out, stats);
             }
         }
-      // shared buckets (see key) can list a triangle twice for a node: keep one of each pair
+      // shared buckets (see key) can list a triangle twice for a node: sorting keeps one
       sort_candidates(out);
-      out.erase(std::unique(out.begin(),
-                            out.end(),
-                            [](const Candidate &a, const Candidate &b) {
-                              return a.node == b.node && a.triangle == b.triangle;
-                            }),
-                out.end());
       if (statistics)
         *statistics = stats;
       return out;
@@ -257,15 +271,7 @@ namespace valvefsi
       const auto             spheres = bounding_spheres(s, search_distance);
       for (int node = 0; node < static_cast<int>(s.x.size()); ++node)
         for (int t = 0; t < static_cast<int>(s.triangles.size()); ++t)
-          {
-            if (excluded(s, node, t, self_contact))
-              continue;
-            ++stats.sphere_tests;
-            if ((s.x[node] - spheres[t].centre).squaredNorm() >
-                spheres[t].radius * spheres[t].radius)
-              continue;
-            test_pair(s, node, t, search_distance, out, stats);
-          }
+          consider_pair(s, spheres, node, t, search_distance, self_contact, out, stats);
       sort_candidates(out);
       if (statistics)
         *statistics = stats;

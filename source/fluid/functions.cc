@@ -21,35 +21,62 @@ namespace valvefsi
 {
   namespace fluid
   {
+    // ------------------------------------------------------------------ CSV files
+    namespace
+    {
+      struct CsvRow
+      {
+        std::string              where; // file:line, for messages
+        std::vector<std::string> fields;
+      };
+
+      /// The data rows of a CSV file (blank lines and lines starting with '#' skipped); a first
+      /// row whose first field is not a number is the header.
+      std::vector<CsvRow>
+      read_csv_rows(const std::string        &file,
+                    const std::string        &what,
+                    std::vector<std::string> &header)
+      {
+        std::ifstream in(file);
+        if (!in)
+          throw InputError(file + ": cannot open the " + what);
+        std::vector<CsvRow> rows;
+        std::string         line;
+        unsigned int        line_number = 0;
+        header.clear();
+        while (std::getline(in, line))
+          {
+            ++line_number;
+            if (line.empty() || line[0] == '#')
+              continue;
+            auto fields = split(line, ',');
+            if (fields.empty())
+              continue;
+            char *end = nullptr;
+            std::strtod(fields[0].c_str(), &end);
+            if (rows.empty() && header.empty() && end == fields[0].c_str())
+              header = std::move(fields);
+            else
+              rows.push_back({file + ":" + std::to_string(line_number), std::move(fields)});
+          }
+        return rows;
+      }
+    } // namespace
+
     // ------------------------------------------------------------------ waveform
     Waveform::Waveform(const std::string &file, const unsigned int column, const bool periodic)
       : periodic(periodic)
     {
-      std::ifstream in(file);
-      if (!in)
-        throw InputError(file + ": cannot open the waveform file");
-      std::string  line;
-      unsigned int line_number = 0;
-      while (std::getline(in, line))
+      std::vector<std::string> header;
+      for (const auto &row : read_csv_rows(file, "waveform file", header))
         {
-          ++line_number;
-          if (line.empty() || line[0] == '#')
-            continue;
-          const auto fields = split(line, ',');
-          if (fields.empty())
-            continue;
-          // a header row is a first row that does not start with a number
-          char *end = nullptr;
-          std::strtod(fields[0].c_str(), &end);
-          if (times.empty() && end == fields[0].c_str())
-            continue;
-          const std::string where = file + ":" + std::to_string(line_number);
-          if (fields.size() <= column)
-            throw InputError(where + ": no column " + std::to_string(column) + " in this row");
-          const double t = parse_double(fields[0], where);
-          const double v = parse_double(fields[column], where);
+          if (row.fields.size() <= column)
+            throw InputError(row.where + ": no column " + std::to_string(column) +
+                             " in this row");
+          const double t = parse_double(row.fields[0], row.where);
+          const double v = parse_double(row.fields[column], row.where);
           if (!times.empty() && !(t > times.back()))
-            throw InputError(where + ": times must increase");
+            throw InputError(row.where + ": times must increase");
           times.push_back(t);
           values.push_back(v);
         }
@@ -80,33 +107,18 @@ namespace valvefsi
     std::map<std::string, std::vector<double>>
     read_csv_table(const std::string &file)
     {
-      std::ifstream in(file);
-      if (!in)
-        throw InputError(file + ": cannot open the table");
-      std::vector<std::string>                   names;
+      std::vector<std::string> names;
+      const auto               rows = read_csv_rows(file, "table", names);
+      if (names.empty())
+        throw InputError(file + ": the table needs a header row naming its columns");
       std::map<std::string, std::vector<double>> table;
-      std::string                                line;
-      unsigned int                               line_number = 0;
-      while (std::getline(in, line))
+      for (const auto &row : rows)
         {
-          ++line_number;
-          if (line.empty() || line[0] == '#')
-            continue;
-          const auto fields = split(line, ',');
-          if (fields.empty())
-            continue;
-          if (names.empty())
-            {
-              names = fields;
-              continue;
-            }
-          if (fields.size() != names.size())
-            throw InputError(file + ":" + std::to_string(line_number) + ": " +
-                             std::to_string(fields.size()) + " fields, the header has " +
-                             std::to_string(names.size()));
-          for (std::size_t i = 0; i < fields.size(); ++i)
-            table[names[i]].push_back(
-              parse_double(fields[i], file + ":" + std::to_string(line_number)));
+          if (row.fields.size() != names.size())
+            throw InputError(row.where + ": " + std::to_string(row.fields.size()) +
+                             " fields, the header has " + std::to_string(names.size()));
+          for (std::size_t i = 0; i < names.size(); ++i)
+            table[names[i]].push_back(parse_double(row.fields[i], row.where));
         }
       if (table.empty())
         throw InputError(file + ": no data rows");
@@ -116,18 +128,6 @@ namespace valvefsi
     // ------------------------------------------------------------------ parsed functions
     namespace
     {
-      /// The "additional information" of a deal.II exception (its banner is for developers).
-      std::string
-      additional_information(const std::exception &x)
-      {
-        std::string msg = x.what();
-        const auto  pos = msg.find("Additional information:");
-        if (pos != std::string::npos)
-          msg = msg.substr(pos + 23);
-        while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
-          msg.pop_back();
-        return msg;
-      }
 
       std::map<std::string, double>
       parse_constants(const Expression &e)
@@ -212,7 +212,7 @@ namespace valvefsi
       catch (const std::exception &x)
         {
           throw InputError("parameter '" + e.key + "': cannot evaluate '" + e.expression +
-                           "' (variables " + vars + "):" + additional_information(x));
+                           "' (variables " + vars + "): " + exception_message(x));
         }
       return f;
     }
@@ -420,7 +420,7 @@ namespace valvefsi
           }
         catch (const std::exception &e)
           {
-            throw InputError(file + ": cannot read the mesh:" + additional_information(e));
+            throw InputError(file + ": cannot read the mesh: " + exception_message(e));
           }
         if (tria.n_active_cells() == 0)
           throw InputError(file + ": the mesh has no cells");

@@ -858,6 +858,7 @@ namespace valvefsi
       body_force->set_time(current_time);
       const bool have_history = step > 0;
       const bool bdf2         = parameters.time.scheme == "bdf2";
+      std::vector<types::global_dof_index> cell_dofs(fe_u.n_dofs_per_cell());
 
       for (const auto &cell : dof_u.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -908,10 +909,9 @@ namespace valvefsi
             //                    - p div v, with v the discrete extension of e_d
             if (!force_indicator.empty())
               {
-                std::vector<types::global_dof_index> dofs(fe_u.n_dofs_per_cell());
-                cell->get_dof_indices(dofs);
+                cell->get_dof_indices(cell_dofs);
                 bool touches = false;
-                for (const auto i : dofs)
+                for (const auto i : cell_dofs)
                   for (unsigned int d = 0; d < dim && !touches; ++d)
                     touches = force_indicator[d][i] != 0;
                 if (!touches)

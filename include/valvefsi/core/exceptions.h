@@ -2,6 +2,7 @@
 #ifndef valvefsi_core_exceptions_h
 #define valvefsi_core_exceptions_h
 
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +32,13 @@ namespace valvefsi
       : std::runtime_error(message)
     {}
   };
+
+  /**
+   * The text a user needs from an exception: for deal.II exceptions their "additional
+   * information" without the banner (file, line, condition), trimmed; what() otherwise.
+   */
+  std::string
+  exception_message(const std::exception &e);
 
   /// A scene's accuracy check (a result outside its stated tolerance of a reference); exit 4.
   class CheckError : public std::runtime_error
