@@ -163,36 +163,79 @@ main()
     dealii::deallog << "good fluid scene: exit " << status << std::endl;
     VALVEFSI_CHECK(status == 0, "a valid fluid scene must validate");
   }
-  write("fluid_missing_bc.prm", replace(fluid_scene, "set no slip = 0, 1, 2", "set no slip = 0, 1") + "end\n");
+  write("fluid_missing_bc.prm",
+        replace(fluid_scene, "set no slip = 0, 1, 2", "set no slip = 0, 1") + "end\n");
   check("boundary without condition", "fluid_missing_bc.prm", 2, "boundary id 2 but no condition");
-  write("fluid_unknown_id.prm", replace(fluid_scene, "set no slip = 0, 1, 2", "set no slip = 0, 1, 2, 9") + "end\n");
-  check("condition on a missing boundary", "fluid_unknown_id.prm", 2, "boundary id 9 does not exist");
-  write("fluid_twice.prm", replace(fluid_scene, "set no slip = 0, 1, 2", "set no slip = 0, 1, 2, 3") + "end\n");
+  write("fluid_unknown_id.prm",
+        replace(fluid_scene, "set no slip = 0, 1, 2", "set no slip = 0, 1, 2, 9") + "end\n");
+  check("condition on a missing boundary",
+        "fluid_unknown_id.prm",
+        2,
+        "boundary id 9 does not exist");
+  write("fluid_twice.prm",
+        replace(fluid_scene, "set no slip = 0, 1, 2", "set no slip = 0, 1, 2, 3") + "end\n");
   check("boundary id given twice", "fluid_twice.prm", 2, "is given twice");
-  write("fluid_components.prm", replace(fluid_scene, "set function = 1; 0", "set function = 1") + "end\n");
+  write("fluid_components.prm",
+        replace(fluid_scene, "set function = 1; 0", "set function = 1") + "end\n");
   check("wrong number of components", "fluid_components.prm", 2, "2 expected");
-  write("fluid_expression.prm", replace(fluid_scene, "set function = 1; 0", "set function = 1; sin(x") + "end\n");
+  write("fluid_expression.prm",
+        replace(fluid_scene, "set function = 1; 0", "set function = 1; sin(x") + "end\n");
   check("bad fluid expression", "fluid_expression.prm", 2, "error in the input");
-  write("fluid_viscosity.prm", replace(fluid_scene, "set kinematic viscosity = 0.01", "set kinematic viscosity = 0") + "end\n");
+  write("fluid_viscosity.prm",
+        replace(fluid_scene, "set kinematic viscosity = 0.01", "set kinematic viscosity = 0") +
+          "end\n");
   check("zero viscosity", "fluid_viscosity.prm", 2, "kinematic viscosity");
-  write("fluid_check.prm", fluid_scene + "  subsection checks\n    set values = c_D : 1 : 0.1\n  end\nend\n");
+  write("fluid_check.prm",
+        fluid_scene + "  subsection checks\n    set values = c_D : 1 : 0.1\n  end\nend\n");
   check("check of a missing monitor", "fluid_check.prm", 2, "no monitor column 'c_D'");
-  write("fluid_mesh.prm", replace(fluid_scene, "set type = cavity", "set type = file\n    set file = nowhere.msh") + "end\n");
+  write("fluid_mesh.prm",
+        replace(fluid_scene, "set type = cavity", "set type = file\n    set file = nowhere.msh") +
+          "end\n");
   check("missing fluid mesh", "fluid_mesh.prm", 2, "nowhere.msh");
   write("fluid_broken.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n");
-  write("fluid_broken_mesh.prm", replace(fluid_scene, "set type = cavity", "set type = file\n    set file = fluid_broken.msh") + "end\n");
+  write("fluid_broken_mesh.prm",
+        replace(fluid_scene,
+                "set type = cavity",
+                "set type = file\n    set file = fluid_broken.msh") +
+          "end\n");
   check("truncated gmsh file", "fluid_broken_mesh.prm", 2, "fluid_broken.msh");
+  // shell dynamics scenes
+  {
+    const std::string dyn =
+      replace(base_scene, "set problem = shell static", "set problem = shell dynamics") +
+      "  set density = 1000\nend\nsubsection time integration\n  set end time = 0.01\n  set "
+      "time step = 0.005\n";
+    write("dyn_good.prm", dyn + "end\n");
+    const auto [status, message] = run("--validate dyn_good.prm");
+    dealii::deallog << "good dynamics scene: exit " << status << std::endl;
+    VALVEFSI_CHECK(status == 0, "a valid dynamics scene must validate: " << message);
+    write("dyn_density.prm", replace(dyn, "  set density = 1000\n", "") + "end\n");
+    check("dynamics without density", "dyn_density.prm", 2, "needs a density > 0");
+    write("dyn_body.prm", dyn + "  set bodies = shell, shell 4\nend\n");
+    check("unknown body", "dyn_body.prm", 2, "unknown body 'shell 4'");
+    write("dyn_curve.prm", dyn + "  set load curve = sin(t\nend\n");
+    check("bad load curve", "dyn_curve.prm", 2, "error in the input");
+    write("dyn_table.prm", dyn + "  set load curve file = nowhere.csv\nend\n");
+    check("missing load curve table", "dyn_table.prm", 2, "nowhere.csv");
+    write("dyn_exact.prm",
+          dyn + "  subsection checks\n    set exact displacement = tip : uz : cos(t) : 0 : "
+                "0.1\n  end\nend\n");
+    check("exact check without monitor", "dyn_exact.prm", 2, "no monitor point 'tip'");
+    write("dyn_contact.prm", dyn + "end\nsubsection contact\n  set response = bouncing\nend\n");
+    check("unknown contact response", "dyn_contact.prm", 2, "bouncing");
+  }
   // a flow that blows up: inviscid limit, a huge time step; the run must stop with status 3
   // and say what happened instead of writing NaN fields
   {
-    std::string scene = replace(fluid_scene, "set kinematic viscosity = 0.01", "set kinematic viscosity = 1e-9");
+    std::string scene =
+      replace(fluid_scene, "set kinematic viscosity = 0.01", "set kinematic viscosity = 1e-9");
     scene = replace(scene, "set time step = 0.01", "set time step = 5");
     scene = replace(scene, "set end time = 0.05", "set end time = 5000");
     scene = replace(scene, "set function = 1; 0", "set function = 100*sin(pi*x); 0");
     write("fluid_blowup.prm", scene + "end\n");
     std::filesystem::remove_all("bad_output");
     const auto [status, message] = run("fluid_blowup.prm");
-    const bool explained = message.find("not finite") != std::string::npos ||
+    const bool explained         = message.find("not finite") != std::string::npos ||
                            message.find("did not converge") != std::string::npos;
     dealii::deallog << "blow-up: exit " << status << (explained ? ", explained" : "") << std::endl;
     VALVEFSI_CHECK(status == 3, "a blown-up flow must exit with status 3");

@@ -105,12 +105,12 @@ namespace valvefsi
                 DetectionStatistics    &stats)
       {
         ++stats.exact_tests;
-        const auto     &tri = s.triangles[t];
-        const auto     &a = s.x[tri[0]], &b = s.x[tri[1]], &c = s.x[tri[2]];
-        const auto     &p = s.x[node];
-        Candidate       k;
-        k.closest       = closest_point_on_triangle(p, a, b, c, k.xi, k.eta);
-        k.gap           = (p - k.closest).norm();
+        const auto &tri = s.triangles[t];
+        const auto &a = s.x[tri[0]], &b = s.x[tri[1]], &c = s.x[tri[2]];
+        const auto &p = s.x[node];
+        Candidate   k;
+        k.closest = closest_point_on_triangle(p, a, b, c, k.xi, k.eta);
+        k.gap     = (p - k.closest).norm();
         if (k.gap > search_distance)
           return;
         const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
@@ -120,7 +120,7 @@ namespace valvefsi
         // inside: the closest point is interior (not on an edge or vertex), i.e. the normal
         // projection of the node falls into the triangle
         constexpr double eps = 1e-12;
-        k.inside = k.xi > eps && k.eta > eps && k.xi + k.eta < 1 - eps;
+        k.inside             = k.xi > eps && k.eta > eps && k.xi + k.eta < 1 - eps;
         out.push_back(k);
       }
 
@@ -208,8 +208,8 @@ namespace valvefsi
       // two passes (count, fill) into one array: cell -> triangles (compressed rows)
       std::unordered_map<std::uint64_t, std::uint32_t> cell_index;
       cell_index.reserve(2 * spheres.size());
-      std::vector<std::uint32_t>                       count;
-      std::vector<std::array<std::int64_t, 6>>         boxes(spheres.size());
+      std::vector<std::uint32_t>               count;
+      std::vector<std::array<std::int64_t, 6>> boxes(spheres.size());
       for (std::size_t t = 0; t < spheres.size(); ++t)
         {
           const auto lo = cell_of(spheres[t].centre.array() - spheres[t].radius);
@@ -241,16 +241,52 @@ namespace valvefsi
         }
       stats.control_cells = count.size();
 
+      // bounding box of every body's triangles, enlarged by the search distance: without
+      // self-contact a node outside the boxes of all other bodies has nothing to test
+      int n_bodies = 0;
+      for (const int b : s.triangle_body)
+        n_bodies = std::max(n_bodies, b + 1);
+      for (const int b : s.node_body)
+        n_bodies = std::max(n_bodies, b + 1);
+      std::vector<Eigen::AlignedBox3d> body_box(n_bodies);
+      for (std::size_t t = 0; t < s.triangles.size(); ++t)
+        for (const int v : s.triangles[t])
+          body_box[s.triangle_body[t]].extend(s.x[v]);
+      for (auto &box : body_box)
+        if (!box.isEmpty())
+          {
+            box.min().array() -= search_distance;
+            box.max().array() += search_distance;
+          }
+
       for (int node = 0; node < static_cast<int>(s.x.size()); ++node)
         {
+          if (!self_contact)
+            {
+              bool near_other = false;
+              for (int b = 0; b < n_bodies && !near_other; ++b)
+                near_other = b != s.node_body[node] && !body_box[b].isEmpty() &&
+                             body_box[b].contains(s.x[node]);
+              if (!near_other)
+                {
+                  ++stats.box_rejections;
+                  continue;
+                }
+            }
           const auto c  = cell_of(s.x[node]);
           const auto it = cell_index.find(key(c[0], c[1], c[2]));
           if (it == cell_index.end())
             continue;
           for (auto m = start[it->second]; m < start[it->second + 1]; ++m)
             {
-              consider_pair(s, spheres, node, static_cast<int>(members[m]), search_distance,
-                            self_contact, out, stats);
+              consider_pair(s,
+                            spheres,
+                            node,
+                            static_cast<int>(members[m]),
+                            search_distance,
+                            self_contact,
+                            out,
+                            stats);
             }
         }
       // shared buckets (see key) can list a triangle twice for a node: sorting keeps one

@@ -176,13 +176,22 @@ namespace valvefsi
           fine.vertices.push_back(0.5 * (mesh.vertices[a] + mesh.vertices[b]));
           return midpoint[{a, b}] = fine.vertices.size() - 1;
         };
-        for (const auto &t : mesh.triangles)
+        for (unsigned int k = 0; k < mesh.triangles.size(); ++k)
           {
-            const int m01 = mid(t[0], t[1]), m12 = mid(t[1], t[2]), m02 = mid(t[0], t[2]);
+            const auto &t   = mesh.triangles[k];
+            const int   m01 = mid(t[0], t[1]), m12 = mid(t[1], t[2]), m02 = mid(t[0], t[2]);
             fine.triangles.push_back({{t[0], m01, m02}});
             fine.triangles.push_back({{m01, t[1], m12}});
             fine.triangles.push_back({{m02, m12, t[2]}});
             fine.triangles.push_back({{m12, m02, m01}});
+            // children inherit the fiber direction and the tag
+            for (int c = 0; c < 4; ++c)
+              {
+                if (!mesh.fiber_direction.empty())
+                  fine.fiber_direction.push_back(mesh.fiber_direction[k]);
+                if (!mesh.triangle_tag.empty())
+                  fine.triangle_tag.push_back(mesh.triangle_tag[k]);
+              }
           }
         fine.find_boundary_edges();
         return fine;
@@ -246,6 +255,88 @@ namespace valvefsi
           }
         mesh.find_boundary_edges();
         return mesh;
+      }
+
+      SurfaceMesh
+      bioprosthetic_valve(const ValveGeometry &g)
+      {
+        require(g.radius > 0 && g.height > 0, "valve radius and height must be positive");
+        require(g.commissure_height > 0 && g.commissure_height < 1,
+                "valve commissure height must lie in (0, 1) (fraction of the height)");
+        require(g.commissure_gap >= 0 && g.commissure_gap < 60, "valve commissure gap in [0, 60)");
+        require(g.free_edge_reach >= 0 && g.free_edge_reach < 1,
+                "valve free edge reach must lie in [0, 1)");
+        require(g.n_across >= 2 && g.n_along >= 2, "a leaflet needs at least 2 x 2 intervals");
+        require(g.fibers == "asymmetric" || g.fibers == "symmetric" || g.fibers == "none",
+                "valve fibers must be asymmetric, symmetric or none");
+        const double R = g.radius, H = g.height, hc = g.commissure_height * H;
+        const double half = (60. - 0.5 * g.commissure_gap) * M_PI / 180.;
+        SurfaceMesh  valve;
+        for (int k = 0; k < 3; ++k)
+          {
+            const double phi_c          = 2. * M_PI / 3. * k;
+            auto         cylinder_point = [&](const double s, const double z) {
+              const double phi = phi_c + half * s;
+              return SurfaceMesh::Point(R * std::cos(phi), R * std::sin(phi), z);
+            };
+            const SurfaceMesh::Point Cm = cylinder_point(-1, H), Cp = cylinder_point(1, H);
+            auto                     map = [&](const double u, const double v) {
+              const double             s = 2. * u - 1., t = v;
+              const SurfaceMesh::Point A = cylinder_point(s, (H - hc) * s * s);
+              const SurfaceMesh::Point P = 0.5 * (1. - s) * Cm + 0.5 * (1. + s) * Cp;
+              const double             b = g.free_edge_reach * (1. - s * s);
+              SurfaceMesh::Point       F = (1. - b) * P;
+              F[2]                       = H;
+              SurfaceMesh::Point X       = (1. - t) * A + t * F;
+              X[2] -= g.belly_sag * H * std::sin(M_PI * t) * (1. - s * s);
+              return X;
+            };
+            SurfaceMesh leaflet = structured(map, g.n_across, g.n_along, false);
+            const int   offset  = valve.vertices.size();
+            for (const auto &x : leaflet.vertices)
+              valve.vertices.push_back(x);
+            for (unsigned int t = 0; t < leaflet.triangles.size(); ++t)
+              {
+                const auto &tri = leaflet.triangles[t];
+                valve.triangles.push_back({{tri[0] + offset, tri[1] + offset, tri[2] + offset}});
+                // parameter position of the triangle's centroid (structured numbering)
+                double su = 0., tv = 0.;
+                for (const int v : tri)
+                  {
+                    su += double(v % (g.n_across + 1)) / g.n_across;
+                    tv += double(v / (g.n_across + 1)) / g.n_along;
+                  }
+                const double s = 2. * su / 3. - 1., tt = tv / 3.;
+                int          tag = 0;
+                if (std::abs(s) > 0.8)
+                  tag = 1;
+                else if (std::abs(s) < 0.25 && tt > 0.8)
+                  tag = 2;
+                else if (std::abs(s) < 0.4 && tt > 0.3 && tt < 0.6)
+                  tag = 3;
+                valve.triangle_tag.push_back(tag + 10 * k);
+                if (g.fibers != "none")
+                  {
+                    const auto &x0 = leaflet.vertices[tri[0]], &x1 = leaflet.vertices[tri[1]],
+                               &x2          = leaflet.vertices[tri[2]];
+                    const Eigen::Vector3d n = (x1 - x0).cross(x2 - x0).normalized();
+                    const Eigen::Vector3d e = Eigen::Vector3d::UnitZ().cross(n).normalized();
+                    double                a = g.fiber_angle * M_PI / 180.;
+                    if (g.fibers == "symmetric" && s > 0.)
+                      a = -a;
+                    valve.fiber_direction.push_back(std::cos(a) * e + std::sin(a) * n.cross(e));
+                  }
+              }
+          }
+        // boundary ids: the free edge is the t = 1 line of each leaflet
+        const double H_tol = 1e-9 * H;
+        valve.find_boundary_edges([&](const SurfaceMesh::Point &m) {
+          const double r = std::hypot(m[0], m[1]);
+          // free-edge midpoints lie at z = H inside the cylinder; the vertical commissure
+          // attachment lies on the cylinder
+          return (std::abs(m[2] - H) < H_tol && r < R * (1. - 1e-9)) ? 1 : 0;
+        });
+        return valve;
       }
     } // namespace generators
   }   // namespace shell

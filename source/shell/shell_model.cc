@@ -1,6 +1,7 @@
 #include <valvefsi/core/exceptions.h>
 
 #include <valvefsi/shell/shell_model.h>
+#include <valvefsi/shell/sparse_direct.h>
 
 #include <cmath>
 #include <limits>
@@ -93,24 +94,49 @@ namespace valvefsi
         return r;
       }
 
+      /// Linearised change of the unit normal: (I - A3 A3) (A1 x d2 + d1 x A2) / |A1 x A2|.
+      template <typename Number>
+      Vec3<Number>
+      linear_normal_change(const Eigen::Vector3d &A1,
+                           const Eigen::Vector3d &A2,
+                           const Vec3<Number>    &d1,
+                           const Vec3<Number>    &d2)
+      {
+        const Eigen::Vector3d N  = A1.cross(A2);
+        const double          s0 = N.norm();
+        const Eigen::Vector3d A3 = N / s0;
+        const Vec3<Number>    c1 = cross(A1, d2), c2 = cross(d1, A2);
+        Vec3<Number>          dn;
+        for (int c = 0; c < 3; ++c)
+          dn[c] = c1[c] + c2[c];
+        const Number an = dot(dn, A3);
+        Vec3<Number> r;
+        for (int c = 0; c < 3; ++c)
+          r[c] = (dn[c] - A3[c] * an) * (1. / s0);
+        return r;
+      }
+
       /**
        * Membrane and bending strains in the Cartesian material frame of a quadrature point from
        * the displacement derivatives d[0..4] = u_1, u_2, u_11, u_22, u_12 (thesis eqs. 2.16,
        * 2.17), in increment form: E_ab = (A_a.d_b + d_a.A_b + d_a.d_b)/2 and
-       * K_ab = B_ab - b_ab = -(d_ab.a3 + A_ab.(a3 - A3)).
+       * K_ab = B_ab - b_ab = -(d_ab.a3 + A_ab.(a3 - A3)). Linear kinematics drop the terms
+       * quadratic in d (a3 -> A3 in the first product, linearised a3 - A3 in the second).
        */
       template <typename Number, typename QP>
       std::array<Number, 6>
-      cartesian_strains(const Vec3<Number> d[5], const QP &q)
+      cartesian_strains(const Vec3<Number> d[5], const QP &q, const bool linear)
       {
-        const auto        &A   = q.A;
-        const Number       e11 = dot(d[0], A[0]) + 0.5 * dot(d[0], d[0]);
-        const Number       e22 = dot(d[1], A[1]) + 0.5 * dot(d[1], d[1]);
-        const Number       e12 = 0.5 * (dot(d[0], A[1]) + dot(d[1], A[0]) + dot(d[0], d[1]));
-        const Vec3<Number> da3 = normal_change(A[0], A[1], d[0], d[1]);
+        const auto  &A   = q.A;
+        const double nl  = linear ? 0. : 1.;
+        const Number e11 = dot(d[0], A[0]) + (0.5 * nl) * dot(d[0], d[0]);
+        const Number e22 = dot(d[1], A[1]) + (0.5 * nl) * dot(d[1], d[1]);
+        const Number e12 = 0.5 * (dot(d[0], A[1]) + dot(d[1], A[0])) + (0.5 * nl) * dot(d[0], d[1]);
+        const Vec3<Number> da3 = linear ? linear_normal_change(A[0], A[1], d[0], d[1])
+                                        : normal_change(A[0], A[1], d[0], d[1]);
         Vec3<Number>       a3;
         for (int c = 0; c < 3; ++c)
-          a3[c] = q.A3[c] + da3[c];
+          a3[c] = q.A3[c] + nl * da3[c];
         const Number k11 = -(dot(d[2], a3) + dot(da3, A[2]));
         const Number k22 = -(dot(d[3], a3) + dot(da3, A[3]));
         const Number k12 = -(dot(d[4], a3) + dot(da3, A[4]));
@@ -182,6 +208,7 @@ namespace valvefsi
       QuadraturePoint q;
       q.weight = w;
       q.shape.assign(e.vertices.size(), {{0, 0, 0, 0, 0, 0}});
+      q.X                  = Eigen::Vector3d::Zero();
       Eigen::Vector3d A[5] = {Eigen::Vector3d::Zero(),
                               Eigen::Vector3d::Zero(),
                               Eigen::Vector3d::Zero(),
@@ -199,6 +226,7 @@ namespace valvefsi
                             s.hessian[k][1],
                             s.hessian[k][2]}};
           const auto &X = mesh.vertices[s.vertices[k]];
+          q.X += d[0] * X;
           for (int j = 0; j < 5; ++j)
             A[j] += d[j + 1] * X;
         }
@@ -212,6 +240,19 @@ namespace valvefsi
         }
       q.A3  = n.normalized();
       q.jxw = w * n.norm();
+      if (settings.modulus_scale)
+        {
+          q.modulus = settings.modulus_scale(q.X);
+          if (!(q.modulus > 0.) || !std::isfinite(q.modulus))
+            {
+              std::ostringstream msg;
+              msg << "shell: the modulus scale is " << q.modulus << " at (" << q.X.transpose()
+                  << ") in triangle " << e.triangle << "; it must be positive";
+              throw InputError(msg.str());
+            }
+        }
+      if (settings.surface_load)
+        q.load = settings.surface_load(q.X);
       for (int j = 0; j < 5; ++j)
         q.A[j] = A[j];
       q.metric[0]    = A[0].dot(A[0]);
@@ -439,7 +480,8 @@ namespace valvefsi
       const double h = settings.thickness;
 
       // elements: in parallel, each thread sums into its own vectors and triplets
-      const bool want_lambda = R_lambda != nullptr;
+      const bool  want_lambda = R_lambda != nullptr;
+      std::string failure;
 #pragma omp parallel
       {
         Eigen::VectorXd R_t = Eigen::VectorXd::Zero(n_dofs()), Rl_t, internal_t, loads_t;
@@ -456,126 +498,150 @@ namespace valvefsi
 #pragma omp for schedule(static)
         for (std::size_t k = 0; k < elements.size(); ++k)
           {
-            const auto        &e  = elements[k];
-            const unsigned int n  = e.vertices.size();
-            Eigen::VectorXd    re = Eigen::VectorXd::Zero(3 * n);
-            Eigen::MatrixXd    ke;
-            if (K)
-              ke.setZero(3 * n, 3 * n);
-            for (const auto &q : e.qp)
+            try
               {
-                // displacement derivatives d_j; current surface derivatives a_j = A_j + d_j
-                Eigen::Vector3d d[5], a[5];
-                for (auto &x : d)
-                  x.setZero();
-                for (unsigned int i = 0; i < n; ++i)
+                const auto        &e  = elements[k];
+                const unsigned int n  = e.vertices.size();
+                Eigen::VectorXd    re = Eigen::VectorXd::Zero(3 * n);
+                Eigen::MatrixXd    ke;
+                if (K)
+                  ke.setZero(3 * n, 3 * n);
+                for (const auto &q : e.qp)
                   {
-                    const auto ui = u.segment<3>(3 * e.vertices[i]);
+                    // displacement derivatives d_j; current surface derivatives a_j = A_j + d_j
+                    Eigen::Vector3d d[5], a[5];
+                    for (auto &x : d)
+                      x.setZero();
+                    for (unsigned int i = 0; i < n; ++i)
+                      {
+                        const auto ui = u.segment<3>(3 * e.vertices[i]);
+                        for (int j = 0; j < 5; ++j)
+                          d[j] += q.shape[i][j + 1] * ui;
+                      }
                     for (int j = 0; j < 5; ++j)
-                      d[j] += q.shape[i][j + 1] * ui;
-                  }
-                for (int j = 0; j < 5; ++j)
-                  a[j] = q.A[j] + d[j];
-                // strains as functions of the 15 surface derivatives
-                Vec3<HD15> ad[5];
-                for (int j = 0; j < 5; ++j)
-                  for (int c = 0; c < 3; ++c)
-                    ad[j][c] = HD15::variable(3 * j + c, d[j][c]);
-                const std::array<HD15, 6>       s = cartesian_strains(ad, q);
-                std::array<Material::Number, 6> m;
-                for (int i = 0; i < 6; ++i)
-                  m[i] = Material::Number::variable(i, s[i].v);
-                const Material::Number W = material->energy(m, h);
-                // chain rule: dW/da = S^T g, d2W/da2 = S^T H S + sum_i g_i d2s_i/da2
-                Eigen::Matrix<double, 6, 15> S;
-                for (int i = 0; i < 6; ++i)
-                  S.row(i) = s[i].g.transpose();
-                const Eigen::Matrix<double, 15, 1> grad = S.transpose() * W.g;
-                for (unsigned int i = 0; i < n; ++i)
-                  for (int j = 0; j < 5; ++j)
-                    {
-                      re.segment<3>(3 * i) += (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
-                      if (force_scale)
-                        internal_t.segment<3>(3 * e.vertices[i]) +=
-                          (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
-                    }
+                      a[j] = q.A[j] + d[j];
+                    // strains as functions of the 15 surface derivatives
+                    Vec3<HD15> ad[5];
+                    for (int j = 0; j < 5; ++j)
+                      for (int c = 0; c < 3; ++c)
+                        ad[j][c] = HD15::variable(3 * j + c, d[j][c]);
+                    const std::array<HD15, 6> s =
+                      cartesian_strains(ad, q, settings.linear_kinematics);
+                    std::array<Material::Number, 6> m;
+                    for (int i = 0; i < 6; ++i)
+                      m[i] = Material::Number::variable(i, s[i].v);
+                    const Material::Number W = material->energy(m, h) * q.modulus;
+                    // chain rule: dW/da = S^T g, d2W/da2 = S^T H S + sum_i g_i d2s_i/da2
+                    Eigen::Matrix<double, 6, 15> S;
+                    for (int i = 0; i < 6; ++i)
+                      S.row(i) = s[i].g.transpose();
+                    const Eigen::Matrix<double, 15, 1> grad = S.transpose() * W.g;
+                    for (unsigned int i = 0; i < n; ++i)
+                      for (int j = 0; j < 5; ++j)
+                        {
+                          re.segment<3>(3 * i) +=
+                            (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
+                          if (force_scale)
+                            internal_t.segment<3>(3 * e.vertices[i]) +=
+                              (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
+                        }
 
-                // follower pressure p a3 da = p (a1 x a2) dxi
-                const Eigen::Vector3d n12 = a[0].cross(a[1]);
-                if (settings.pressure != 0.)
-                  for (unsigned int i = 0; i < n; ++i)
-                    {
-                      const Eigen::Vector3d f =
-                        (q.weight * settings.pressure * q.shape[i][0]) * n12;
-                      re.segment<3>(3 * i) -= lambda * f;
-                      if (force_scale)
-                        loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
-                      if (want_lambda)
-                        Rl_t.segment<3>(3 * e.vertices[i]) -= f;
-                    }
-                if (settings.body_force.squaredNorm() > 0.)
-                  for (unsigned int i = 0; i < n; ++i)
-                    {
-                      const Eigen::Vector3d f = (q.jxw * h * q.shape[i][0]) * settings.body_force;
-                      re.segment<3>(3 * i) -= lambda * f;
-                      if (force_scale)
-                        loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
-                      if (want_lambda)
-                        Rl_t.segment<3>(3 * e.vertices[i]) -= f;
-                    }
+                    // follower pressure p a3 da = p (a1 x a2) dxi
+                    const Eigen::Vector3d n12 = a[0].cross(a[1]);
+                    if (settings.pressure != 0.)
+                      for (unsigned int i = 0; i < n; ++i)
+                        {
+                          const Eigen::Vector3d f =
+                            (q.weight * settings.pressure * q.shape[i][0]) * n12;
+                          re.segment<3>(3 * i) -= lambda * f;
+                          if (force_scale)
+                            loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
+                          if (want_lambda)
+                            Rl_t.segment<3>(3 * e.vertices[i]) -= f;
+                        }
+                    if (settings.body_force.squaredNorm() > 0.)
+                      for (unsigned int i = 0; i < n; ++i)
+                        {
+                          const Eigen::Vector3d f =
+                            (q.jxw * h * q.shape[i][0]) * settings.body_force;
+                          re.segment<3>(3 * i) -= lambda * f;
+                          if (force_scale)
+                            loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
+                          if (want_lambda)
+                            Rl_t.segment<3>(3 * e.vertices[i]) -= f;
+                        }
 
-                if (!K)
-                  continue;
-                Eigen::Matrix<double, 15, 15> H = S.transpose() * W.h * S;
-                for (int i = 0; i < 6; ++i)
-                  H += W.g[i] * s[i].h;
-                H *= q.jxw;
-                // M_J = sum_t D_Jt H(:, 3t..3t+2)
-                std::vector<Eigen::Matrix<double, 15, 3>> M(n);
-                for (unsigned int J = 0; J < n; ++J)
-                  {
-                    M[J].setZero();
-                    for (int t = 0; t < 5; ++t)
-                      M[J] += q.shape[J][t + 1] * H.block<15, 3>(0, 3 * t);
-                  }
-                for (unsigned int I = 0; I < n; ++I)
-                  for (unsigned int J = 0; J < n; ++J)
-                    {
-                      Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
-                      for (int t = 0; t < 5; ++t)
-                        k += q.shape[I][t + 1] * M[J].block<3, 3>(3 * t, 0);
-                      ke.block<3, 3>(3 * I, 3 * J) += k;
-                    }
-                if (settings.pressure != 0.)
-                  {
-                    // d(a1 x a2) = da1 x a2 + a1 x da2; [v]_x w = v x w
-                    auto skew = [](const Eigen::Vector3d &v) {
-                      Eigen::Matrix3d m;
-                      m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
-                      return m;
-                    };
-                    const Eigen::Matrix3d S1 = -skew(a[1]); // da1 x a2 = -[a2]_x da1
-                    const Eigen::Matrix3d S2 = skew(a[0]);  // a1 x da2 = [a1]_x da2
-                    const double          c  = lambda * q.weight * settings.pressure;
+                    if (settings.surface_load)
+                      for (unsigned int i = 0; i < n; ++i)
+                        {
+                          const Eigen::Vector3d f = (q.jxw * q.shape[i][0]) * q.load;
+                          re.segment<3>(3 * i) -= lambda * f;
+                          if (force_scale)
+                            loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
+                          if (want_lambda)
+                            Rl_t.segment<3>(3 * e.vertices[i]) -= f;
+                        }
+
+                    if (!K)
+                      continue;
+                    Eigen::Matrix<double, 15, 15> H = S.transpose() * W.h * S;
+                    for (int i = 0; i < 6; ++i)
+                      H += W.g[i] * s[i].h;
+                    H *= q.jxw;
+                    // M_J = sum_t D_Jt H(:, 3t..3t+2)
+                    std::vector<Eigen::Matrix<double, 15, 3>> M(n);
+                    for (unsigned int J = 0; J < n; ++J)
+                      {
+                        M[J].setZero();
+                        for (int t = 0; t < 5; ++t)
+                          M[J] += q.shape[J][t + 1] * H.block<15, 3>(0, 3 * t);
+                      }
                     for (unsigned int I = 0; I < n; ++I)
                       for (unsigned int J = 0; J < n; ++J)
-                        ke.block<3, 3>(3 * I, 3 * J) -=
-                          (c * q.shape[I][0]) * (q.shape[J][1] * S1 + q.shape[J][2] * S2);
+                        {
+                          Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+                          for (int t = 0; t < 5; ++t)
+                            k += q.shape[I][t + 1] * M[J].block<3, 3>(3 * t, 0);
+                          ke.block<3, 3>(3 * I, 3 * J) += k;
+                        }
+                    if (settings.pressure != 0.)
+                      {
+                        // d(a1 x a2) = da1 x a2 + a1 x da2; [v]_x w = v x w
+                        auto skew = [](const Eigen::Vector3d &v) {
+                          Eigen::Matrix3d m;
+                          m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
+                          return m;
+                        };
+                        const Eigen::Matrix3d S1 = -skew(a[1]); // da1 x a2 = -[a2]_x da1
+                        const Eigen::Matrix3d S2 = skew(a[0]);  // a1 x da2 = [a1]_x da2
+                        const double          c  = lambda * q.weight * settings.pressure;
+                        for (unsigned int I = 0; I < n; ++I)
+                          for (unsigned int J = 0; J < n; ++J)
+                            ke.block<3, 3>(3 * I, 3 * J) -=
+                              (c * q.shape[I][0]) * (q.shape[J][1] * S1 + q.shape[J][2] * S2);
+                      }
                   }
+                for (unsigned int i = 0; i < n; ++i)
+                  R_t.segment<3>(3 * e.vertices[i]) += re.segment<3>(3 * i);
+                if (K)
+                  for (unsigned int I = 0; I < n; ++I)
+                    for (unsigned int J = 0; J < n; ++J)
+                      for (int c = 0; c < 3; ++c)
+                        for (int d = 0; d < 3; ++d)
+                          triplets_t.emplace_back(3 * e.vertices[I] + c,
+                                                  3 * e.vertices[J] + d,
+                                                  ke(3 * I + c, 3 * J + d));
               }
-            for (unsigned int i = 0; i < n; ++i)
-              R_t.segment<3>(3 * e.vertices[i]) += re.segment<3>(3 * i);
-            if (K)
-              for (unsigned int I = 0; I < n; ++I)
-                for (unsigned int J = 0; J < n; ++J)
-                  for (int c = 0; c < 3; ++c)
-                    for (int d = 0; d < 3; ++d)
-                      triplets_t.emplace_back(3 * e.vertices[I] + c,
-                                              3 * e.vertices[J] + d,
-                                              ke(3 * I + c, 3 * J + d));
+            catch (const std::exception &e)
+              {
+                // an exception must not leave the parallel region: keep the first, throw later
+#pragma omp             critical(valvefsi_shell_assembly_failure)
+                if (failure.empty())
+                  failure = e.what();
+              }
           }
-        // merge in thread order: the sums do not depend on timing
-        const int n_threads = omp_get_num_threads();
+                    // merge in thread order: the sums do not depend on timing
+                    const int n_threads = omp_get_num_threads();
 #pragma omp for ordered schedule(static, 1)
         for (int t = 0; t < n_threads; ++t)
 #pragma omp ordered
@@ -591,6 +657,9 @@ namespace valvefsi
             triplets.insert(triplets.end(), triplets_t.begin(), triplets_t.end());
           }
       }
+
+      if (!failure.empty())
+        throw SolverError(failure);
 
       // boundary edges: penalty supports and edge loads, energies of x, a1, a2 at edge points
       for (const auto &p : edge_points)
@@ -613,7 +682,9 @@ namespace valvefsi
               D1[c] = HD9::variable(3 + c, d1[c]);
               D2[c] = HD9::variable(6 + c, d2[c]);
             }
-          const Vec3<HD9> da3 = normal_change(p.A1, p.A2, D1, D2);
+          const Vec3<HD9> da3 = settings.linear_kinematics
+                                  ? linear_normal_change(p.A1, p.A2, D1, D2)
+                                  : normal_change(p.A1, p.A2, D1, D2);
           Vec3<HD9>       a3;
           for (int c = 0; c < 3; ++c)
             a3[c] = p.A3[c] + da3[c];
@@ -641,11 +712,12 @@ namespace valvefsi
                 {
                   // rotation of the normal about the reference edge tangent, unwrapped from the
                   // last accepted state so that it can exceed pi
-                  const Vec3<HD9> ref   = {{p.a3_accepted[0], p.a3_accepted[1], p.a3_accepted[2]}};
-                  Vec3<HD9>       rc    = cross(ref, a3);
-                  const HD9       sn    = dot(rc, p.tangent);
-                  const HD9       cs    = dot(ref, a3);
-                  const HD9       theta = p.theta_accepted + atan2(sn, cs);
+                  const Vec3<HD9> ref = {{p.a3_accepted[0], p.a3_accepted[1], p.a3_accepted[2]}};
+                  Vec3<HD9>       rc  = cross(ref, a3);
+                  const HD9       sn  = dot(rc, p.tangent);
+                  const HD9       cs  = dot(ref, a3);
+                  const HD9 theta = settings.linear_kinematics ? dot(cross(p.A3, da3), p.tangent)
+                                                               : p.theta_accepted + atan2(sn, cs);
                   energy += (-lambda * load.moment_per_length) * theta;
                   energy_lambda += -load.moment_per_length * theta.g;
                 }
@@ -765,13 +837,76 @@ namespace valvefsi
           {
             Vec3<double> d[5];
             displacement_derivatives(q, e.vertices, u, d);
-            const auto                      s = cartesian_strains(d, q);
+            const auto                      s = cartesian_strains(d, q, settings.linear_kinematics);
             std::array<Material::Number, 6> m;
             for (int i = 0; i < 6; ++i)
               m[i] = Material::Number(s[i]);
-            total += q.jxw * material->energy(m, settings.thickness).v;
+            total += q.jxw * q.modulus * material->energy(m, settings.thickness).v;
           }
       return total;
+    }
+
+    Eigen::VectorXd
+    ShellModel::l2_projection(
+      const std::function<Eigen::Vector3d(const Eigen::Vector3d &)> &f) const
+    {
+      const unsigned int                  n = mesh.n_vertices();
+      std::vector<Eigen::Triplet<double>> triplets;
+      Eigen::MatrixXd                     rhs = Eigen::MatrixXd::Zero(n, 3);
+      for (const auto &e : elements)
+        for (const auto &q : e.qp)
+          {
+            const Eigen::Vector3d fx = f(q.X);
+            for (unsigned int i = 0; i < e.vertices.size(); ++i)
+              {
+                rhs.row(e.vertices[i]) += (q.jxw * q.shape[i][0]) * fx.transpose();
+                for (unsigned int j = 0; j < e.vertices.size(); ++j)
+                  triplets.emplace_back(e.vertices[i],
+                                        e.vertices[j],
+                                        q.jxw * q.shape[i][0] * q.shape[j][0]);
+              }
+          }
+      Eigen::SparseMatrix<double> M(n, n);
+      M.setFromTriplets(triplets.begin(), triplets.end());
+      SparseDirectSolver solver;
+      solver.factorize(M, true, "shell: the L2 projection of the initial displacement is singular");
+      Eigen::VectorXd u(3 * n);
+      for (int c = 0; c < 3; ++c)
+        {
+          const Eigen::VectorXd x = solver.solve(rhs.col(c));
+          for (unsigned int v = 0; v < n; ++v)
+            u[3 * v + c] = x[v];
+        }
+      return u;
+    }
+
+    std::vector<double>
+    ShellModel::element_areas() const
+    {
+      std::vector<double> areas;
+      for (const auto &e : elements)
+        {
+          double a = 0.;
+          for (const auto &q : e.qp)
+            a += q.jxw;
+          areas.push_back(a);
+        }
+      return areas;
+    }
+
+    Eigen::VectorXd
+    ShellModel::lumped_vertex_areas() const
+    {
+      Eigen::VectorXd area = Eigen::VectorXd::Zero(mesh.n_vertices());
+      for (const auto &e : elements)
+        {
+          double a = 0.;
+          for (const auto &q : e.qp)
+            a += q.jxw;
+          for (int k = 0; k < 3; ++k)
+            area[mesh.triangles[e.triangle][k]] += a / 3.;
+        }
+      return area;
     }
 
     double
@@ -819,11 +954,11 @@ namespace valvefsi
           const QuadraturePoint &q = e.centroid;
           Vec3<double>           d[5];
           displacement_derivatives(q, e.vertices, u, d);
-          const auto                      s = cartesian_strains(d, q);
+          const auto                      s = cartesian_strains(d, q, settings.linear_kinematics);
           std::array<Material::Number, 6> m;
           for (int i = 0; i < 6; ++i)
             m[i] = Material::Number::variable(i, s[i]);
-          const Material::Number W = material->energy(m, settings.thickness);
+          const Material::Number W = material->energy(m, settings.thickness) * q.modulus;
           ElementState           st;
           for (int i = 0; i < 3; ++i)
             {

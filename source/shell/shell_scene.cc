@@ -6,6 +6,7 @@
 #include <valvefsi/shell/mesh_io.h>
 #include <valvefsi/shell/shell_scene.h>
 
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/parsed_function.h>
 
@@ -22,168 +23,270 @@ namespace valvefsi
     using dealii::Patterns::Integer;
     using dealii::Patterns::Selection;
 
+    namespace
+    {
+      /// Entries of one body (mesh, material, supports, loads, mass, initial state, monitors).
+      void
+      declare_body_parameters(dealii::ParameterHandler &prm)
+      {
+        prm.declare_entry("thickness", "1", Double(0.), "Shell thickness h (m).");
+        prm.declare_entry("kinematics",
+                          "nonlinear",
+                          Selection("nonlinear|linear"),
+                          "nonlinear: Green-Lagrange membrane strains and the exact change of "
+                          "curvature (large displacements and rotations); linear: their "
+                          "linearisations (small displacements, e.g. comparisons with linear beam "
+                          "and plate theory).");
+        prm.declare_entry(
+          "density",
+          "0",
+          Double(0.),
+          "Mass per unit reference volume rho (kg/m^3); lumped at the control "
+          "vertices, rho h times a third of every adjacent triangle's area. Used by "
+          "'shell dynamics'.");
+        prm.declare_entry("damping",
+                          "0",
+                          Double(0.),
+                          "Viscous damping per unit reference area c (kg/(m^2 s)), lumped like the "
+                          "mass: force -c A_v v at every vertex.");
+        prm.declare_entry("nodal damping",
+                          "0",
+                          Double(0.),
+                          "Viscous damping per physical control vertex (kg/s), added to 'damping' "
+                          "(the thesis gives C per node, 0.06 g/s for the valve of 3.3.5).");
+        prm.declare_entry("initial velocity",
+                          "0, 0, 0",
+                          Anything(),
+                          "Uniform initial velocity (m/s) of all control vertices.");
+        prm.declare_entry("initial displacement",
+                          "",
+                          Anything(),
+                          "Optional initial displacement of the control vertices: three muParser "
+                          "expressions in x, y, z separated by ';' (e.g. the exact state of a "
+                          "manufactured solution at t = 0).");
+        prm.declare_entry("quadrature points",
+                          "3",
+                          Selection("1|3|6"),
+                          "Quadrature points per triangle: 1 (the thesis' barycentre rule), 3 "
+                          "(degree 2) or 6 (degree 4).");
+        prm.declare_entry(
+          "penalty factor",
+          "1e6",
+          Double(1.),
+          "alpha of the boundary penalties: alpha E h / l for displacements, alpha E "
+          "h^3/(12 l) for rotations, l the boundary edge length.");
+
+        prm.enter_subsection("mesh");
+        prm.declare_entry("generator",
+                          "rectangle",
+                          Selection("rectangle|cylinder|spherical zone|sphere|disk|valve|file"),
+                          "Control net: a built-in generator or a file (OBJ, STL, gmsh .msh, VTK). "
+                          "A ghost layer is added around every boundary (thesis 2.2.5).");
+        prm.declare_entry("file name",
+                          "",
+                          Anything(),
+                          "Mesh file for generator = file, relative to the parameter file.");
+        prm.declare_entry("refinements",
+                          "0",
+                          Integer(0, 8),
+                          "Uniform midpoint refinements of the generated or read net.");
+        prm.declare_entry("translation",
+                          "0, 0, 0",
+                          Anything(),
+                          "Shift of the generated or read net (m), applied after refinement.");
+        prm.enter_subsection("rectangle");
+        prm.declare_entry("length x", "1", Double(0.), "Side along x (m).");
+        prm.declare_entry("length y", "1", Double(0.), "Side along y (m).");
+        prm.declare_entry("subdivisions x", "8", Integer(1), "Intervals along x.");
+        prm.declare_entry("subdivisions y", "8", Integer(1), "Intervals along y.");
+        prm.declare_entry("pattern",
+                          "regular",
+                          Selection("regular|union jack"),
+                          "regular: all diagonals alike, valence 6; union jack: alternating "
+                          "diagonals, valence 4 and 8 (tests extraordinary vertices).");
+        prm.leave_subsection();
+        prm.enter_subsection("cylinder");
+        prm.declare_entry("radius", "1", Double(0.), "Radius (m); axis along z.");
+        prm.declare_entry("length", "1", Double(0.), "Length along z (m).");
+        prm.declare_entry("start angle",
+                          "0",
+                          Double(-360, 360),
+                          "Azimuth where the sector starts (degrees).");
+        prm.declare_entry(
+          "end angle",
+          "360",
+          Double(-360, 720),
+          "Azimuth where the sector ends (degrees); start + 360 closes the cylinder.");
+        prm.declare_entry("subdivisions around", "16", Integer(1), "Intervals in azimuth.");
+        prm.declare_entry("subdivisions along", "8", Integer(1), "Intervals along the axis.");
+        prm.leave_subsection();
+        prm.enter_subsection("spherical zone");
+        prm.declare_entry("radius", "1", Double(0.), "Radius (m), centre at the origin.");
+        prm.declare_entry("start polar angle",
+                          "18",
+                          Double(0, 180),
+                          "Polar angle from +z where the zone starts (degrees), > 0.");
+        prm.declare_entry("end polar angle",
+                          "90",
+                          Double(0, 180),
+                          "Polar angle where the zone ends (degrees), < 180; 90 is the equator.");
+        prm.declare_entry("start azimuth", "0", Double(-360, 360), "Azimuth start (degrees).");
+        prm.declare_entry("end azimuth", "360", Double(-360, 720), "Azimuth end (degrees).");
+        prm.declare_entry("subdivisions azimuthal", "16", Integer(1), "Intervals in azimuth.");
+        prm.declare_entry("subdivisions polar", "8", Integer(1), "Intervals in polar angle.");
+        prm.leave_subsection();
+        prm.enter_subsection("sphere");
+        prm.declare_entry("radius", "1", Double(0.), "Radius (m).");
+        prm.declare_entry("refinements", "2", Integer(0, 7), "Refinements of the icosahedron.");
+        prm.leave_subsection();
+        prm.enter_subsection("disk");
+        prm.declare_entry("radius", "1", Double(0.), "Radius (m), in the plane z = 0.");
+        prm.declare_entry("refinements", "3", Integer(0, 8), "Refinements of the hexagon.");
+        prm.leave_subsection();
+        prm.enter_subsection("valve");
+        {
+          const generators::ValveGeometry g;
+          prm.declare_entry("radius", std::to_string(g.radius), Double(0.), "Stent radius R (m).");
+          prm.declare_entry("height",
+                            std::to_string(g.height),
+                            Double(0.),
+                            "Height H from the belly bottom to the commissure tops (m).");
+          prm.declare_entry("commissure height",
+                            "0.15",
+                            Double(0., 1.),
+                            "Vertical attachment at each commissure, as a fraction of H.");
+          prm.declare_entry("commissure gap",
+                            "1.5",
+                            Double(0., 60.),
+                            "Azimuthal gap between neighbouring leaflets at a commissure (deg).");
+          prm.declare_entry("free edge reach",
+                            "0.6",
+                            Double(0., 1.),
+                            "The middle of a free edge lies this fraction of the way from the "
+                            "chord between its commissures to the axis.");
+          prm.declare_entry("belly sag", "0.1", Double(0., 1.), "Downward sag of the belly / H.");
+          prm.declare_entry("subdivisions across",
+                            "20",
+                            Integer(2),
+                            "Intervals from commissure to commissure (20 x 12: 273 vertices per "
+                            "leaflet, 40 x 24: 1025; thesis 277 and 1049).");
+          prm.declare_entry("subdivisions along",
+                            "12",
+                            Integer(2),
+                            "Intervals attachment to free edge.");
+          prm.declare_entry("fibers",
+                            "asymmetric",
+                            Selection("asymmetric|symmetric|none"),
+                            "Fiber field (thesis Fig. 3.14): z x a3 turned by the fiber angle "
+                            "about a3 everywhere (asymmetric) or by +angle / -angle on the two "
+                            "halves of a leaflet (symmetric).");
+          prm.declare_entry("fiber angle", "45", Double(-90., 90.), "Fiber angle (degrees).");
+        }
+        prm.leave_subsection();
+        prm.leave_subsection(); // mesh
+
+        prm.enter_subsection("material");
+        MaterialRegistry::instance().declare(prm, "model", "st venant-kirchhoff", "shell material");
+        prm.declare_entry(
+          "fiber direction",
+          "1, 0, 0",
+          Anything(),
+          "Preferred fiber direction, projected on the tangent plane of each element "
+          "(anisotropic materials).");
+        prm.declare_entry("fiber angle",
+                          "0",
+                          Double(-360, 360),
+                          "Rotation of the projected fiber direction about the normal (degrees).");
+        prm.declare_entry("modulus scale",
+                          "",
+                          Anything(),
+                          "Optional factor on the moduli as a muParser expression of the reference "
+                          "position x, y, z (e.g. 1 + x^2 for thesis 3.2.5); empty: 1.");
+        prm.leave_subsection();
+
+        prm.enter_subsection("boundary conditions");
+        prm.declare_entry(
+          "clamped",
+          "",
+          Anything(),
+          "Boundary ids (comma-separated) where displacement and normal rotation of "
+          "the limit surface vanish.");
+        prm.declare_entry("pinned",
+                          "",
+                          Anything(),
+                          "Boundary ids where the displacement vanishes and rotation is free "
+                          "(simple support).");
+        prm.declare_entry("fixed components",
+                          "",
+                          Anything(),
+                          "'id : x, z ; ...': only these displacement components vanish on that "
+                          "boundary, rotation free (e.g. a rigid end diaphragm).");
+        prm.declare_entry("symmetry",
+                          "",
+                          Anything(),
+                          "Symmetry planes: 'id : nx, ny, nz ; ...' (plane normal); the normal "
+                          "displacement and the normal rotation vanish there.");
+        prm.declare_entry("prescribed",
+                          "",
+                          Anything(),
+                          "Boundary ids whose displacement is the function of subsection "
+                          "'prescribed displacement' times the load factor.");
+        prm.enter_subsection("prescribed displacement");
+        dealii::Functions::ParsedFunction<3>::declare_parameters(prm, 3);
+        prm.leave_subsection();
+        prm.leave_subsection();
+
+        prm.enter_subsection("loads");
+        prm.declare_entry(
+          "pressure",
+          "0",
+          Double(),
+          "Follower pressure at load factor 1: force per unit current area along the "
+          "current normal (Pa; negative pushes against the normal).");
+        prm.declare_entry(
+          "body force",
+          "0, 0, 0",
+          Anything(),
+          "Dead body force per unit reference volume at load factor 1 (N/m^3), e.g. "
+          "density times gravity.");
+        prm.declare_entry("surface load",
+                          "",
+                          Anything(),
+                          "Dead load per unit reference area at load factor 1 (N/m^2): three "
+                          "muParser expressions in x, y, z separated by ';'; empty: none.");
+        prm.declare_entry("point loads",
+                          "",
+                          Anything(),
+                          "'x, y, z : fx, fy, fz ; ...': forces (N) at the limit points of the "
+                          "vertices nearest to the given reference points.");
+        prm.declare_entry("edge forces",
+                          "",
+                          Anything(),
+                          "'id : fx, fy, fz ; ...': dead forces per unit reference length (N/m) on "
+                          "the boundary with that id.");
+        prm.declare_entry("edge moments",
+                          "",
+                          Anything(),
+                          "'id : m ; ...': bending moments per unit length (N m/m) about the "
+                          "boundary tangent (positive turns the normal counter-clockwise about the "
+                          "tangent, which runs with the boundary orientation).");
+        prm.leave_subsection();
+
+        prm.enter_subsection("monitor");
+        prm.declare_entry("points",
+                          "",
+                          Anything(),
+                          "'name : x, y, z ; ...': reference points (snapped to the nearest vertex "
+                          "limit point) whose displacements go into monitor.csv.");
+        prm.leave_subsection();
+      }
+    } // namespace
+
     void
     declare_shell_parameters(dealii::ParameterHandler &prm)
     {
       prm.enter_subsection("shell");
-      prm.declare_entry("thickness", "1", Double(0.), "Shell thickness h (m).");
-      prm.declare_entry("quadrature points",
-                        "3",
-                        Selection("1|3|6"),
-                        "Quadrature points per triangle: 1 (the thesis' barycentre rule), 3 "
-                        "(degree 2) or 6 (degree 4).");
-      prm.declare_entry("penalty factor",
-                        "1e6",
-                        Double(1.),
-                        "alpha of the boundary penalties: alpha E h / l for displacements, alpha E "
-                        "h^3/(12 l) for rotations, l the boundary edge length.");
-
-      prm.enter_subsection("mesh");
-      prm.declare_entry("generator",
-                        "rectangle",
-                        Selection("rectangle|cylinder|spherical zone|sphere|disk|file"),
-                        "Control net: a built-in generator or a file (OBJ, STL, gmsh .msh, VTK). "
-                        "A ghost layer is added around every boundary (thesis 2.2.5).");
-      prm.declare_entry("file name",
-                        "",
-                        Anything(),
-                        "Mesh file for generator = file, relative to the parameter file.");
-      prm.declare_entry("refinements",
-                        "0",
-                        Integer(0, 8),
-                        "Uniform midpoint refinements of the generated or read net.");
-      prm.enter_subsection("rectangle");
-      prm.declare_entry("length x", "1", Double(0.), "Side along x (m).");
-      prm.declare_entry("length y", "1", Double(0.), "Side along y (m).");
-      prm.declare_entry("subdivisions x", "8", Integer(1), "Intervals along x.");
-      prm.declare_entry("subdivisions y", "8", Integer(1), "Intervals along y.");
-      prm.declare_entry("pattern",
-                        "regular",
-                        Selection("regular|union jack"),
-                        "regular: all diagonals alike, valence 6; union jack: alternating "
-                        "diagonals, valence 4 and 8 (tests extraordinary vertices).");
-      prm.leave_subsection();
-      prm.enter_subsection("cylinder");
-      prm.declare_entry("radius", "1", Double(0.), "Radius (m); axis along z.");
-      prm.declare_entry("length", "1", Double(0.), "Length along z (m).");
-      prm.declare_entry("start angle",
-                        "0",
-                        Double(-360, 360),
-                        "Azimuth where the sector starts (degrees).");
-      prm.declare_entry(
-        "end angle",
-        "360",
-        Double(-360, 720),
-        "Azimuth where the sector ends (degrees); start + 360 closes the cylinder.");
-      prm.declare_entry("subdivisions around", "16", Integer(1), "Intervals in azimuth.");
-      prm.declare_entry("subdivisions along", "8", Integer(1), "Intervals along the axis.");
-      prm.leave_subsection();
-      prm.enter_subsection("spherical zone");
-      prm.declare_entry("radius", "1", Double(0.), "Radius (m), centre at the origin.");
-      prm.declare_entry("start polar angle",
-                        "18",
-                        Double(0, 180),
-                        "Polar angle from +z where the zone starts (degrees), > 0.");
-      prm.declare_entry("end polar angle",
-                        "90",
-                        Double(0, 180),
-                        "Polar angle where the zone ends (degrees), < 180; 90 is the equator.");
-      prm.declare_entry("start azimuth", "0", Double(-360, 360), "Azimuth start (degrees).");
-      prm.declare_entry("end azimuth", "360", Double(-360, 720), "Azimuth end (degrees).");
-      prm.declare_entry("subdivisions azimuthal", "16", Integer(1), "Intervals in azimuth.");
-      prm.declare_entry("subdivisions polar", "8", Integer(1), "Intervals in polar angle.");
-      prm.leave_subsection();
-      prm.enter_subsection("sphere");
-      prm.declare_entry("radius", "1", Double(0.), "Radius (m).");
-      prm.declare_entry("refinements", "2", Integer(0, 7), "Refinements of the icosahedron.");
-      prm.leave_subsection();
-      prm.enter_subsection("disk");
-      prm.declare_entry("radius", "1", Double(0.), "Radius (m), in the plane z = 0.");
-      prm.declare_entry("refinements", "3", Integer(0, 8), "Refinements of the hexagon.");
-      prm.leave_subsection();
-      prm.leave_subsection(); // mesh
-
-      prm.enter_subsection("material");
-      MaterialRegistry::instance().declare(prm, "model", "st venant-kirchhoff", "shell material");
-      prm.declare_entry("fiber direction",
-                        "1, 0, 0",
-                        Anything(),
-                        "Preferred fiber direction, projected on the tangent plane of each element "
-                        "(anisotropic materials).");
-      prm.declare_entry("fiber angle",
-                        "0",
-                        Double(-360, 360),
-                        "Rotation of the projected fiber direction about the normal (degrees).");
-      prm.leave_subsection();
-
-      prm.enter_subsection("boundary conditions");
-      prm.declare_entry("clamped",
-                        "",
-                        Anything(),
-                        "Boundary ids (comma-separated) where displacement and normal rotation of "
-                        "the limit surface vanish.");
-      prm.declare_entry("pinned",
-                        "",
-                        Anything(),
-                        "Boundary ids where the displacement vanishes and rotation is free "
-                        "(simple support).");
-      prm.declare_entry("fixed components",
-                        "",
-                        Anything(),
-                        "'id : x, z ; ...': only these displacement components vanish on that "
-                        "boundary, rotation free (e.g. a rigid end diaphragm).");
-      prm.declare_entry("symmetry",
-                        "",
-                        Anything(),
-                        "Symmetry planes: 'id : nx, ny, nz ; ...' (plane normal); the normal "
-                        "displacement and the normal rotation vanish there.");
-      prm.declare_entry("prescribed",
-                        "",
-                        Anything(),
-                        "Boundary ids whose displacement is the function of subsection "
-                        "'prescribed displacement' times the load factor.");
-      prm.enter_subsection("prescribed displacement");
-      dealii::Functions::ParsedFunction<3>::declare_parameters(prm, 3);
-      prm.leave_subsection();
-      prm.leave_subsection();
-
-      prm.enter_subsection("loads");
-      prm.declare_entry("pressure",
-                        "0",
-                        Double(),
-                        "Follower pressure at load factor 1: force per unit current area along the "
-                        "current normal (Pa; negative pushes against the normal).");
-      prm.declare_entry("body force",
-                        "0, 0, 0",
-                        Anything(),
-                        "Dead body force per unit reference volume at load factor 1 (N/m^3), e.g. "
-                        "density times gravity.");
-      prm.declare_entry("point loads",
-                        "",
-                        Anything(),
-                        "'x, y, z : fx, fy, fz ; ...': forces (N) at the limit points of the "
-                        "vertices nearest to the given reference points.");
-      prm.declare_entry("edge forces",
-                        "",
-                        Anything(),
-                        "'id : fx, fy, fz ; ...': dead forces per unit reference length (N/m) on "
-                        "the boundary with that id.");
-      prm.declare_entry("edge moments",
-                        "",
-                        Anything(),
-                        "'id : m ; ...': bending moments per unit length (N m/m) about the "
-                        "boundary tangent (positive turns the normal counter-clockwise about the "
-                        "tangent, which runs with the boundary orientation).");
-      prm.leave_subsection();
-
-      prm.enter_subsection("monitor");
-      prm.declare_entry("points",
-                        "",
-                        Anything(),
-                        "'name : x, y, z ; ...': reference points (snapped to the nearest vertex "
-                        "limit point) whose displacements go into monitor.csv.");
-      prm.leave_subsection();
-
+      declare_body_parameters(prm);
       prm.enter_subsection("checks");
       prm.declare_entry("final values",
                         "",
@@ -230,6 +333,12 @@ namespace valvefsi
                         "Each element is drawn as 4^n triangles of exact limit-surface points.");
       prm.leave_subsection();
       prm.leave_subsection(); // shell
+      for (const std::string name : {"shell 2", "shell 3"})
+        {
+          prm.enter_subsection(name);
+          declare_body_parameters(prm);
+          prm.leave_subsection();
+        }
     }
 
     namespace
@@ -238,7 +347,10 @@ namespace valvefsi
         ModuleParameters::add("shell", declare_shell_parameters);
 
       SurfaceMesh
-      make_mesh(dealii::ParameterHandler &prm, const std::string &base, std::string &description)
+      make_mesh(dealii::ParameterHandler &prm,
+                const std::string        &base,
+                const std::string        &sec,
+                std::string              &description)
       {
         prm.enter_subsection("mesh");
         const std::string  generator = prm.get("generator");
@@ -296,11 +408,30 @@ namespace valvefsi
             d << "disk R = " << prm.get("radius");
             prm.leave_subsection();
           }
+        else if (generator == "valve")
+          {
+            prm.enter_subsection("valve");
+            generators::ValveGeometry g;
+            g.radius            = prm.get_double("radius");
+            g.height            = prm.get_double("height");
+            g.commissure_height = prm.get_double("commissure height");
+            g.commissure_gap    = prm.get_double("commissure gap");
+            g.free_edge_reach   = prm.get_double("free edge reach");
+            g.belly_sag         = prm.get_double("belly sag");
+            g.n_across          = prm.get_integer("subdivisions across");
+            g.n_along           = prm.get_integer("subdivisions along");
+            g.fibers            = prm.get("fibers");
+            g.fiber_angle       = prm.get_double("fiber angle");
+            mesh                = generators::bioprosthetic_valve(g);
+            d << "valve R = " << g.radius << ", H = " << g.height << ", 3 leaflets of "
+              << g.n_across << " x " << g.n_along << ", " << g.fibers << " fibers";
+            prm.leave_subsection();
+          }
         else
           {
             std::string file = prm.get("file name");
             if (file.empty())
-              throw InputError("shell/mesh: generator = file needs a 'file name'");
+              throw InputError((sec + "/mesh: generator = file needs a 'file name'"));
             if (std::filesystem::path(file).is_relative())
               file = (std::filesystem::path(base) / file).string();
             mesh = read_surface_mesh(file);
@@ -330,8 +461,16 @@ namespace valvefsi
           }
         if (prm.get_integer("refinements") > 0)
           d << ", refined " << prm.get("refinements") << " times";
+        const Eigen::Vector3d shift =
+          parse_vector(prm.get("translation"), sec + "/mesh/translation");
+        if (shift.norm() > 0.)
+          {
+            for (auto &x : mesh.vertices)
+              x += shift;
+            d << ", shifted by (" << shift[0] << ", " << shift[1] << ", " << shift[2] << ")";
+          }
         prm.leave_subsection();
-        mesh.validate("shell/mesh (" + generator + ")");
+        mesh.validate((sec + "/mesh (") + generator + ")");
         mesh.add_ghost_layer();
         description = d.str();
         return mesh;
@@ -352,57 +491,118 @@ namespace valvefsi
     ShellScene
     parse_shell_scene(dealii::ParameterHandler &prm, const std::string &base)
     {
+      return parse_shell_body(prm, base, "shell");
+    }
+
+    namespace
+    {
+      /// Three muParser expressions in x, y, z separated by ';' as a vector function.
+      std::function<Eigen::Vector3d(const Eigen::Vector3d &)>
+      vector_expression(const std::string &text, const std::string &key)
+      {
+        const auto parts = split(text, ';');
+        if (parts.size() != 3)
+          throw InputError("parameter '" + key + "': '" + text +
+                           "' must be three expressions separated by ';'");
+        auto f = std::make_shared<dealii::FunctionParser<3>>(3);
+        try
+          {
+            f->initialize("x,y,z", parts, {});
+            f->value(dealii::Point<3>()); // deal.II parses on first use
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError("parameter '" + key + "': cannot parse '" + text +
+                             "': " + exception_message(e));
+          }
+        return [f](const Eigen::Vector3d &X) {
+          const dealii::Point<3> p(X[0], X[1], X[2]);
+          return Eigen::Vector3d(f->value(p, 0), f->value(p, 1), f->value(p, 2));
+        };
+      }
+    } // namespace
+
+    ShellScene
+    parse_shell_body(dealii::ParameterHandler &prm, const std::string &base, const std::string &sec)
+    {
       (void)shell_parameters_registered;
       ShellScene scene;
-      prm.enter_subsection("shell");
-      ShellSettings &s    = scene.settings;
-      s.thickness         = prm.get_double("thickness");
-      s.quadrature_points = prm.get_integer("quadrature points");
-      s.penalty_factor    = prm.get_double("penalty factor");
+      scene.name = sec;
+      prm.enter_subsection(sec);
+      ShellSettings &s       = scene.settings;
+      s.thickness            = prm.get_double("thickness");
+      s.quadrature_points    = prm.get_integer("quadrature points");
+      s.penalty_factor       = prm.get_double("penalty factor");
+      s.linear_kinematics    = prm.get("kinematics") == "linear";
+      scene.density          = prm.get_double("density");
+      scene.damping          = prm.get_double("damping");
+      scene.nodal_damping    = prm.get_double("nodal damping");
+      scene.initial_velocity = parse_vector(prm.get("initial velocity"), sec + "/initial velocity");
+      if (!prm.get("initial displacement").empty())
+        scene.initial_displacement =
+          vector_expression(prm.get("initial displacement"), sec + "/initial displacement");
 
-      scene.mesh = make_mesh(prm, base, scene.mesh_description);
+      scene.mesh = make_mesh(prm, base, sec, scene.mesh_description);
 
       prm.enter_subsection("material");
       scene.material_name = prm.get("model");
       scene.material      = MaterialRegistry::instance().create(prm, "model");
       s.fiber_direction =
-        parse_vector(prm.get("fiber direction"), "shell/material/fiber direction");
+        parse_vector(prm.get("fiber direction"), (sec + "/material/fiber direction"));
       s.fiber_angle = prm.get_double("fiber angle");
+      if (!prm.get("modulus scale").empty())
+        {
+          auto f = std::make_shared<dealii::FunctionParser<3>>(1);
+          try
+            {
+              f->initialize("x,y,z", prm.get("modulus scale"), {});
+              f->value(dealii::Point<3>()); // deal.II parses on first use
+            }
+          catch (const std::exception &e)
+            {
+              throw InputError("parameter '" + sec + "/material/modulus scale': cannot parse '" +
+                               prm.get("modulus scale") + "': " + exception_message(e));
+            }
+          s.modulus_scale = [f](const Eigen::Vector3d &X) {
+            return f->value(dealii::Point<3>(X[0], X[1], X[2]));
+          };
+        }
       prm.leave_subsection();
 
       prm.enter_subsection("boundary conditions");
       using Support = ShellSettings::Support;
-      for (const int id : parse_ids(prm.get("clamped"), "shell/boundary conditions/clamped"))
+      for (const int id : parse_ids(prm.get("clamped"), (sec + "/boundary conditions/clamped")))
         s.supports.push_back({id, Support::clamped});
-      for (const int id : parse_ids(prm.get("pinned"), "shell/boundary conditions/pinned"))
+      for (const int id : parse_ids(prm.get("pinned"), (sec + "/boundary conditions/pinned")))
         s.supports.push_back({id, Support::pinned});
-      for (const auto &[id, comps] :
-           parse_pairs(prm.get("fixed components"), "shell/boundary conditions/fixed components"))
+      for (const auto &[id, comps] : parse_pairs(prm.get("fixed components"),
+                                                 (sec + "/boundary conditions/fixed components")))
         {
-          Support sup{parse_ids(id, "shell/boundary conditions/fixed components").at(0),
+          Support sup{parse_ids(id, (sec + "/boundary conditions/fixed components")).at(0),
                       Support::pinned};
           sup.components = {{false, false, false}};
           for (const auto &c : split(comps, ','))
             {
               if (c != "x" && c != "y" && c != "z")
-                throw InputError("shell/boundary conditions/fixed components: component '" + c +
+                throw InputError((sec + "/boundary conditions/fixed components: component '") + c +
                                  "' is not x, y or z");
               sup.components[c[0] - 'x'] = true;
             }
           s.supports.push_back(sup);
         }
       for (const auto &[id, normal] :
-           parse_pairs(prm.get("symmetry"), "shell/boundary conditions/symmetry"))
+           parse_pairs(prm.get("symmetry"), (sec + "/boundary conditions/symmetry")))
         {
-          Support sup{parse_ids(id, "shell/boundary conditions/symmetry").at(0), Support::symmetry};
-          sup.plane_normal = parse_vector(normal, "shell/boundary conditions/symmetry");
+          Support sup{parse_ids(id, (sec + "/boundary conditions/symmetry")).at(0),
+                      Support::symmetry};
+          sup.plane_normal = parse_vector(normal, (sec + "/boundary conditions/symmetry"));
           if (sup.plane_normal.norm() == 0.)
-            throw InputError("shell/boundary conditions/symmetry: zero plane normal");
+            throw InputError((sec + "/boundary conditions/symmetry: zero plane normal"));
           sup.plane_normal.normalize();
           s.supports.push_back(sup);
         }
       const auto prescribed =
-        parse_ids(prm.get("prescribed"), "shell/boundary conditions/prescribed");
+        parse_ids(prm.get("prescribed"), (sec + "/boundary conditions/prescribed"));
       if (!prescribed.empty())
         {
           prm.enter_subsection("prescribed displacement");
@@ -423,21 +623,24 @@ namespace valvefsi
 
       prm.enter_subsection("loads");
       s.pressure   = prm.get_double("pressure");
-      s.body_force = parse_vector(prm.get("body force"), "shell/loads/body force");
-      for (const auto &[x, f] : parse_pairs(prm.get("point loads"), "shell/loads/point loads"))
-        s.point_loads.push_back(
-          {parse_vector(x, "shell/loads/point loads"), parse_vector(f, "shell/loads/point loads")});
-      for (const auto &[id, f] : parse_pairs(prm.get("edge forces"), "shell/loads/edge forces"))
+      s.body_force = parse_vector(prm.get("body force"), (sec + "/loads/body force"));
+      if (!prm.get("surface load").empty())
+        s.surface_load = vector_expression(prm.get("surface load"), sec + "/loads/surface load");
+      for (const auto &[x, f] : parse_pairs(prm.get("point loads"), (sec + "/loads/point loads")))
+        s.point_loads.push_back({parse_vector(x, (sec + "/loads/point loads")),
+                                 parse_vector(f, (sec + "/loads/point loads"))});
+      for (const auto &[id, f] : parse_pairs(prm.get("edge forces"), (sec + "/loads/edge forces")))
         {
           ShellSettings::EdgeLoad load;
-          load.boundary_id      = parse_ids(id, "shell/loads/edge forces").at(0);
-          load.force_per_length = parse_vector(f, "shell/loads/edge forces");
+          load.boundary_id      = parse_ids(id, (sec + "/loads/edge forces")).at(0);
+          load.force_per_length = parse_vector(f, (sec + "/loads/edge forces"));
           s.edge_loads.push_back(load);
         }
-      for (const auto &[id, m] : parse_pairs(prm.get("edge moments"), "shell/loads/edge moments"))
+      for (const auto &[id, m] :
+           parse_pairs(prm.get("edge moments"), (sec + "/loads/edge moments")))
         {
-          const int    bid = parse_ids(id, "shell/loads/edge moments").at(0);
-          const double mv  = parse_double(m, "shell/loads/edge moments");
+          const int    bid = parse_ids(id, (sec + "/loads/edge moments")).at(0);
+          const double mv  = parse_double(m, (sec + "/loads/edge moments"));
           auto it = std::find_if(s.edge_loads.begin(), s.edge_loads.end(), [&](const auto &l) {
             return l.boundary_id == bid;
           });
@@ -453,15 +656,20 @@ namespace valvefsi
       prm.leave_subsection();
 
       prm.enter_subsection("monitor");
-      for (const auto &[name, x] : parse_pairs(prm.get("points"), "shell/monitor/points"))
-        scene.monitors.push_back({name, parse_vector(x, "shell/monitor/points")});
+      for (const auto &[name, x] : parse_pairs(prm.get("points"), (sec + "/monitor/points")))
+        scene.monitors.push_back({name, parse_vector(x, (sec + "/monitor/points"))});
       prm.leave_subsection();
 
+      if (sec != "shell")
+        {
+          prm.leave_subsection();
+          return scene;
+        }
       prm.enter_subsection("checks");
       for (const auto &item : split(prm.get("final values"), ';'))
         {
           const auto        parts = split(item, ':');
-          const std::string key   = "shell/checks/final values";
+          const std::string key   = (sec + "/checks/final values");
           if (parts.size() != 4)
             throw InputError("parameter '" + key + "': entry '" + item +
                              "' must read 'point : component : expected : tolerance'");
@@ -485,10 +693,10 @@ namespace valvefsi
       scene.solver.max_iterations = prm.get_integer("max iterations");
       scene.solver.tolerance      = prm.get_double("tolerance");
       for (const auto &f : split(prm.get("load factors"), ','))
-        scene.solver.load_factors.push_back(parse_double(f, "shell/static solver/load factors"));
+        scene.solver.load_factors.push_back(parse_double(f, (sec + "/static solver/load factors")));
       for (unsigned int k = 1; k < scene.solver.load_factors.size(); ++k)
         if (!(scene.solver.load_factors[k] > scene.solver.load_factors[k - 1]))
-          throw InputError("shell/static solver/load factors: must increase");
+          throw InputError((sec + "/static solver/load factors: must increase"));
       scene.solver.arc_length           = prm.get_bool("arc length");
       scene.solver.lambda_max           = prm.get_double("maximum load factor");
       scene.solver.max_arc_length_steps = prm.get_integer("maximum steps");

@@ -2,8 +2,6 @@
 
 #include <valvefsi/shell/static_solver.h>
 
-#include <Eigen/CholmodSupport>
-#include <Eigen/SparseLU>
 
 #include <cmath>
 #include <iomanip>
@@ -13,18 +11,6 @@ namespace valvefsi
 {
   namespace shell
   {
-    /**
-     * Symmetric tangents (conservative loads) are factorised by CHOLMOD's supernodal Cholesky
-     * (SuiteSparse); non-symmetric ones (follower pressure), and symmetric ones that are not
-     * positive definite (past a limit point), by Eigen's SparseLU. Patterns are analysed once.
-     */
-    struct StaticSolver::Factorization
-    {
-      Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>    ldlt;
-      bool lu_analyzed = false, ldlt_analyzed = false, use_ldlt = false;
-    };
-
     StaticSolver::StaticSolver(ShellModel                 &model,
                                const StaticSolverSettings &settings,
                                std::ostream               &log,
@@ -33,7 +19,7 @@ namespace valvefsi
       , settings(settings)
       , log(log)
       , verbose(verbose_iterations)
-      , lu(std::make_shared<Factorization>())
+      , lu(std::make_shared<SparseDirectSolver>())
     {}
 
     void
@@ -57,38 +43,16 @@ namespace valvefsi
     void
     StaticSolver::factorize(const Eigen::SparseMatrix<double> &K)
     {
-      lu->use_ldlt = model.has_symmetric_tangent();
-      if (lu->use_ldlt)
-        {
-          if (!lu->ldlt_analyzed)
-            {
-              lu->ldlt.cholmod().print = 0; // an indefinite matrix is expected, not an error
-              lu->ldlt.analyzePattern(K);
-              lu->ldlt_analyzed = true;
-            }
-          lu->ldlt.factorize(K);
-          if (lu->ldlt.info() == Eigen::Success)
-            return;
-          lu->use_ldlt = false; // not positive definite: use LU
-        }
-      if (!lu->lu_analyzed)
-        {
-          lu->lu.analyzePattern(K);
-          lu->lu_analyzed = true;
-        }
-      lu->lu.factorize(K);
-      if (lu->lu.info() != Eigen::Success)
-        throw SolverError("shell static solver: the tangent matrix is singular (is the shell "
-                          "supported against rigid-body motion?)");
+      lu->factorize(K,
+                    model.has_symmetric_tangent(),
+                    "shell static solver: the tangent matrix is singular (is the shell "
+                    "supported against rigid-body motion?)");
     }
 
     Eigen::VectorXd
     StaticSolver::solve(const Eigen::VectorXd &b)
     {
-      // a non-finite result (rare breakdown) is caught by the callers, which cut the step
-      if (lu->use_ldlt)
-        return lu->ldlt.solve(b);
-      return lu->lu.solve(b);
+      return lu->solve(b);
     }
 
     bool

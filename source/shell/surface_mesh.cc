@@ -40,6 +40,8 @@ namespace valvefsi
       ghost_vertex.assign(vertices.size(), false);
       if (!fiber_direction.empty())
         fiber_direction.resize(triangles.size(), Point::Zero());
+      if (!triangle_tag.empty())
+        triangle_tag.resize(triangles.size(), -1);
 
       auto add_vertex = [&](const Point &x) {
         vertices.push_back(x);
@@ -51,6 +53,8 @@ namespace valvefsi
         ghost_triangle.push_back(true);
         if (!fiber_direction.empty())
           fiber_direction.push_back(Point::Zero());
+        if (!triangle_tag.empty())
+          triangle_tag.push_back(-1);
       };
 
       // one ghost vertex per boundary edge, by parallelogram completion across the edge

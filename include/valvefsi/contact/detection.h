@@ -5,6 +5,7 @@
 #define valvefsi_contact_detection_h
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cstddef>
@@ -28,9 +29,9 @@ namespace valvefsi
     {
       int             node     = -1;
       int             triangle = -1;
-      double          distance = 0; // signed distance along the triangle normal (> 0: in front)
-      double          gap      = 0; // Euclidean distance to the closest point of the triangle
-      Eigen::Vector3d closest;      // closest point of the triangle
+      double          distance = 0;    // signed distance along the triangle normal (> 0: in front)
+      double          gap      = 0;    // Euclidean distance to the closest point of the triangle
+      Eigen::Vector3d closest;         // closest point of the triangle
       double          xi = 0, eta = 0; // its barycentric coordinates (1 - xi - eta, xi, eta)
       bool            inside = false;  // the normal projection falls inside the triangle
     };
@@ -47,6 +48,8 @@ namespace valvefsi
     struct DetectionStatistics
     {
       std::size_t control_cells = 0, sphere_tests = 0, exact_tests = 0;
+      /// nodes skipped because they lie outside the bounding boxes of all other bodies
+      std::size_t box_rejections = 0;
     };
 
     /**
@@ -56,8 +59,9 @@ namespace valvefsi
      * gets a bounding sphere (centroid, largest vertex distance) enlarged by the search
      * distance and is listed in the control cells (a hashed uniform grid, cell size the mean
      * enlarged sphere diameter) that the sphere's box overlaps; a node is tested only against
-     * the triangles of its own cell, first by the sphere, then exactly. The result is sorted by
-     * (node, triangle).
+     * the triangles of its own cell, first by the sphere, then exactly. Without self-contact a
+     * node outside the bounding boxes (enlarged by the search distance) of all other bodies is
+     * skipped before the cell lookup. The result is sorted by (node, triangle).
      */
     std::vector<Candidate>
     find_contacts(const SurfaceSet    &s,

@@ -5,6 +5,7 @@
 #include <valvefsi/shell/surface_mesh.h>
 
 #include <functional>
+#include <string>
 
 namespace valvefsi
 {
@@ -64,6 +65,39 @@ namespace valvefsi
       /// times, mapped radially onto the circle. Boundary id 0.
       SurfaceMesh
       disk(double r, unsigned int refinements);
+
+      /// Geometry of a three-leaflet bioprosthetic valve (our own definition; the thesis gives
+      /// the valve of Kim et al. only as a figure). Lengths in m, angles in degrees.
+      struct ValveGeometry
+      {
+        double       radius            = 11.5e-3; // stent radius R
+        double       height            = 10.9e-3; // height H: belly bottom to commissure top
+        double       commissure_height = 0.15;    // vertical attachment at a commissure, / H
+        double       commissure_gap    = 1.5;     // azimuthal gap between leaflets (degrees)
+        double       free_edge_reach   = 0.6;     // mid free edge: fraction of the way chord->axis
+        double       belly_sag         = 0.1;     // downward sag of the belly, / H
+        unsigned int n_across = 20, n_along = 12; // intervals per leaflet
+        std::string  fibers      = "asymmetric";  // asymmetric | symmetric | none
+        double       fiber_angle = 45.;           // to z x a3 (thesis Fig. 3.14)
+      };
+
+      /**
+       * Three leaflets of a pericardial valve in a cylindrical stent of radius R about the z
+       * axis; leaflet k spans the azimuths 120 k +- (60 - gap/2) degrees. Parameters s in
+       * [-1, 1] (commissure to commissure) and t in [0, 1] (attachment to free edge):
+       * attachment A(s) on the cylinder at height (H - h_c) s^2 (belly bottom at z = 0), a
+       * vertical attachment of height h_c at each commissure, free edge F(s) at z = H running
+       * from commissure to commissure through (1 - b) P(s) + b O, P the chord between the
+       * commissures, O the axis, b = reach (1 - s^2); the surface is (1 - t) A + t F sagged by
+       * sag H sin(pi t)(1 - s^2) downwards. Normals point to the aortic side (up and out).
+       * Boundary ids: 0 attachment (clamped in the valve scenes), 1 free edge. Triangle tags:
+       * 1 commissure region (|s| > 0.8), 2 central free edge (|s| < 0.25, t > 0.8), 3 belly
+       * (|s| < 0.4, 0.3 < t < 0.6), 0 elsewhere; tag + 10 k for leaflet k. Fiber directions:
+       * z x a3 turned by the fiber angle about a3 (asymmetric) or by +angle for s < 0 and
+       * -angle for s > 0 (symmetric).
+       */
+      SurfaceMesh
+      bioprosthetic_valve(const ValveGeometry &g);
 
       /// Split every triangle into four (midpoint refinement of the net, positions linear).
       SurfaceMesh

@@ -27,6 +27,14 @@ namespace valvefsi
       /// Follower pressure: force per unit current area along the current normal a3.
       double          pressure   = 0.;
       Eigen::Vector3d body_force = Eigen::Vector3d::Zero(); // per unit reference volume
+      /// Dead load per unit reference area as a function of the reference position (empty: none).
+      std::function<Eigen::Vector3d(const Eigen::Vector3d &)> surface_load;
+      /// Factor on the material's moduli as a function of the reference position (empty: 1),
+      /// e.g. E(x) = E0 (1 + x^2) of the dynamic cantilever (thesis 3.2.5).
+      std::function<double(const Eigen::Vector3d &)> modulus_scale;
+      /// Geometrically linear strains (small displacements and rotations) instead of the
+      /// Green-Lagrange membrane strain and the exact change of curvature.
+      bool linear_kinematics = false;
       /// Preferred material direction (projected on the tangent plane) and a rotation of it about
       /// the normal, in degrees; used by anisotropic materials when the mesh has no fibers.
       Eigen::Vector3d fiber_direction = Eigen::Vector3d::UnitX();
@@ -142,6 +150,25 @@ namespace valvefsi
       double
       reference_area() const;
 
+      /**
+       * Control-vertex displacements whose limit surface is the L2 projection of the field
+       * f(X) over the reference surface (ghost vertices included). Fields that the Loop space
+       * contains (polynomials up to degree 2 on regular nets) are reproduced exactly, so that an
+       * initial state given by a formula satisfies the boundary conditions it satisfies.
+       */
+      Eigen::VectorXd
+      l2_projection(const std::function<Eigen::Vector3d(const Eigen::Vector3d &)> &f) const;
+
+      /// Reference area of each physical element, in the order of element_states().
+      std::vector<double>
+      element_areas() const;
+
+      /// Lumped reference area of every control vertex: each physical triangle gives a third of
+      /// its limit-surface area to each of its three corners (ghost vertices get none). Lumped
+      /// masses and dampers of the dynamic solver are these areas times rho h and c.
+      Eigen::VectorXd
+      lumped_vertex_areas() const;
+
       /// Limit-surface point of control vertex v with displacement u (u may be empty).
       Eigen::Vector3d
       limit_point(int v, const Eigen::VectorXd &u) const;
@@ -186,6 +213,9 @@ namespace valvefsi
         double                             T[2][2];      // Cartesian from covariant
         Eigen::Vector3d                    A[5];         // A_1, A_2, A_11, A_22, A_12
         Eigen::Vector3d                    A3;
+        Eigen::Vector3d                    X;                                 // reference position
+        double                             modulus = 1.;                      // modulus scale
+        Eigen::Vector3d                    load    = Eigen::Vector3d::Zero(); // surface load
       };
       struct Element
       {

@@ -37,6 +37,7 @@ namespace valvefsi
 
     struct ShellScene
     {
+      std::string                     name; // its subsection: shell, shell 2, shell 3
       SurfaceMesh                     mesh; // with ghost layer
       std::string                     mesh_description;
       std::shared_ptr<const Material> material;
@@ -48,6 +49,10 @@ namespace valvefsi
       std::vector<Check>              checks;
       unsigned int                    output_every        = 1;
       unsigned int                    output_subdivisions = 1;
+      // dynamics
+      double          density = 0., damping = 0., nodal_damping = 0.;
+      Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
+      std::function<Eigen::Vector3d(const Eigen::Vector3d &)> initial_displacement;
     };
 
     /// Declare `subsection shell` (mesh, material, boundary conditions, loads, monitor,
@@ -59,6 +64,13 @@ namespace valvefsi
     /// @p base_directory (the directory of the parameter file).
     ShellScene
     parse_shell_scene(dealii::ParameterHandler &prm, const std::string &base_directory);
+
+    /// One body of a multi-body scene: subsection @p section ("shell", "shell 2", "shell 3");
+    /// checks, static solver and output are read only for "shell".
+    ShellScene
+    parse_shell_body(dealii::ParameterHandler &prm,
+                     const std::string        &base_directory,
+                     const std::string        &section);
   } // namespace shell
 } // namespace valvefsi
 

@@ -3,6 +3,7 @@
 #define valvefsi_shell_static_solver_h
 
 #include <valvefsi/shell/shell_model.h>
+#include <valvefsi/shell/sparse_direct.h>
 
 #include <functional>
 #include <memory>
@@ -76,13 +77,12 @@ namespace valvefsi
       Eigen::VectorXd
       solve(const Eigen::VectorXd &b);
 
-      ShellModel          &model;
-      StaticSolverSettings settings;
-      std::ostream        &log;
-      bool                 verbose;
-      struct Factorization;
-      std::shared_ptr<Factorization> lu;
-      double                         psi_squared = 0.; // weight of lambda in the arc length
+      ShellModel                         &model;
+      StaticSolverSettings                settings;
+      std::ostream                       &log;
+      bool                                verbose;
+      std::shared_ptr<SparseDirectSolver> lu;
+      double                              psi_squared = 0.; // weight of lambda in the arc length
     };
   } // namespace shell
 } // namespace valvefsi

@@ -46,6 +46,10 @@ namespace valvefsi
       /// Optional per-triangle in-plane fiber direction (reference configuration, unit vector).
       std::vector<Point> fiber_direction;
 
+      /// Optional per-triangle tag (like a deal.II material id): regions for averaged outputs.
+      /// Ghost triangles get -1.
+      std::vector<int> triangle_tag;
+
       unsigned int
       n_vertices() const
       {

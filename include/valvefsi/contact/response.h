@@ -1,0 +1,169 @@
+// Contact responses between and within shells (thesis 2.3 and eq. 3.6), on top of the
+// node-to-triangle detection.
+#ifndef valvefsi_contact_response_h
+#define valvefsi_contact_response_h
+
+#include <valvefsi/core/registry.h>
+
+#include <valvefsi/contact/detection.h>
+
+#include <Eigen/Sparse>
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace valvefsi
+{
+  namespace contact
+  {
+    /**
+     * The contact surfaces of all bodies: the physical control vertices (nodes) and physical
+     * triangles of each shell's control net in one numbering, with the global degree of
+     * freedom of every node (3 consecutive), its lumped mass and lumped area.
+     */
+    struct ContactBodies
+    {
+      SurfaceSet                    surfaces; // positions are set from the state by update()
+      std::vector<Eigen::Vector3d>  reference;
+      std::vector<int>              dof;  // first global dof of each node
+      std::vector<double>           mass; // lumped nodal mass
+      std::vector<double>           area; // lumped nodal reference area
+      std::vector<std::vector<int>> near; // per node: nodes within two rings (self-contact)
+      std::vector<std::string>      body_name;
+      std::vector<double>           body_area;
+      /// Strain energy of body b at the global displacement u (for energy-consistent
+      /// projections; may be empty).
+      std::function<double(const Eigen::VectorXd &u, int b)> strain_energy;
+
+      /// Node positions from the global displacement vector.
+      void
+      update(const Eigen::VectorXd &u);
+    };
+
+    struct ContactSettings
+    {
+      bool self_contact = false;
+      /// Search distance of the detection; penetrations deeper than this are not seen.
+      double search_distance = 0.;
+      /// outer: a node contacts a triangle from the side its normal points to (the thesis);
+      /// both: from the side where the node was at the start of the step (two-sided shells).
+      bool two_sided = true;
+      /// A node counts as touching (statistics, coaptation area) within this distance.
+      double touch_distance = 0.;
+      double restitution    = 0.; // e
+      /// shift: triangle vertices receive the change of the normal velocity of B (conserves
+      /// kinetic energy for e = 1); equal: they all take B's new velocity (thesis eq. 2.40).
+      bool   equal_velocities  = false;
+      double penalty_stiffness = 0.; // k of eq. 3.6 (N/m)
+    };
+
+    /// Contact statistics of one step.
+    struct ContactStatistics
+    {
+      unsigned int        candidates      = 0;  // pairs returned by the detection
+      unsigned int        active          = 0;  // nodes in contact (penetrating or touching)
+      unsigned int        corrected       = 0;  // nodes projected (restitution) this step
+      double              area            = 0.; // coaptation area: half the area of touching nodes
+      double              max_penetration = 0.; // deepest penetration before the response (>= 0)
+      double              max_penetration_after = 0.; // after it
+      double              energy_change         = 0.; // kinetic energy change by the response
+      unsigned int        predicted             = 0;  // impacts exchanged before the step
+      std::vector<double> body_area;                  // touching area per body
+    };
+
+    /**
+     * A contact response, registered by name. A step of the dynamic solver calls begin_step()
+     * with the state at t_n (pairs and sides), coupling() inside every Newton iteration
+     * (penalty forces and their tangent), and end_step() after convergence (projection and
+     * momentum exchange of the restitution model; statistics for all).
+     */
+    class ContactResponse
+    {
+    public:
+      virtual ~ContactResponse() = default;
+
+      void
+      initialize(const ContactBodies &bodies, const ContactSettings &settings);
+
+      /// Pairs within the search distance at the start of the step and their sides.
+      void
+      begin_step(const Eigen::VectorXd &u_old, const Eigen::VectorXd &external_force);
+
+      /// After begin_step(): responses that act before the step (velocities of impacts
+      /// predicted within it). Returns true if v was changed. Default: none.
+      virtual bool
+      predict(const Eigen::VectorXd &, Eigen::VectorXd &, const Eigen::VectorXd &, double)
+      {
+        return false;
+      }
+
+      /// Penalty forces and tangent (default: none).
+      virtual void
+      coupling(const Eigen::VectorXd               &u,
+               Eigen::VectorXd                     &residual,
+               std::vector<Eigen::Triplet<double>> *triplets);
+
+      /// After the step: responses that act on the converged state (default: none), then the
+      /// statistics. Returns true if u, v or a were changed.
+      bool
+      end_step(Eigen::VectorXd   &u,
+               Eigen::VectorXd   &v,
+               Eigen::VectorXd   &a,
+               ContactStatistics &stats);
+
+      /// Should the solver recompute accelerations from the equation of motion after
+      /// end_step() changed the displacements?
+      virtual bool
+      needs_consistent_acceleration() const
+      {
+        return false;
+      }
+
+      /// Potential energy stored in the contact forces (penalty; 0 otherwise).
+      virtual double
+      stored_energy() const
+      {
+        return 0.;
+      }
+
+    protected:
+      virtual bool
+      correct(Eigen::VectorXd &u, Eigen::VectorXd &v, Eigen::VectorXd &a, ContactStatistics &stats);
+
+      /// A node-triangle pair of the step with the side the node comes from.
+      struct Pair
+      {
+        int    node, triangle;
+        double side; // +1: node in front of the triangle (normal side), -1: behind
+      };
+      /// Signed distance (along side * normal) of node to the plane of the triangle, the
+      /// barycentric weights of its projection and the unit normal, at positions x.
+      bool
+      measure(const Pair                         &p,
+              const std::vector<Eigen::Vector3d> &x,
+              double                             &d,
+              double                              w[3],
+              Eigen::Vector3d                    &n) const;
+      /// Is this (node, triangle) candidate admissible (self-contact filters)?
+      bool
+      admissible(const Candidate &c) const;
+
+      ContactBodies                         b;
+      ContactSettings                       settings;
+      std::vector<Pair>                     pairs;
+      std::vector<double>                   nodal_external; // |F_ext| per node at the step start
+      Eigen::VectorXd                       external_force; // F_ext at the step start (global)
+      std::map<std::pair<int, int>, double> last_side;
+      std::vector<Eigen::Vector3d>          x_old;
+    };
+
+    using ContactResponseRegistry = Registry<ContactResponse>;
+  } // namespace contact
+} // namespace valvefsi
+
+#define VALVEFSI_REGISTER_CONTACT_RESPONSE(classname, name, description) \
+  VALVEFSI_REGISTER(::valvefsi::contact::ContactResponse, classname, name, description)
+
+#endif

@@ -1,0 +1,144 @@
+// Implicit Newmark time integration of one or more shells with lumped mass and damping.
+#ifndef valvefsi_shell_newmark_h
+#define valvefsi_shell_newmark_h
+
+#include <valvefsi/shell/shell_model.h>
+#include <valvefsi/shell/sparse_direct.h>
+
+#include <functional>
+#include <ostream>
+#include <vector>
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    struct NewmarkSettings
+    {
+      double       beta           = 0.25; // constant average acceleration (thesis 2.2.2)
+      double       gamma          = 0.5;
+      unsigned int max_iterations = 20;
+      /// Converged when |R| <= tolerance * max(|F_int|, |F_ext|, |M a|, |C v|).
+      double tolerance = 1e-8;
+    };
+
+    /// Global state: displacement, velocity and acceleration of all bodies, concatenated.
+    struct DynamicState
+    {
+      Eigen::VectorXd u, v, a;
+    };
+
+    /**
+     * Extra forces that couple the bodies during the Newton iterations (penalty contact): they
+     * add F to the residual R = M a + C v + F_int - F_ext + F and, when @p triplets is given,
+     * dF/du to the tangent (global numbering).
+     */
+    using CouplingForces = std::function<void(const Eigen::VectorXd               &u,
+                                              Eigen::VectorXd                     &residual,
+                                              std::vector<Eigen::Triplet<double>> *triplets)>;
+
+    /**
+     * Newmark's method (thesis eqs. 2.19-2.25) for M a + C v + F_int(u) + F_cnt(u) =
+     * lambda(t) F_ext(u), M and C diagonal (lumped: equal shares of the adjacent elements). The
+     * unknown of each step is u^{n+1}; a^{n+1} and v^{n+1} follow from the Newmark formulas, and
+     * Newton's method with the exact shell tangent plus M/(beta dt^2) + gamma C/(beta dt) solves
+     * the step. With beta = 1/4, gamma = 1/2 the scheme is second order and conserves the energy
+     * of linear undamped systems. Control vertices of the ghost layer carry no mass: their
+     * equations are quasi-static, which is what the boundary conditions of 2.2.5 ask.
+     */
+    class NewmarkSolver
+    {
+    public:
+      /// @p mass and @p damping per control vertex of each body.
+      NewmarkSolver(std::vector<ShellModel *>    bodies,
+                    std::vector<Eigen::VectorXd> vertex_mass,
+                    std::vector<Eigen::VectorXd> vertex_damping,
+                    const NewmarkSettings       &settings);
+
+      unsigned int
+      n_dofs() const
+      {
+        return total_dofs;
+      }
+      unsigned int
+      offset(unsigned int body) const
+      {
+        return offsets[body];
+      }
+      /// Lumped mass per global degree of freedom.
+      const Eigen::VectorXd &
+      mass() const
+      {
+        return M;
+      }
+      const Eigen::VectorXd &
+      damping() const
+      {
+        return C;
+      }
+
+      /// F_int(u) - lambda F_ext(u) (penalty supports included) and lambda F_ext(u) (global).
+      void
+      static_forces(const Eigen::VectorXd &u,
+                    double                 lambda,
+                    Eigen::VectorXd       &residual,
+                    Eigen::VectorXd       *external    = nullptr,
+                    double                *force_scale = nullptr) const;
+
+      /// Accelerations consistent with the equation of motion at the state (u, v): for vertices
+      /// with mass a = (lambda F_ext - F_int - C v) / m, zero elsewhere.
+      void
+      consistent_acceleration(DynamicState &s, double lambda) const;
+
+      struct StepReport
+      {
+        unsigned int iterations = 0;
+        double       residual   = 0.;
+      };
+
+      /**
+       * Advance @p s by @p dt to load factor @p lambda (prescribed displacements take
+       * lambda times their value). Returns false if Newton fails (s is left unchanged).
+       */
+      bool
+      step(DynamicState         &s,
+           double                dt,
+           double                lambda,
+           const CouplingForces &coupling,
+           StepReport           &report,
+           std::ostream         *log = nullptr);
+
+      /// Kinetic energy 1/2 v^T M v.
+      double
+      kinetic_energy(const Eigen::VectorXd &v) const;
+
+      /// Strain energy of all bodies.
+      double
+      strain_energy(const Eigen::VectorXd &u) const;
+
+      /// The bodies' parts of a global vector.
+      Eigen::VectorXd
+      body_part(const Eigen::VectorXd &global, unsigned int body) const
+      {
+        return global.segment(offsets[body], bodies[body]->n_dofs());
+      }
+
+      /// Tell the models that a state was accepted (edge moment rotation unwrapping).
+      void
+      accept(const Eigen::VectorXd &u);
+
+    private:
+      std::vector<ShellModel *>           bodies;
+      std::vector<unsigned int>           offsets;
+      unsigned int                        total_dofs = 0;
+      Eigen::VectorXd                     M, C;
+      std::vector<std::pair<int, double>> constraints; // global dof, value at lambda = 1
+      NewmarkSettings                     settings;
+      bool                                symmetric = true;
+      SparseDirectSolver                  solver;
+      bool                                pattern_has_coupling = false;
+    };
+  } // namespace shell
+} // namespace valvefsi
+
+#endif

@@ -1,0 +1,554 @@
+#include <valvefsi/core/exceptions.h>
+
+#include <valvefsi/contact/response.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace valvefsi
+{
+  namespace contact
+  {
+    void
+    ContactBodies::update(const Eigen::VectorXd &u)
+    {
+      for (unsigned int i = 0; i < reference.size(); ++i)
+        surfaces.x[i] = reference[i] + u.segment<3>(dof[i]);
+    }
+
+    void
+    ContactResponse::initialize(const ContactBodies &bodies, const ContactSettings &s)
+    {
+      b        = bodies;
+      settings = s;
+      if (!(settings.search_distance > 0.))
+        throw InputError("contact: the search distance must be > 0");
+    }
+
+    namespace
+    {
+      /// Area-weighted node normals of the current surfaces.
+      std::vector<Eigen::Vector3d>
+      node_normals(const SurfaceSet &s)
+      {
+        std::vector<Eigen::Vector3d> n(s.x.size(), Eigen::Vector3d::Zero());
+        for (const auto &t : s.triangles)
+          {
+            const Eigen::Vector3d a = (s.x[t[1]] - s.x[t[0]]).cross(s.x[t[2]] - s.x[t[0]]);
+            for (const int v : t)
+              n[v] += a;
+          }
+        for (auto &v : n)
+          if (v.norm() > 0.)
+            v.normalize();
+        return n;
+      }
+    } // namespace
+
+    bool
+    ContactResponse::admissible(const Candidate &c) const
+    {
+      const auto &s = b.surfaces;
+      if (s.node_body[c.node] != s.triangle_body[c.triangle])
+        return true;
+      // self-contact: not the node's own neighbourhood (in-plane neighbours sit at distance
+      // ~0), and only surfaces that face each other
+      const auto &near = b.near[c.node];
+      for (const int v : s.triangles[c.triangle])
+        if (std::binary_search(near.begin(), near.end(), v))
+          return false;
+      return true;
+    }
+
+    bool
+    ContactResponse::measure(const Pair                         &p,
+                             const std::vector<Eigen::Vector3d> &x,
+                             double                             &d,
+                             double                              w[3],
+                             Eigen::Vector3d                    &n) const
+    {
+      const auto           &t  = b.surfaces.triangles[p.triangle];
+      const auto           &x0 = x[t[0]], &x1 = x[t[1]], &x2 = x[t[2]];
+      const Eigen::Vector3d e1 = x1 - x0, e2 = x2 - x0;
+      n                  = e1.cross(e2);
+      const double area2 = n.norm();
+      if (!(area2 > 0.))
+        return false;
+      n /= area2;
+      n *= p.side;
+      const Eigen::Vector3d r = x[p.node] - x0;
+      d                       = r.dot(n);
+      // barycentric coordinates of the projection
+      const Eigen::Vector3d q = r - d * n;
+      const double          a = e1.dot(e1), bb = e1.dot(e2), c = e2.dot(e2);
+      const double          r1 = q.dot(e1), r2 = q.dot(e2), det = a * c - bb * bb;
+      const double          xi = (c * r1 - bb * r2) / det, eta = (a * r2 - bb * r1) / det;
+      w[0]             = 1. - xi - eta;
+      w[1]             = xi;
+      w[2]             = eta;
+      const double tol = 1e-9;
+      return w[0] >= -tol && w[1] >= -tol && w[2] >= -tol;
+    }
+
+    void
+    ContactResponse::begin_step(const Eigen::VectorXd &u_old, const Eigen::VectorXd &external)
+    {
+      b.update(u_old);
+      x_old = b.surfaces.x;
+      const auto candidates =
+        find_contacts(b.surfaces, settings.search_distance, settings.self_contact);
+      const auto normals =
+        settings.self_contact ? node_normals(b.surfaces) : std::vector<Eigen::Vector3d>();
+      const double                          eps = 1e-9 * settings.search_distance;
+      std::map<std::pair<int, int>, double> sides;
+      pairs.clear();
+      for (const auto &c : candidates)
+        {
+          if (!admissible(c))
+            continue;
+          const auto           &s    = b.surfaces;
+          const bool            same = s.node_body[c.node] == s.triangle_body[c.triangle];
+          const auto           &t    = s.triangles[c.triangle];
+          const Eigen::Vector3d nt =
+            (s.x[t[1]] - s.x[t[0]]).cross(s.x[t[2]] - s.x[t[0]]).normalized();
+          double side;
+          if (c.distance > eps)
+            side = 1.;
+          else if (c.distance < -eps)
+            side = -1.;
+          else
+            {
+              // on the surface (projected at the last step): keep the side it came from
+              const auto it = last_side.find({c.node, c.triangle});
+              side          = it != last_side.end() ? it->second : 1.;
+            }
+          if (!settings.two_sided && side < 0.)
+            continue; // outer side only (thesis 2.3)
+          // self-contact: two parts of one oriented sheet that touch have opposite normals
+          // (outer on outer, or inner on inner side); in-plane neighbours have equal ones
+          if (same && normals[c.node].dot(nt) > 0.)
+            continue;
+          pairs.push_back({c.node, c.triangle, side});
+          sides[{c.node, c.triangle}] = side;
+        }
+      last_side.swap(sides);
+      external_force = external;
+      nodal_external.assign(b.reference.size(), 0.);
+      if (external.size())
+        for (unsigned int i = 0; i < b.reference.size(); ++i)
+          nodal_external[i] = external.segment<3>(b.dof[i]).norm();
+    }
+
+    void
+    ContactResponse::coupling(const Eigen::VectorXd &,
+                              Eigen::VectorXd &,
+                              std::vector<Eigen::Triplet<double>> *)
+    {}
+
+    bool
+    ContactResponse::correct(Eigen::VectorXd &,
+                             Eigen::VectorXd &,
+                             Eigen::VectorXd &,
+                             ContactStatistics &)
+    {
+      return false;
+    }
+
+    bool
+    ContactResponse::end_step(Eigen::VectorXd   &u,
+                              Eigen::VectorXd   &v,
+                              Eigen::VectorXd   &a,
+                              ContactStatistics &stats)
+    {
+      stats            = ContactStatistics();
+      stats.candidates = pairs.size();
+      b.update(u);
+      // deepest penetration before the response
+      for (const auto &p : pairs)
+        {
+          double          d, w[3];
+          Eigen::Vector3d n;
+          if (measure(p, b.surfaces.x, d, w, n) && d < 0. && -d < settings.search_distance)
+            stats.max_penetration = std::max(stats.max_penetration, -d);
+        }
+      const bool changed = correct(u, v, a, stats);
+      if (changed)
+        b.update(u);
+      // touching nodes after the response
+      std::vector<char> touching(b.reference.size(), 0);
+      for (const auto &p : pairs)
+        {
+          double          d, w[3];
+          Eigen::Vector3d n;
+          if (!measure(p, b.surfaces.x, d, w, n) || -d >= settings.search_distance)
+            continue;
+          if (d <= settings.touch_distance)
+            touching[p.node] = 1;
+          if (d < 0.)
+            stats.max_penetration_after = std::max(stats.max_penetration_after, -d);
+        }
+      stats.body_area.assign(b.body_name.size(), 0.);
+      for (unsigned int i = 0; i < touching.size(); ++i)
+        if (touching[i])
+          {
+            ++stats.active;
+            stats.body_area[b.surfaces.node_body[i]] += b.area[i];
+          }
+      for (const double a : stats.body_area)
+        stats.area += 0.5 * a;
+      return changed;
+    }
+
+    /// Detection and statistics only.
+    class NoResponse : public ContactResponse
+    {
+    public:
+      static void
+      declare_parameters(dealii::ParameterHandler &)
+      {}
+      explicit NoResponse(dealii::ParameterHandler &) {}
+    };
+
+    /**
+     * Thesis 2.3: a node found behind a triangle at the end of the step is projected onto it
+     * (impenetrability), then node A and the point B of the triangle exchange normal momentum
+     * as two particles with coefficient of restitution e (eq. 2.35), m_B = m1 + m2 + m3 (eq.
+     * 2.41) and v_B the mass-weighted normal velocity of the vertices (eq. 2.42); tangential
+     * velocities are kept. The vertices then take B's new normal velocity (eq. 2.40, 'equal')
+     * or all receive the change of B's velocity ('shift', the default: the same momentum, and
+     * for e = 1 the kinetic energy of the vertices is conserved, which eq. 2.40 is not when they
+     * move at different speeds).
+     */
+    class RestitutionResponse : public ContactResponse
+    {
+    public:
+      static void
+      declare_parameters(dealii::ParameterHandler &prm)
+      {
+        prm.declare_entry("coefficient of restitution",
+                          "0",
+                          dealii::Patterns::Double(0., 1.),
+                          "e: 0 perfectly inelastic (the valve studies), 1 elastic.");
+        prm.declare_entry("triangle velocities",
+                          "shift",
+                          dealii::Patterns::Selection("shift|equal"),
+                          "How the triangle's vertices receive B's new normal velocity: 'shift' "
+                          "adds its change to each vertex, 'equal' sets each to it (thesis eq. "
+                          "2.40).");
+        prm.declare_entry("projection energy",
+                          "exact",
+                          dealii::Patterns::Selection("exact|estimate|ignore"),
+                          "Projecting a node back onto the triangle moves it against the net "
+                          "force on it and changes the potential energy (thesis 2.3). exact: "
+                          "the change of strain energy of the body minus the work of the "
+                          "external forces is taken from the kinetic energy of the impact (a "
+                          "smaller effective e, never below 0); estimate: the same with the "
+                          "first-order change -m_A a_A . dx_A; ignore: as in the thesis.");
+        prm.declare_entry("acceleration after projection",
+                          "keep",
+                          dealii::Patterns::Selection("consistent|contact|keep"),
+                          "After a projection, accelerations are recomputed from the equation "
+                          "of motion (consistent), or the normal acceleration of A into the "
+                          "triangle is set to that of B (contact), or left (keep).");
+        prm.declare_entry("impacts",
+                          "predicted",
+                          dealii::Patterns::Selection("predicted|end of step"),
+                          "end of step: momenta are exchanged after the node has penetrated and "
+                          "been projected back (thesis 2.3); predicted: also before a step, for "
+                          "every approaching pair whose gap would close within it (d + dt v_n + "
+                          "dt^2 a_n / 2 < 0), so that most impacts need no projection (which "
+                          "changes the strain energy). Penetrations that remain are projected "
+                          "either way.");
+      }
+      explicit RestitutionResponse(dealii::ParameterHandler &prm)
+        : e(prm.get_double("coefficient of restitution"))
+        , equal(prm.get("triangle velocities") == "equal")
+        , predicted(prm.get("impacts") == "predicted")
+        , compensate(prm.get("projection energy") != "ignore")
+        , exact_energy(prm.get("projection energy") == "exact")
+        , acceleration(prm.get("acceleration after projection"))
+      {}
+
+      bool
+      needs_consistent_acceleration() const override
+      {
+        return acceleration == "consistent";
+      }
+
+      bool
+      predict(const Eigen::VectorXd &,
+              Eigen::VectorXd       &v,
+              const Eigen::VectorXd &a,
+              const double           dt) override
+      {
+        if (!predicted)
+          return false;
+        // positions are those of begin_step (x_old)
+        std::map<int, std::pair<Pair, double>> first; // node -> pair, gap
+        for (const auto &p : pairs)
+          {
+            double          d, w[3];
+            Eigen::Vector3d n;
+            if (!measure(p, x_old, d, w, n) || d < 0.)
+              continue;
+            const auto &t    = b.surfaces.triangles[p.triangle];
+            double      mB   = 0.;
+            double      vrel = v.segment<3>(b.dof[p.node]).dot(n);
+            double      arel = a.segment<3>(b.dof[p.node]).dot(n);
+            for (const int k : t)
+              mB += b.mass[k];
+            if (!(mB > 0.))
+              continue;
+            for (const int k : t)
+              {
+                vrel -= b.mass[k] / mB * v.segment<3>(b.dof[k]).dot(n);
+                arel -= b.mass[k] / mB * a.segment<3>(b.dof[k]).dot(n);
+              }
+            if (!(vrel < 0.) || d + dt * vrel + 0.5 * dt * dt * arel >= 0.)
+              continue;
+            auto it = first.find(p.node);
+            if (it == first.end() || d < it->second.second)
+              first[p.node] = {p, d};
+          }
+        unsigned int n_exchanged = 0;
+        for (const auto &[node, pd] : first)
+          {
+            double          d, w[3];
+            Eigen::Vector3d n;
+            measure(pd.first, x_old, d, w, n);
+            if (exchange(node, b.surfaces.triangles[pd.first.triangle], n, v, step_energy))
+              ++n_exchanged;
+          }
+        n_predicted = n_exchanged;
+        return n_exchanged > 0;
+      }
+
+    protected:
+      /// Normal momentum exchange of node A with point B of triangle t (eqs. 2.35, 2.41, 2.42);
+      /// false if they separate already.
+      bool
+      exchange(const int                 node,
+               const std::array<int, 3> &t,
+               const Eigen::Vector3d    &n,
+               Eigen::VectorXd          &v,
+               double                   &energy_change,
+               const double              projection_energy = 0.) const
+      {
+        const int    iA = b.dof[node];
+        const double mA = b.mass[node];
+        double       mB = 0., pB = 0.;
+        for (const int k : t)
+          {
+            mB += b.mass[k];
+            pB += b.mass[k] * v.segment<3>(b.dof[k]).dot(n);
+          }
+        if (!(mA > 0.) || !(mB > 0.))
+          return false;
+        const double vA = v.segment<3>(iA).dot(n), vB = pB / mB;
+        if (vA - vB >= 0.)
+          return false; // already separating
+        // an impact with restitution e loses mu (1 - e^2) v_rel^2 / 2 of kinetic energy; a
+        // projection that raised the potential energy by E_p asks for the loss to grow by E_p
+        double       e_eff = e;
+        const double mu    = mA * mB / (mA + mB);
+        if (projection_energy > 0.)
+          e_eff =
+            std::sqrt(std::max(0., e * e - 2. * projection_energy / (mu * (vA - vB) * (vA - vB))));
+        const double vA_new = ((mA - e_eff * mB) * vA + mB * (1. + e_eff) * vB) / (mA + mB);
+        const double vB_new = (mA * (1. + e_eff) * vA + (mB - e_eff * mA) * vB) / (mA + mB);
+        double       ke0    = 0.5 * mA * v.segment<3>(iA).squaredNorm(), ke1;
+        for (const int k : t)
+          ke0 += 0.5 * b.mass[k] * v.segment<3>(b.dof[k]).squaredNorm();
+        v.segment<3>(iA) += (vA_new - vA) * n;
+        ke1 = 0.5 * mA * v.segment<3>(iA).squaredNorm();
+        for (const int k : t)
+          {
+            auto         vk = v.segment<3>(b.dof[k]);
+            const double dv = equal ? vB_new - vk.dot(n) : vB_new - vB;
+            vk += dv * n;
+            ke1 += 0.5 * b.mass[k] * vk.squaredNorm();
+          }
+        energy_change += ke1 - ke0;
+        return true;
+      }
+
+      bool
+      correct(Eigen::VectorXd   &u,
+              Eigen::VectorXd   &v,
+              Eigen::VectorXd   &a,
+              ContactStatistics &stats) override
+      {
+        stats.predicted     = n_predicted;
+        stats.energy_change = step_energy;
+        n_predicted         = 0;
+        step_energy         = 0.;
+        // per node the penetrated triangle closest to the surface
+        struct Hit
+        {
+          Pair   p;
+          double d;
+        };
+        std::map<int, Hit> hits;
+        for (const auto &p : pairs)
+          {
+            double          d, w[3];
+            Eigen::Vector3d n;
+            if (!measure(p, b.surfaces.x, d, w, n) || !(d < 0.) || -d >= settings.search_distance)
+              continue;
+            auto it = hits.find(p.node);
+            if (it == hits.end() || d > it->second.d)
+              hits[p.node] = {p, d};
+          }
+        auto                 &x     = b.surfaces.x;
+        const bool            exact = exact_energy && b.strain_energy;
+        std::map<int, double> energy_of_body;
+        if (exact)
+          for (const auto &[node, hit] : hits)
+            {
+              const int body = b.surfaces.node_body[node];
+              if (!energy_of_body.count(body))
+                energy_of_body[body] = b.strain_energy(u, body);
+            }
+        for (const auto &[node, hit] : hits)
+          {
+            double          d, w[3];
+            Eigen::Vector3d n;
+            // re-measure: an earlier correction may have moved this triangle
+            if (!measure(hit.p, x, d, w, n) || !(d < 0.))
+              continue;
+            // impenetrability: project A onto the triangle's plane; at a converged step the
+            // net force on A is -(m a + c v), the potential energy grows by about -m a . dx
+            double Ep =
+              compensate && !exact ? -b.mass[node] * a.segment<3>(b.dof[node]).dot(-d * n) : 0.;
+            u.segment<3>(b.dof[node]) -= d * n;
+            x[node] -= d * n;
+            if (exact)
+              {
+                const int    body = b.surfaces.node_body[node];
+                const double E    = b.strain_energy(u, body);
+                Ep                = E - energy_of_body[body];
+                if (external_force.size())
+                  Ep -= external_force.segment<3>(b.dof[node]).dot(-d * n);
+                energy_of_body[body] = E;
+              }
+            ++stats.corrected;
+            const auto &t = b.surfaces.triangles[hit.p.triangle];
+            exchange(node, t, n, v, stats.energy_change, Ep);
+            // the contact force cancels the normal acceleration of A into the triangle
+            double mB = 0., aB = 0.;
+            for (const int k : t)
+              {
+                mB += b.mass[k];
+                aB += b.mass[k] * a.segment<3>(b.dof[k]).dot(n);
+              }
+            if (mB > 0. && acceleration == "contact")
+              {
+                aB /= mB;
+                const double aA = a.segment<3>(b.dof[node]).dot(n);
+                if (aA < aB)
+                  a.segment<3>(b.dof[node]) += (aB - aA) * n;
+              }
+          }
+        return stats.corrected > 0 || stats.predicted > 0;
+      }
+
+    private:
+      double       e;
+      bool         equal, predicted, compensate, exact_energy;
+      std::string  acceleration;
+      unsigned int n_predicted = 0;
+      double       step_energy = 0.;
+    };
+
+    /**
+     * Penalty contact, thesis eq. 3.6: a node at distance d from a triangle (positive on the
+     * side it comes from) is pushed along the triangle normal with F = |F_ext| exp(-k d /
+     * |F_ext|) for d > 0 and F = |F_ext| - k d for d <= 0, |F_ext| the external force on the
+     * node at the start of the step (F = -k d, d <= 0, where there is none); the reaction goes
+     * to the triangle's vertices with the barycentric weights of the projection. Forces and
+     * their tangent enter the Newton iterations of the step.
+     */
+    class PenaltyResponse : public ContactResponse
+    {
+    public:
+      static void
+      declare_parameters(dealii::ParameterHandler &prm)
+      {
+        prm.declare_entry("stiffness",
+                          "1e3",
+                          dealii::Patterns::Double(0.),
+                          "Contact stiffness k of eq. 3.6 (N/m).");
+      }
+      explicit PenaltyResponse(dealii::ParameterHandler &prm)
+        : k(prm.get_double("stiffness"))
+      {}
+
+      void
+      coupling(const Eigen::VectorXd               &u,
+               Eigen::VectorXd                     &R,
+               std::vector<Eigen::Triplet<double>> *triplets) override
+      {
+        b.update(u);
+        energy = 0.;
+        for (const auto &p : pairs)
+          {
+            double          d, w[3];
+            Eigen::Vector3d n;
+            if (!measure(p, b.surfaces.x, d, w, n) || -d >= settings.search_distance)
+              continue;
+            const double F0 = nodal_external[p.node];
+            double       F, dF;
+            if (d > 0.)
+              {
+                if (!(F0 > 0.))
+                  continue;
+                F  = F0 * std::exp(-k * d / F0);
+                dF = -k * std::exp(-k * d / F0);
+                energy += F0 * F0 / k * std::exp(-k * d / F0);
+              }
+            else
+              {
+                F  = F0 - k * d;
+                dF = -k;
+                energy += (F0 > 0. ? F0 * F0 / k : 0.) - F0 * d + 0.5 * k * d * d;
+              }
+            const auto  &t       = b.surfaces.triangles[p.triangle];
+            const int    dofs[4] = {b.dof[p.node], b.dof[t[0]], b.dof[t[1]], b.dof[t[2]]};
+            const double g[4]    = {1., -w[0], -w[1], -w[2]};
+            for (int i = 0; i < 4; ++i)
+              R.segment<3>(dofs[i]) -= (F * g[i]) * n;
+            if (triplets)
+              for (int i = 0; i < 4; ++i)
+                for (int j = 0; j < 4; ++j)
+                  for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 3; ++c)
+                      triplets->emplace_back(dofs[i] + r,
+                                             dofs[j] + c,
+                                             -dF * g[i] * g[j] * n[r] * n[c]);
+          }
+      }
+
+      double
+      stored_energy() const override
+      {
+        return energy;
+      }
+
+    private:
+      double k;
+      double energy = 0.;
+    };
+
+    VALVEFSI_REGISTER_CONTACT_RESPONSE(NoResponse,
+                                       "none",
+                                       "detection and statistics only, no contact forces.")
+    VALVEFSI_REGISTER_CONTACT_RESPONSE(
+      RestitutionResponse,
+      "restitution",
+      "projection of penetrating nodes and exchange of normal momentum with a coefficient of "
+      "restitution (thesis 2.3).")
+    VALVEFSI_REGISTER_CONTACT_RESPONSE(PenaltyResponse,
+                                       "penalty",
+                                       "penalty forces of thesis eq. 3.6 with stiffness k.")
+  } // namespace contact
+} // namespace valvefsi

@@ -1,0 +1,1038 @@
+// Problem "shell dynamics": one to three shells in time, with contact between and within them.
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/output.h>
+#include <valvefsi/core/parameters.h>
+#include <valvefsi/core/problem.h>
+
+#include <valvefsi/contact/response.h>
+#include <valvefsi/shell/newmark.h>
+#include <valvefsi/shell/shell_output.h>
+#include <valvefsi/shell/shell_scene.h>
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+namespace valvefsi
+{
+  namespace contact
+  {
+    using dealii::Patterns::Anything;
+    using dealii::Patterns::Bool;
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    using dealii::Patterns::Selection;
+
+    namespace
+    {
+      void
+      declare_dynamics_parameters(dealii::ParameterHandler &prm)
+      {
+        prm.enter_subsection("time integration");
+        prm.declare_entry("bodies",
+                          "shell",
+                          Anything(),
+                          "Comma-separated shell subsections that take part: shell, shell 2, "
+                          "shell 3.");
+        prm.declare_entry("end time", "1", Double(0.), "Final time (s).");
+        prm.declare_entry("time step", "1e-3", Double(0.), "Time step dt (s).");
+        prm.declare_entry("beta", "0.25", Double(0.), "Newmark beta (0.25: trapezoidal rule).");
+        prm.declare_entry("gamma",
+                          "0.5",
+                          Double(0.5),
+                          "Newmark gamma (0.5: no numerical damping).");
+        prm.declare_entry("max iterations", "20", Integer(1), "Newton iterations per step.");
+        prm.declare_entry("tolerance",
+                          "1e-8",
+                          Double(0.),
+                          "Newton tolerance relative to max(|F_int|, |F_ext|, |M a|, |C v|).");
+        prm.declare_entry("max step cuts",
+                          "4",
+                          Integer(0, 12),
+                          "A step whose Newton iteration fails is done as two halves, at most "
+                          "this many times nested.");
+        prm.declare_entry("load curve",
+                          "1",
+                          Anything(),
+                          "Load factor lambda(t) that multiplies every load and prescribed "
+                          "displacement: a muParser expression in t.");
+        prm.declare_entry("load curve file",
+                          "",
+                          Anything(),
+                          "Alternative: CSV file (time, value), linearly interpolated and "
+                          "repeated with its last time as period if 'periodic load curve'; "
+                          "relative to the parameter file.");
+        prm.declare_entry("load curve scale",
+                          "1",
+                          Double(),
+                          "Factor on the values of the load curve file.");
+        prm.declare_entry("periodic load curve", "false", Bool(), "Repeat the load curve file.");
+        prm.declare_entry("output interval",
+                          "0",
+                          Double(0.),
+                          "Write the surfaces every this much time (0: first and last only).");
+        prm.declare_entry("monitor every",
+                          "1",
+                          Integer(1),
+                          "Write a monitor.csv row every n steps.");
+        prm.declare_entry("progress every",
+                          "100",
+                          Integer(1),
+                          "Print a progress line every n steps.");
+        prm.declare_entry("verbose iterations", "false", Bool(), "Print every Newton residual.");
+        prm.enter_subsection("checks");
+        prm.declare_entry("exact displacement",
+                          "",
+                          Anything(),
+                          "'point : component : expression in t : start time : tolerance ; ...': "
+                          "max |u - u_exact| over t >= start time, relative to max |u_exact| "
+                          "there; exit 4 above the tolerance.");
+        prm.declare_entry("energy tolerance",
+                          "0",
+                          Double(0.),
+                          "If > 0: max |E_total(t) - E_total(0)| relative to the largest kinetic, "
+                          "strain or initial total energy must stay below it.");
+        prm.declare_entry("final contact area",
+                          "",
+                          Anything(),
+                          "'expected : relative tolerance' for the coaptation area at the end.");
+        prm.declare_entry("max penetration",
+                          "0",
+                          Double(0.),
+                          "If > 0: the deepest penetration left after the contact response, "
+                          "relative to the smallest thickness, must stay below it.");
+        prm.declare_entry("final kinetic energy",
+                          "0",
+                          Double(0.),
+                          "If > 0: kinetic energy at the end relative to its maximum must stay "
+                          "below it (the body has come to rest).");
+        prm.leave_subsection();
+        prm.leave_subsection();
+
+        prm.enter_subsection("contact");
+        ContactResponseRegistry::instance().declare(prm,
+                                                    "response",
+                                                    "none",
+                                                    "contact response (none: no contact search)");
+        prm.declare_entry("self contact",
+                          "false",
+                          Bool(),
+                          "Also search contacts of a body with itself (not within two rings of "
+                          "a node, and only between surfaces that face each other).");
+        prm.declare_entry("sides",
+                          "both",
+                          Selection("both|outer"),
+                          "both: a node contacts a triangle from whichever side it comes "
+                          "(two-sided thin shells); outer: only from the side the triangle "
+                          "normal points to (thesis 2.3).");
+        prm.declare_entry("search distance",
+                          "0",
+                          Double(0.),
+                          "Pairs closer than this at the start of a step are watched during it; "
+                          "must exceed the distance a node travels per step (0: half the mean "
+                          "control-net edge length).");
+        prm.declare_entry("free edge",
+                          "-1",
+                          Integer(-1),
+                          "Boundary id of free edges (valve leaflets) whose gap to the other "
+                          "parts of the bodies goes into monitor.csv (-1: none).");
+        prm.declare_entry("touch distance",
+                          "0",
+                          Double(0.),
+                          "Nodes closer than this to a watched triangle count as touching for the "
+                          "coaptation area (0: 2 % of the mean edge length).");
+        prm.leave_subsection();
+      }
+
+      const bool dynamics_parameters_registered =
+        ModuleParameters::add("shell dynamics", declare_dynamics_parameters);
+
+      /// (time, value) table, linearly interpolated, optionally periodic.
+      struct Table
+      {
+        std::vector<double> t, y;
+        bool                periodic = false;
+        double
+        operator()(double time) const
+        {
+          if (periodic)
+            time = std::fmod(time - t.front(), t.back() - t.front()) + t.front();
+          if (time <= t.front())
+            return y.front();
+          if (time >= t.back())
+            return y.back();
+          const auto   k = std::upper_bound(t.begin(), t.end(), time) - t.begin();
+          const double s = (time - t[k - 1]) / (t[k] - t[k - 1]);
+          return (1. - s) * y[k - 1] + s * y[k];
+        }
+      };
+
+      Table
+      read_table(const std::string &file, const std::string &key)
+      {
+        std::ifstream in(file);
+        if (!in)
+          throw InputError("parameter '" + key + "': cannot open '" + file + "'");
+        Table        table;
+        std::string  line;
+        unsigned int number = 0;
+        while (std::getline(in, line))
+          {
+            ++number;
+            const auto hash = line.find('#');
+            if (hash != std::string::npos)
+              line.erase(hash);
+            const auto cells = split(line, ',');
+            if (cells.empty())
+              continue;
+            double a, b;
+            try
+              {
+                if (cells.size() < 2)
+                  throw std::invalid_argument("");
+                std::size_t p1, p2;
+                a = std::stod(cells[0], &p1);
+                b = std::stod(cells[1], &p2);
+              }
+            catch (const std::exception &)
+              {
+                if (table.t.empty())
+                  continue; // header row
+                throw InputError(file + ":" + std::to_string(number) + ": expected 'time, value'");
+              }
+            if (!table.t.empty() && !(a > table.t.back()))
+              throw InputError(file + ":" + std::to_string(number) + ": times must increase");
+            table.t.push_back(a);
+            table.y.push_back(b);
+          }
+        if (table.t.size() < 2)
+          throw InputError(file + ": a load curve needs at least two rows");
+        return table;
+      }
+
+      struct ExactCheck
+      {
+        std::string                                monitor;
+        int                                        component;
+        std::string                                expression;
+        std::shared_ptr<dealii::FunctionParser<1>> f;
+        double                                     start, tolerance;
+        double                                     max_error = 0., max_value = 0.;
+      };
+    } // namespace
+
+    /**
+     * Dynamics of one to three shells (thesis 2.2.2): lumped masses and dampers, Newmark's
+     * method with Newton iterations, optional contact (detection of 2.3 with a registered
+     * response). Writes per body a .pvd series of limit surfaces, monitor.csv (time, monitor
+     * displacements, energies, contact statistics), summary.txt, and evaluates the checks.
+     */
+    class ShellDynamicsProblem : public Problem
+    {
+    public:
+      static void
+      declare_parameters(dealii::ParameterHandler &)
+      {}
+
+      explicit ShellDynamicsProblem(dealii::ParameterHandler &prm)
+      {
+        (void)dynamics_parameters_registered;
+        if (prm.get_integer("dimension") != 3)
+          throw InputError("problem 'shell dynamics': shells are surfaces in 3D space; set "
+                           "dimension = 3");
+        prm.enter_subsection("time integration");
+        std::set<std::string> seen;
+        for (const auto &name : split(prm.get("bodies"), ','))
+          {
+            if (name != "shell" && name != "shell 2" && name != "shell 3")
+              throw InputError("time integration/bodies: unknown body '" + name +
+                               "' (use shell, shell 2, shell 3)");
+            if (!seen.insert(name).second)
+              throw InputError("time integration/bodies: '" + name + "' listed twice");
+            body_names.push_back(name);
+          }
+        if (body_names.empty())
+          throw InputError("time integration/bodies: no body");
+        end_time = prm.get_double("end time");
+        dt       = prm.get_double("time step");
+        if (!(dt > 0.) || !(end_time > 0.))
+          throw InputError("time integration: 'time step' and 'end time' must be > 0");
+        newmark.beta           = prm.get_double("beta");
+        newmark.gamma          = prm.get_double("gamma");
+        newmark.max_iterations = prm.get_integer("max iterations");
+        newmark.tolerance      = prm.get_double("tolerance");
+        max_cuts               = prm.get_integer("max step cuts");
+        output_interval        = prm.get_double("output interval");
+        monitor_every          = prm.get_integer("monitor every");
+        progress_every         = prm.get_integer("progress every");
+        verbose                = prm.get_bool("verbose iterations");
+        if (!prm.get("load curve file").empty())
+          {
+            std::string file = prm.get("load curve file");
+            if (std::filesystem::path(file).is_relative())
+              file = (std::filesystem::path(scene_directory()) / file).string();
+            auto table      = std::make_shared<Table>(read_table(file,
+                                                            "time integration/load "
+                                                                 "curve file"));
+            table->periodic = prm.get_bool("periodic load curve");
+            const double sc = prm.get_double("load curve scale");
+            load_curve      = [table, sc](double t) { return sc * (*table)(t); };
+            load_curve_text = "table " + std::filesystem::path(file).filename().string();
+          }
+        else
+          {
+            auto f = std::make_shared<dealii::FunctionParser<1>>(1);
+            try
+              {
+                f->initialize("t", prm.get("load curve"), {});
+                f->value(dealii::Point<1>(0.)); // deal.II parses on first use
+              }
+            catch (const std::exception &e)
+              {
+                throw InputError("parameter 'time integration/load curve': cannot parse '" +
+                                 prm.get("load curve") + "': " + exception_message(e));
+              }
+            load_curve      = [f](double t) { return f->value(dealii::Point<1>(t)); };
+            load_curve_text = prm.get("load curve");
+          }
+        prm.enter_subsection("checks");
+        energy_tolerance      = prm.get_double("energy tolerance");
+        penetration_tolerance = prm.get_double("max penetration");
+        rest_tolerance        = prm.get_double("final kinetic energy");
+        if (!prm.get("final contact area").empty())
+          {
+            const auto parts = split(prm.get("final contact area"), ':');
+            if (parts.size() != 2)
+              throw InputError("time integration/checks/final contact area: expected "
+                               "'expected : tolerance'");
+            area_expected  = parse_double(parts[0], "time integration/checks/final contact area");
+            area_tolerance = parse_double(parts[1], "time integration/checks/final contact area");
+          }
+        exact_text = prm.get("exact displacement");
+        prm.leave_subsection();
+        prm.leave_subsection();
+
+        for (const auto &name : body_names)
+          scenes.push_back(shell::parse_shell_body(prm, scene_directory(), name));
+        for (unsigned int b = 0; b < scenes.size(); ++b)
+          {
+            const auto &sc = scenes[b];
+            if (!(sc.density > 0.))
+              throw InputError(sc.name + "/density: a dynamic run needs a density > 0");
+            models.push_back(
+              std::make_unique<shell::ShellModel>(sc.mesh, sc.material, sc.settings));
+            for (const auto &m : sc.monitors)
+              monitors.push_back({b, m.name, models.back()->nearest_vertex(m.position)});
+          }
+        for (const auto &item : split(exact_text, ';'))
+          {
+            const auto        parts = split(item, ':');
+            const std::string key   = "time integration/checks/exact displacement";
+            if (parts.size() != 5)
+              throw InputError("parameter '" + key + "': entry '" + item +
+                               "' must read 'point : component : expression : start : tol'");
+            ExactCheck c;
+            c.monitor                            = parts[0];
+            const std::vector<std::string> comps = {"ux", "uy", "uz"};
+            c.component = std::find(comps.begin(), comps.end(), parts[1]) - comps.begin();
+            if (c.component > 2)
+              throw InputError("parameter '" + key + "': component '" + parts[1] +
+                               "' is not ux, uy or uz");
+            if (std::none_of(monitors.begin(), monitors.end(), [&](const auto &m) {
+                  return m.name == c.monitor;
+                }))
+              throw InputError("parameter '" + key + "': no monitor point '" + c.monitor + "'");
+            c.expression = parts[2];
+            c.f          = std::make_shared<dealii::FunctionParser<1>>(1);
+            try
+              {
+                c.f->initialize("t", c.expression, {});
+                c.f->value(dealii::Point<1>(0.)); // deal.II parses on first use
+              }
+            catch (const std::exception &e)
+              {
+                throw InputError("parameter '" + key + "': cannot parse '" + c.expression +
+                                 "': " + exception_message(e));
+              }
+            c.start     = parse_double(parts[3], key);
+            c.tolerance = parse_double(parts[4], key);
+            exact.push_back(c);
+          }
+
+        prm.enter_subsection("contact");
+        response_name = prm.get("response");
+        if (response_name != "none")
+          {
+            response = ContactResponseRegistry::instance().create(prm, "response");
+            contact_settings.self_contact    = prm.get_bool("self contact");
+            contact_settings.two_sided       = prm.get("sides") == "both";
+            contact_settings.search_distance = prm.get_double("search distance");
+            contact_settings.touch_distance  = prm.get_double("touch distance");
+          }
+        free_edge_id = prm.get_integer("free edge");
+        prm.leave_subsection();
+      }
+
+      void
+      run(const RunContext &context) override;
+
+    private:
+      struct Monitor
+      {
+        unsigned int body;
+        std::string  name;
+        int          vertex;
+      };
+
+      ContactBodies
+      make_contact_bodies(const shell::NewmarkSolver &solver, double &mean_edge) const;
+
+      std::vector<std::string>                        body_names;
+      std::vector<shell::ShellScene>                  scenes;
+      std::vector<std::unique_ptr<shell::ShellModel>> models;
+      std::vector<Monitor>                            monitors;
+      std::vector<ExactCheck>                         exact;
+      std::string                                     exact_text;
+      shell::NewmarkSettings                          newmark;
+      double                                          end_time = 1., dt = 1e-3;
+      unsigned int                                    max_cuts        = 4;
+      double                                          output_interval = 0.;
+      unsigned int                                    monitor_every = 1, progress_every = 100;
+      bool                                            verbose = false;
+      std::function<double(double)>                   load_curve;
+      std::string                                     load_curve_text;
+      double      energy_tolerance = 0., penetration_tolerance = 0., rest_tolerance = 0.;
+      double      area_expected = -1., area_tolerance = 0.;
+      std::string response_name;
+      std::unique_ptr<ContactResponse> response;
+      ContactSettings                  contact_settings;
+      int                              free_edge_id = -1;
+
+      /// Area-weighted mean major and minor principal strains per region (triangle tag % 10)
+      /// of every body whose mesh has tags: (body, region) -> (major, minor, area).
+      std::map<std::pair<unsigned int, int>, std::array<double, 3>>
+      region_strains(const shell::NewmarkSolver &solver, const Eigen::VectorXd &u) const;
+
+      /// Gap of every free-edge node to the nearest triangle of another connected part of the
+      /// same or another body: fraction within @p touch, median and maximum.
+      std::array<double, 3>
+      free_edge_gaps(const shell::NewmarkSolver &solver,
+                     const Eigen::VectorXd      &u,
+                     double                      touch) const;
+    };
+
+    std::map<std::pair<unsigned int, int>, std::array<double, 3>>
+    ShellDynamicsProblem::region_strains(const shell::NewmarkSolver &solver,
+                                         const Eigen::VectorXd      &u) const
+    {
+      std::map<std::pair<unsigned int, int>, std::array<double, 3>> r;
+      for (unsigned int b = 0; b < models.size(); ++b)
+        {
+          const auto &mesh = models[b]->get_mesh();
+          if (mesh.triangle_tag.empty())
+            continue;
+          const auto  states = models[b]->element_states(solver.body_part(u, b));
+          const auto  areas  = models[b]->element_areas();
+          const auto &tri    = models[b]->physical_triangles();
+          for (unsigned int e = 0; e < states.size(); ++e)
+            {
+              const int tag = mesh.triangle_tag[tri[e]];
+              if (tag < 0 || tag % 10 == 0)
+                continue;
+              auto &x = r[{b, tag % 10}];
+              x[0] += areas[e] * states[e].major_strain;
+              x[1] += areas[e] * states[e].minor_strain;
+              x[2] += areas[e];
+            }
+        }
+      for (auto &[key, x] : r)
+        x[0] /= x[2], x[1] /= x[2];
+      return r;
+    }
+
+    std::array<double, 3>
+    ShellDynamicsProblem::free_edge_gaps(const shell::NewmarkSolver &solver,
+                                         const Eigen::VectorXd      &u,
+                                         const double                touch) const
+    {
+      // all physical triangles with their connected part, current control-net positions
+      struct Tri
+      {
+        Eigen::Vector3d x[3];
+        int             part;
+      };
+      std::vector<Tri>                             tris;
+      std::vector<std::pair<Eigen::Vector3d, int>> nodes; // free-edge node, part
+      int                                          part_offset = 0;
+      for (unsigned int b = 0; b < models.size(); ++b)
+        {
+          const auto           &mesh = models[b]->get_mesh();
+          const Eigen::VectorXd ub   = solver.body_part(u, b);
+          // connected parts by union-find over physical triangles
+          std::vector<int> parent(mesh.n_vertices());
+          std::iota(parent.begin(), parent.end(), 0);
+          std::function<int(int)> find = [&](int v) {
+            return parent[v] == v ? v : parent[v] = find(parent[v]);
+          };
+          for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+            if (mesh.ghost_triangle.empty() || !mesh.ghost_triangle[t])
+              for (int k = 1; k < 3; ++k)
+                parent[find(mesh.triangles[t][k])] = find(mesh.triangles[t][0]);
+          auto x = [&](int v) { return Eigen::Vector3d(mesh.vertices[v] + ub.segment<3>(3 * v)); };
+          for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+            if (mesh.ghost_triangle.empty() || !mesh.ghost_triangle[t])
+              tris.push_back(
+                {{x(mesh.triangles[t][0]), x(mesh.triangles[t][1]), x(mesh.triangles[t][2])},
+                 part_offset + find(mesh.triangles[t][0])});
+          std::set<int> edge_nodes;
+          for (const auto &e : mesh.boundary_edges)
+            if (e.boundary_id == free_edge_id)
+              edge_nodes.insert({e.a, e.b});
+          for (const int v : edge_nodes)
+            nodes.emplace_back(x(v), part_offset + find(v));
+          part_offset += mesh.n_vertices();
+        }
+      std::vector<double> gaps;
+      for (const auto &[p, part] : nodes)
+        {
+          double best = std::numeric_limits<double>::max();
+          for (const auto &t : tris)
+            if (t.part != part)
+              {
+                double xi, eta;
+                best = std::min(
+                  best,
+                  (p - closest_point_on_triangle(p, t.x[0], t.x[1], t.x[2], xi, eta)).norm());
+              }
+          gaps.push_back(best);
+        }
+      if (gaps.empty())
+        return {{0., 0., 0.}};
+      std::sort(gaps.begin(), gaps.end());
+      const double within =
+        std::count_if(gaps.begin(), gaps.end(), [&](double g) { return g <= touch; }) /
+        double(gaps.size());
+      return {{within, gaps[gaps.size() / 2], gaps.back()}};
+    }
+
+    ContactBodies
+    ShellDynamicsProblem::make_contact_bodies(const shell::NewmarkSolver &solver,
+                                              double                     &mean_edge) const
+    {
+      ContactBodies cb;
+      double        edge_sum = 0.;
+      unsigned int  n_edges  = 0;
+      for (unsigned int b = 0; b < models.size(); ++b)
+        {
+          const auto           &mesh = models[b]->get_mesh();
+          const Eigen::VectorXd area = models[b]->lumped_vertex_areas();
+          std::vector<int>      node_of(mesh.n_vertices(), -1);
+          const unsigned int    first = cb.reference.size();
+          for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+            if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
+              {
+                node_of[v] = cb.reference.size();
+                cb.reference.push_back(mesh.vertices[v]);
+                cb.surfaces.x.push_back(mesh.vertices[v]);
+                cb.surfaces.node_body.push_back(b);
+                cb.dof.push_back(solver.offset(b) + 3 * v);
+                cb.mass.push_back(solver.mass()[solver.offset(b) + 3 * v]);
+                cb.area.push_back(area[v]);
+              }
+          std::vector<std::set<int>> ring(cb.reference.size() - first);
+          for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
+            {
+              if (!mesh.ghost_triangle.empty() && mesh.ghost_triangle[t])
+                continue;
+              std::array<int, 3> tri;
+              for (int k = 0; k < 3; ++k)
+                {
+                  tri[k] = node_of[mesh.triangles[t][k]];
+                  if (tri[k] < 0)
+                    throw std::logic_error("contact: a physical triangle has a ghost vertex");
+                }
+              cb.surfaces.triangles.push_back(tri);
+              cb.surfaces.triangle_body.push_back(b);
+              for (int k = 0; k < 3; ++k)
+                {
+                  edge_sum += (mesh.vertices[mesh.triangles[t][k]] -
+                               mesh.vertices[mesh.triangles[t][(k + 1) % 3]])
+                                .norm();
+                  ++n_edges;
+                  for (int l = 0; l < 3; ++l)
+                    ring[tri[k] - first].insert(tri[l]);
+                }
+            }
+          for (unsigned int i = 0; i < ring.size(); ++i)
+            {
+              std::set<int> two = ring[i];
+              for (const int j : ring[i])
+                two.insert(ring[j - first].begin(), ring[j - first].end());
+              cb.near.emplace_back(two.begin(), two.end());
+            }
+          cb.body_name.push_back(scenes[b].name);
+          const shell::ShellModel *model = models[b].get();
+          (void)model;
+          cb.body_area.push_back(models[b]->reference_area());
+        }
+      mean_edge = edge_sum / std::max(1u, n_edges);
+      return cb;
+    }
+
+    void
+    ShellDynamicsProblem::run(const RunContext &context)
+    {
+      std::ostream &out = *context.screen;
+      if (!context.is_root)
+        return; // the shell solver is serial
+      const auto start = std::chrono::steady_clock::now();
+
+      std::vector<shell::ShellModel *> bodies;
+      std::vector<Eigen::VectorXd>     mass, damping;
+      double                           min_thickness = std::numeric_limits<double>::max();
+      out << "valvefsi: shell dynamics, scene '" << context.scene_name << "'\n";
+      for (unsigned int b = 0; b < models.size(); ++b)
+        {
+          const auto           &sc   = scenes[b];
+          const Eigen::VectorXd area = models[b]->lumped_vertex_areas();
+          const double          h    = sc.settings.thickness;
+          min_thickness              = std::min(min_thickness, h);
+          Eigen::VectorXd m = sc.density * h * area, c = sc.damping * area;
+          const auto     &mesh = models[b]->get_mesh();
+          for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+            if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
+              c[v] += sc.nodal_damping;
+          bodies.push_back(models[b].get());
+          mass.push_back(m);
+          damping.push_back(c);
+          out << "  " << sc.name << ": " << sc.mesh_description << ", "
+              << mesh.n_physical_vertices() << " vertices (+"
+              << mesh.n_vertices() - mesh.n_physical_vertices() << " ghost), "
+              << mesh.n_physical_triangles() << " elements, " << sc.material_name
+              << (sc.settings.linear_kinematics ? ", linear kinematics" : "") << "\n"
+              << "    area " << std::setprecision(8) << models[b]->reference_area() << ", mass "
+              << m.sum() << "\n";
+        }
+      shell::NewmarkSolver solver(bodies, mass, damping, newmark);
+      out << "  unknowns: " << solver.n_dofs() << ", dt = " << dt << ", end time " << end_time
+          << ", Newmark beta = " << newmark.beta << ", gamma = " << newmark.gamma
+          << ", load curve: " << load_curve_text << std::endl;
+
+      double mean_edge = 0.;
+      if (response)
+        {
+          ContactBodies cb = make_contact_bodies(solver, mean_edge);
+          cb.strain_energy = [this, &solver](const Eigen::VectorXd &u, const int b) {
+            return models[b]->strain_energy(solver.body_part(u, b));
+          };
+          if (contact_settings.search_distance == 0.)
+            contact_settings.search_distance = 0.5 * mean_edge;
+          if (contact_settings.touch_distance == 0.)
+            contact_settings.touch_distance = 0.02 * mean_edge;
+          response->initialize(cb, contact_settings);
+          out << "  contact: " << response_name << ", "
+              << (contact_settings.self_contact ? "with" : "without") << " self-contact, "
+              << (contact_settings.two_sided ? "two-sided" : "outer side") << ", search distance "
+              << contact_settings.search_distance << ", touch distance "
+              << contact_settings.touch_distance << std::endl;
+        }
+
+      // initial state
+      shell::DynamicState s;
+      s.u.setZero(solver.n_dofs());
+      s.v.setZero(solver.n_dofs());
+      for (unsigned int b = 0; b < models.size(); ++b)
+        {
+          const auto &mesh = models[b]->get_mesh();
+          if (scenes[b].initial_displacement)
+            s.u.segment(solver.offset(b), models[b]->n_dofs()) =
+              models[b]->l2_projection(scenes[b].initial_displacement);
+          for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+            s.v.segment<3>(solver.offset(b) + 3 * v) = scenes[b].initial_velocity;
+          for (const auto &[dof, value] : models[b]->constrained_dofs())
+            s.u[solver.offset(b) + dof] = load_curve(0.) * value, s.v[solver.offset(b) + dof] = 0.;
+        }
+      double t = 0.;
+      solver.consistent_acceleration(s, load_curve(0.));
+
+      // outputs
+      std::vector<std::unique_ptr<shell::ShellOutput>> writers;
+      std::vector<std::unique_ptr<PvdSeries>>          pvds;
+      std::vector<std::string>                         file_base;
+      for (unsigned int b = 0; b < models.size(); ++b)
+        {
+          std::string base = scenes[b].name;
+          std::replace(base.begin(), base.end(), ' ', '_');
+          file_base.push_back(base);
+          writers.push_back(
+            std::make_unique<shell::ShellOutput>(*models[b], scenes[b].output_subdivisions));
+          pvds.push_back(
+            std::make_unique<PvdSeries>(context.output_directory + "/" + base + ".pvd"));
+        }
+      unsigned int n_written = 0, frame = 0;
+      auto         write_surfaces = [&](const double time) {
+        for (unsigned int b = 0; b < models.size(); ++b)
+          {
+            std::ostringstream name;
+            name << file_base[b] << "-" << std::setw(5) << std::setfill('0') << frame << ".vtu";
+            writers[b]->write(context.output_directory + "/" + name.str(),
+                              solver.body_part(s.u, b));
+            pvds[b]->add(time, name.str());
+            ++n_written;
+          }
+        ++frame;
+      };
+
+      std::vector<std::string> columns = {"time", "step", "newton_iterations", "load_factor"};
+      for (const auto &m : monitors)
+        for (const char *c : {"_ux", "_uy", "_uz"})
+          columns.push_back(m.name + c);
+      for (const char *c :
+           {"kinetic", "strain", "external_work", "damping_work", "contact_energy", "total"})
+        columns.push_back(c);
+      if (response)
+        for (const char *c : {"contact_candidates",
+                              "active_contacts",
+                              "predicted_impacts",
+                              "corrected_nodes",
+                              "coaptation_area",
+                              "max_penetration",
+                              "max_penetration_after"})
+          columns.push_back(c);
+      if (free_edge_id >= 0)
+        for (const char *c :
+             {"free_edge_touching_fraction", "free_edge_median_gap", "free_edge_max_gap"})
+          columns.push_back(c);
+      CsvMonitor            csv(context.output_directory + "/monitor.csv", columns);
+      const double          touch     = response ? contact_settings.touch_distance : 0.;
+      std::array<double, 3> last_gaps = {{0., 0., 0.}};
+
+      Eigen::VectorXd F_ext;
+      {
+        Eigen::VectorXd R;
+        solver.static_forces(s.u, load_curve(0.), R, &F_ext);
+      }
+      double            W_ext = 0., W_damp = 0., W_contact = 0.;
+      double            E0    = solver.kinetic_energy(s.v) + solver.strain_energy(s.u);
+      double            E_ref = std::abs(E0), max_drift = 0., max_kinetic = 0., kinetic = 0.;
+      double            max_pen_after = 0., max_pen_before = 0.;
+      unsigned int      step = 0, total_newton = 0, cuts = 0;
+      ContactStatistics stats;
+      bool              warned_search = false;
+
+      auto monitor_row = [&](const unsigned int iterations) {
+        std::vector<double> row = {t, double(step), double(iterations), load_curve(t)};
+        for (const auto &m : monitors)
+          {
+            const Eigen::VectorXd ub = solver.body_part(s.u, m.body);
+            const Eigen::Vector3d d  = models[m.body]->limit_point(m.vertex, ub) -
+                                      models[m.body]->limit_point(m.vertex, Eigen::VectorXd());
+            row.insert(row.end(), {d[0], d[1], d[2]});
+          }
+        kinetic             = solver.kinetic_energy(s.v);
+        const double strain = solver.strain_energy(s.u);
+        const double stored = response ? response->stored_energy() : 0.;
+        const double total  = kinetic + strain + stored - W_ext + W_damp;
+        max_kinetic         = std::max(max_kinetic, kinetic);
+        E_ref               = std::max({E_ref, kinetic, strain});
+        max_drift           = std::max(max_drift, std::abs(total - E0));
+        row.insert(row.end(), {kinetic, strain, W_ext, W_damp, stored, total});
+        if (response)
+          row.insert(row.end(),
+                     {double(stats.candidates),
+                      double(stats.active),
+                      double(stats.predicted),
+                      double(stats.corrected),
+                      stats.area,
+                      stats.max_penetration,
+                      stats.max_penetration_after});
+        if (free_edge_id >= 0)
+          {
+            last_gaps = free_edge_gaps(solver, s.u, touch);
+            row.insert(row.end(), last_gaps.begin(), last_gaps.end());
+          }
+        csv.add_row(row);
+        return row;
+      };
+      // exact-solution checks sample every step
+      auto sample_exact = [&]() {
+        for (auto &c : exact)
+          {
+            if (t < c.start - 1e-12 * end_time)
+              continue;
+            const auto &m = *std::find_if(monitors.begin(), monitors.end(), [&](const auto &x) {
+              return x.name == c.monitor;
+            });
+            const Eigen::VectorXd ub = solver.body_part(s.u, m.body);
+            const double          u =
+              (models[m.body]->limit_point(m.vertex, ub) -
+               models[m.body]->limit_point(m.vertex, Eigen::VectorXd()))[c.component];
+            const double ue = c.f->value(dealii::Point<1>(t));
+            c.max_error     = std::max(c.max_error, std::abs(u - ue));
+            c.max_value     = std::max(c.max_value, std::abs(ue));
+          }
+      };
+
+      monitor_row(0);
+      sample_exact();
+      write_surfaces(0.);
+      double next_output = output_interval;
+
+      // one step of size h from the current state, halved on failure
+      std::function<void(double, unsigned int, unsigned int &)> advance =
+        [&](const double h, const unsigned int depth, unsigned int &iterations) {
+          const shell::DynamicState old    = s;
+          const Eigen::VectorXd     F_old  = F_ext;
+          const double              lambda = load_curve(t + h);
+          if (response)
+            {
+              response->begin_step(s.u, F_ext);
+              if (response->predict(s.u, s.v, s.a, h))
+                W_contact += solver.kinetic_energy(s.v) - solver.kinetic_energy(old.v);
+            }
+          const Eigen::VectorXd v_start = s.v;
+          shell::CouplingForces coupling;
+          if (response)
+            coupling = [&](const Eigen::VectorXd               &u,
+                           Eigen::VectorXd                     &R,
+                           std::vector<Eigen::Triplet<double>> *tr) {
+              response->coupling(u, R, tr);
+            };
+          shell::NewmarkSolver::StepReport report;
+          const bool ok = solver.step(s, h, lambda, coupling, report, verbose ? &out : nullptr);
+          if (!ok)
+            {
+              s = old;
+              if (depth >= max_cuts)
+                {
+                  std::ostringstream msg;
+                  msg << "shell dynamics: Newton's method failed at t = " << t + h << " (step "
+                      << step + 1 << ") after " << max_cuts << " step cuts (dt = " << h << ")";
+                  throw SolverError(msg.str());
+                }
+              ++cuts;
+              advance(0.5 * h, depth + 1, iterations);
+              advance(0.5 * h, depth + 1, iterations);
+              return;
+            }
+          iterations += report.iterations;
+          if (response)
+            {
+              const double ke0 = solver.kinetic_energy(s.v), se0 = solver.strain_energy(s.u);
+              const Eigen::VectorXd u_before = s.u;
+              if (response->end_step(s.u, s.v, s.a, stats) && s.u != u_before)
+                {
+                  if (response->needs_consistent_acceleration())
+                    solver.consistent_acceleration(s, lambda);
+                  W_contact += solver.kinetic_energy(s.v) + solver.strain_energy(s.u) - ke0 - se0;
+                }
+              else if (s.u == u_before)
+                W_contact += solver.kinetic_energy(s.v) - ke0;
+              max_pen_before = std::max(max_pen_before, stats.max_penetration);
+              max_pen_after  = std::max(max_pen_after, stats.max_penetration_after);
+              double travel  = 0.;
+              for (unsigned int i = 0; i + 2 < s.u.size(); i += 3)
+                if (solver.mass()[i] > 0.)
+                  travel = std::max(travel, (s.u.segment<3>(i) - old.u.segment<3>(i)).norm());
+              if (!warned_search && travel > contact_settings.search_distance)
+                {
+                  out << "  warning: a node moved " << travel << " in one step at t = " << t + h
+                      << ", more than the contact search distance "
+                      << contact_settings.search_distance
+                      << "; contacts may be missed (reduce the time step or raise the search "
+                         "distance)"
+                      << std::endl;
+                  warned_search = true;
+                }
+            }
+          if (!s.u.allFinite() || !s.v.allFinite())
+            {
+              std::ostringstream msg;
+              msg << "shell dynamics: the solution is not finite at t = " << t + h << " (step "
+                  << step + 1 << ")";
+              throw SolverError(msg.str());
+            }
+          Eigen::VectorXd R;
+          solver.static_forces(s.u, lambda, R, &F_ext);
+          W_ext += 0.5 * (F_old + F_ext).dot(s.u - old.u);
+          W_damp += 0.5 * (solver.damping().cwiseProduct(v_start + s.v)).dot(s.u - old.u);
+          solver.accept(s.u);
+          t += h;
+        };
+
+      const unsigned int n_steps = std::max(1., std::round(end_time / dt));
+      if (std::abs(n_steps * dt - end_time) > 1e-9 * end_time)
+        out << "  note: end time " << end_time << " is not a multiple of dt; running " << n_steps
+            << " steps to t = " << n_steps * dt << std::endl;
+      while (step < n_steps)
+        {
+          unsigned int iterations = 0;
+          try
+            {
+              advance(dt, 0, iterations);
+            }
+          catch (const SolverError &)
+            {
+              // keep what was written and put the last good state on disk
+              write_surfaces(t);
+              throw;
+            }
+          ++step;
+          total_newton += iterations;
+          sample_exact();
+          if (step % monitor_every == 0 || step == n_steps)
+            monitor_row(iterations);
+          if (step % progress_every == 0 || step == n_steps)
+            {
+              std::ostringstream line;
+              line << "  step " << std::setw(6) << step << "  t = " << std::setprecision(6)
+                   << std::setw(10) << t << "  E_kin = " << std::setprecision(5) << kinetic;
+              if (response)
+                line << "  contacts " << stats.active << "  area " << stats.area;
+              if (!context.test_mode)
+                {
+                  const double el =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                  line << "  newton " << iterations << "  wall " << std::setprecision(3) << el
+                       << " s  ETA " << el * (n_steps - step) / step << " s";
+                }
+              out << line.str() << std::endl;
+            }
+          if (output_interval > 0. && t >= next_output - 1e-9 * dt)
+            {
+              write_surfaces(t);
+              next_output += output_interval;
+            }
+        }
+      if (output_interval == 0. || frame == 0 || pvds.empty())
+        write_surfaces(t);
+
+      // summary and checks
+      std::ostringstream summary;
+      summary << "scene: " << context.scene_name
+              << "\nproblem: shell dynamics\nbodies: " << models.size()
+              << "\nunknowns: " << solver.n_dofs() << "\nsteps: " << step
+              << "\nfinal time: " << std::setprecision(10) << t << "\n";
+      std::vector<std::string> failures;
+      auto                     report = [&](const std::string &text, const bool ok) {
+        out << "  " << text << std::endl;
+        summary << text << "\n";
+        if (!ok)
+          failures.push_back(text);
+      };
+      {
+        std::ostringstream l;
+        l << "energy: initial " << std::setprecision(8) << E0 << ", max drift of the total "
+          << std::setprecision(3) << std::scientific << max_drift / std::max(E_ref, 1e-300)
+          << std::defaultfloat << " (relative to " << std::setprecision(6) << E_ref
+          << "), work of the contact response " << W_contact;
+        report(l.str(), true);
+      }
+      if (energy_tolerance > 0.)
+        {
+          const double       drift = max_drift / std::max(E_ref, 1e-300);
+          std::ostringstream l;
+          l << "check energy drift: " << std::setprecision(3) << std::scientific << drift
+            << std::defaultfloat << " (tolerance " << energy_tolerance << ") "
+            << (drift <= energy_tolerance ? "ok" : "FAILED");
+          report(l.str(), drift <= energy_tolerance);
+        }
+      for (const auto &c : exact)
+        {
+          const double       e = c.max_error / std::max(c.max_value, 1e-300);
+          std::ostringstream l;
+          l << "check " << c.monitor << " u" << char('x' + c.component) << " vs " << c.expression
+            << " for t >= " << c.start << ": max error " << std::setprecision(3) << std::scientific
+            << e << std::defaultfloat << " of max " << std::setprecision(6) << c.max_value
+            << " (tolerance " << c.tolerance << ") " << (e <= c.tolerance ? "ok" : "FAILED");
+          report(l.str(), e <= c.tolerance);
+        }
+      if (response)
+        {
+          std::ostringstream l;
+          l << "contact: final active nodes " << stats.active << ", coaptation area "
+            << std::setprecision(6) << stats.area;
+          for (unsigned int b = 0; b < models.size(); ++b)
+            l << ", " << scenes[b].name << " "
+              << (stats.body_area.size() > b ? stats.body_area[b] : 0.);
+          l << "; deepest penetration before the response " << std::setprecision(3)
+            << max_pen_before / min_thickness << ", after it " << max_pen_after / min_thickness
+            << " of the thickness";
+          report(l.str(), true);
+        }
+      {
+        const auto  regions  = region_strains(solver, s.u);
+        const char *names[4] = {"", "commissure (attachment)", "central free edge", "belly"};
+        for (const auto &[key, x] : regions)
+          {
+            std::ostringstream l;
+            l << "region " << scenes[key.first].name << " " << key.second << " ("
+              << (key.second < 4 ? names[key.second] : "") << "): mean major strain "
+              << std::setprecision(4) << x[0] << ", minor " << x[1] << ", area " << x[2];
+            report(l.str(), true);
+          }
+      }
+      if (free_edge_id >= 0)
+        {
+          std::ostringstream l;
+          l << "free edges: " << std::setprecision(3) << 100. * last_gaps[0]
+            << " % of the nodes within the touch distance, median gap " << last_gaps[1]
+            << ", max gap " << last_gaps[2];
+          report(l.str(), true);
+        }
+      if (area_expected >= 0.)
+        {
+          const double       e = std::abs(stats.area - area_expected) / area_expected;
+          std::ostringstream l;
+          l << "check coaptation area: " << std::setprecision(6) << stats.area << ", expected "
+            << area_expected << ", relative error " << std::setprecision(3) << e << " (tolerance "
+            << area_tolerance << ") " << (e <= area_tolerance ? "ok" : "FAILED");
+          report(l.str(), e <= area_tolerance);
+        }
+      if (penetration_tolerance > 0.)
+        {
+          const double       p = max_pen_after / min_thickness;
+          std::ostringstream l;
+          l << "check penetration: " << std::setprecision(3) << p << " of the thickness (bound "
+            << penetration_tolerance << ") " << (p <= penetration_tolerance ? "ok" : "FAILED");
+          report(l.str(), p <= penetration_tolerance);
+        }
+      if (rest_tolerance > 0.)
+        {
+          const double       r = kinetic / std::max(max_kinetic, 1e-300);
+          std::ostringstream l;
+          l << "check rest: final kinetic energy " << std::setprecision(3) << r
+            << " of its maximum (bound " << rest_tolerance << ") "
+            << (r <= rest_tolerance ? "ok" : "FAILED");
+          report(l.str(), r <= rest_tolerance);
+        }
+      if (!context.test_mode)
+        {
+          const double el =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          summary << "newton iterations: " << total_newton << "\nstep cuts: " << cuts
+                  << "\nwall time: " << el << " s\n";
+          out << "  " << step << " steps, " << total_newton << " Newton iterations, " << cuts
+              << " step cuts, wall time " << std::setprecision(4) << el << " s, " << n_written
+              << " surfaces written to " << context.output_directory << std::endl;
+        }
+      write_file_atomically(context.output_directory + "/summary.txt", summary.str());
+      if (!failures.empty())
+        throw CheckError(failures.front());
+    }
+
+    VALVEFSI_REGISTER_PROBLEM(ShellDynamicsProblem,
+                              "shell dynamics",
+                              "dynamics of one to three thin shells (Newmark, lumped mass and "
+                              "damping) with optional contact; parameters in subsections shell, "
+                              "shell 2, shell 3, time integration and contact.")
+  } // namespace contact
+} // namespace valvefsi

@@ -1,0 +1,216 @@
+#include <valvefsi/core/exceptions.h>
+
+#include <valvefsi/shell/newmark.h>
+
+#include <cmath>
+#include <iomanip>
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    NewmarkSolver::NewmarkSolver(std::vector<ShellModel *>    bodies_in,
+                                 std::vector<Eigen::VectorXd> vertex_mass,
+                                 std::vector<Eigen::VectorXd> vertex_damping,
+                                 const NewmarkSettings       &settings)
+      : bodies(std::move(bodies_in))
+      , settings(settings)
+    {
+      if (!(settings.beta > 0.) || !(settings.gamma >= 0.5))
+        throw InputError("Newmark: beta must be > 0 and gamma >= 1/2 (got beta = " +
+                         std::to_string(settings.beta) +
+                         ", gamma = " + std::to_string(settings.gamma) + ")");
+      for (const auto *b : bodies)
+        {
+          offsets.push_back(total_dofs);
+          total_dofs += b->n_dofs();
+          symmetric = symmetric && b->has_symmetric_tangent();
+        }
+      M.setZero(total_dofs);
+      C.setZero(total_dofs);
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        {
+          for (unsigned int v = 0; v < vertex_mass[b].size(); ++v)
+            for (int c = 0; c < 3; ++c)
+              {
+                M[offsets[b] + 3 * v + c] = vertex_mass[b][v];
+                C[offsets[b] + 3 * v + c] = vertex_damping[b][v];
+              }
+          for (const auto &[dof, value] : bodies[b]->constrained_dofs())
+            constraints.emplace_back(offsets[b] + dof, value);
+        }
+    }
+
+    void
+    NewmarkSolver::static_forces(const Eigen::VectorXd &u,
+                                 const double           lambda,
+                                 Eigen::VectorXd       &residual,
+                                 Eigen::VectorXd       *external,
+                                 double                *force_scale) const
+    {
+      residual.setZero(total_dofs);
+      if (external)
+        external->setZero(total_dofs);
+      double scale = 0.;
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        {
+          Eigen::VectorXd R, Rl;
+          double          s = 0.;
+          bodies[b]->assemble(body_part(u, b), lambda, R, nullptr, external ? &Rl : nullptr, &s);
+          residual.segment(offsets[b], R.size()) = R;
+          if (external)
+            external->segment(offsets[b], R.size()) = -lambda * Rl;
+          scale = std::max(scale, s);
+        }
+      if (force_scale)
+        *force_scale = scale;
+    }
+
+    void
+    NewmarkSolver::consistent_acceleration(DynamicState &s, const double lambda) const
+    {
+      Eigen::VectorXd R;
+      static_forces(s.u, lambda, R);
+      s.a.setZero(total_dofs);
+      for (unsigned int i = 0; i < total_dofs; ++i)
+        if (M[i] > 0.)
+          s.a[i] = -(R[i] + C[i] * s.v[i]) / M[i];
+      for (const auto &[dof, value] : constraints)
+        s.a[dof] = 0.;
+    }
+
+    bool
+    NewmarkSolver::step(DynamicState         &s,
+                        const double          dt,
+                        const double          lambda,
+                        const CouplingForces &coupling,
+                        StepReport           &report,
+                        std::ostream         *log)
+    {
+      const double beta = settings.beta, gamma = settings.gamma;
+      const double c0 = 1. / (beta * dt * dt), c1 = gamma / (beta * dt);
+      // Newmark: a = c0 (u - u_n) - v_n / (beta dt) - (1/(2 beta) - 1) a_n,
+      //          v = v_n + dt ((1 - gamma) a_n + gamma a)
+      const Eigen::VectorXd a_star = -s.v / (beta * dt) - (0.5 / beta - 1.) * s.a;
+      Eigen::VectorXd       u      = s.u + dt * s.v + (0.5 * dt * dt) * s.a;
+      for (const auto &[dof, value] : constraints)
+        u[dof] = lambda * value;
+      std::vector<bool> fixed(total_dofs, false);
+      for (const auto &c : constraints)
+        fixed[c.first] = true;
+
+      // force scale of the step's own motion: a body in free flight has no other forces
+      const double motion_scale =
+        std::max(M.cwiseProduct(s.v).norm() / dt, M.cwiseProduct(s.a).norm());
+      std::vector<double>                 history;
+      Eigen::VectorXd                     a, v, R, Rb;
+      std::vector<Eigen::Triplet<double>> triplets, coupling_triplets;
+      for (unsigned int it = 0; it <= settings.max_iterations; ++it)
+        {
+          a = c0 * (u - s.u) + a_star;
+          v = s.v + dt * ((1. - gamma) * s.a + gamma * a);
+          R.setZero(total_dofs);
+          triplets.clear();
+          double scale = 0.;
+          try
+            {
+              for (unsigned int b = 0; b < bodies.size(); ++b)
+                {
+                  Eigen::SparseMatrix<double> Kb;
+                  double                      sb = 0.;
+                  bodies[b]->assemble(body_part(u, b), lambda, Rb, &Kb, nullptr, &sb);
+                  R.segment(offsets[b], Rb.size()) = Rb;
+                  scale                            = std::max(scale, sb);
+                  for (int col = 0; col < Kb.outerSize(); ++col)
+                    for (Eigen::SparseMatrix<double>::InnerIterator e(Kb, col); e; ++e)
+                      triplets.emplace_back(offsets[b] + e.row(), offsets[b] + e.col(), e.value());
+                }
+            }
+          catch (const SolverError &e)
+            {
+              if (log)
+                *log << "      newton " << it << ": " << e.what() << std::endl;
+              return false;
+            }
+          const Eigen::VectorXd inertia = M.cwiseProduct(a), dashpot = C.cwiseProduct(v);
+          R += inertia + dashpot;
+          coupling_triplets.clear();
+          if (coupling)
+            coupling(u, R, &coupling_triplets);
+          for (const auto &c : constraints)
+            R[c.first] = 0.;
+          const double r = R.norm();
+          scale          = std::max({scale, inertia.norm(), dashpot.norm(), motion_scale, 1e-300});
+          history.push_back(r);
+          if (log)
+            *log << "      newton " << std::setw(2) << it << "  |R| = " << std::scientific
+                 << std::setprecision(3) << r << " (scale " << scale << ")" << std::defaultfloat
+                 << std::endl;
+          if (!std::isfinite(r))
+            return false;
+          const bool floor = it >= 2 && r > 0.3 * history[it - 1] && r < 1e-6 * scale;
+          if (r <= settings.tolerance * scale || floor)
+            {
+              report.iterations = it;
+              report.residual   = r / scale;
+              s.u               = u;
+              s.v               = v;
+              s.a               = a;
+              return true;
+            }
+          if (it == settings.max_iterations)
+            break;
+          for (unsigned int i = 0; i < total_dofs; ++i)
+            triplets.emplace_back(i, i, c0 * M[i] + c1 * C[i]);
+          triplets.insert(triplets.end(), coupling_triplets.begin(), coupling_triplets.end());
+          for (auto &t : triplets)
+            if (fixed[t.row()] || fixed[t.col()])
+              t = Eigen::Triplet<double>(t.row(), t.col(), 0.);
+          for (const auto &c : constraints)
+            triplets.emplace_back(c.first, c.first, 1.);
+          Eigen::SparseMatrix<double> K(total_dofs, total_dofs);
+          K.setFromTriplets(triplets.begin(), triplets.end());
+          // contact terms change the pattern from step to step
+          const bool has_coupling = !coupling_triplets.empty();
+          if (has_coupling || pattern_has_coupling)
+            solver.reanalyse();
+          pattern_has_coupling = has_coupling;
+          try
+            {
+              solver.factorize(K, symmetric, "Newmark: the effective stiffness is singular");
+            }
+          catch (const SolverError &)
+            {
+              return false;
+            }
+          const Eigen::VectorXd du = solver.solve(-R);
+          if (!du.allFinite())
+            return false;
+          u += du;
+        }
+      return false;
+    }
+
+    double
+    NewmarkSolver::kinetic_energy(const Eigen::VectorXd &v) const
+    {
+      return 0.5 * v.dot(M.cwiseProduct(v));
+    }
+
+    double
+    NewmarkSolver::strain_energy(const Eigen::VectorXd &u) const
+    {
+      double e = 0.;
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        e += bodies[b]->strain_energy(body_part(u, b));
+      return e;
+    }
+
+    void
+    NewmarkSolver::accept(const Eigen::VectorXd &u)
+    {
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        bodies[b]->accept_state(body_part(u, b));
+    }
+  } // namespace shell
+} // namespace valvefsi
