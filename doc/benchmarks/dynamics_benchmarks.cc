@@ -3,7 +3,7 @@
 // W = a x^2 cos(eta t) over the last of three excited periods, as a function of the time step
 // (fixed mesh) and of the mesh (fixed small time step), with wall times.
 //
-//   build/dynamics_benchmarks <repository root> [output.md]
+//   build/dynamics_benchmarks <repository root> [output.md] [dt-only]
 #include <valvefsi/core/problem.h>
 
 #include <chrono>
@@ -82,6 +82,14 @@ namespace
   }
 
   std::string
+  exact_string(const double v)
+  {
+    std::ostringstream s;
+    s << std::setprecision(17) << v;
+    return s.str();
+  }
+
+  std::string
   sci(const double v)
   {
     std::ostringstream s;
@@ -104,7 +112,8 @@ main(int argc, char **argv)
   md << "# Dynamic cantilever (thesis 3.2.5): tip error over the last of three periods\n\n"
      << "Exact W(1, t) = 0.5 cos(1.9 t); error = max |w_tip - W| / 0.5 for 2T <= t <= 3T.\n\n"
      << "## Time step (mesh 40 x 4)\n\n"
-     << "| steps per period | dt | error vs exact | rate | change to next dt | rate | wall (s) |\n"
+     << "| steps per period | dt | error vs exact | rate | change of w(1, 3T) to dt/2 | rate | "
+        "wall (s) |\n"
      << "|---|---|---|---|---|---|---|\n";
   std::cout << md.str() << std::flush;
   std::vector<Run>       runs;
@@ -113,8 +122,8 @@ main(int argc, char **argv)
     {
       const double dt = period / n;
       runs.push_back(run(scene,
-                         {Override{"time integration", "time step", std::to_string(dt)},
-                          Override{"time integration", "end time", std::to_string(3 * period)},
+                         {Override{"time integration", "time step", exact_string(dt)},
+                          Override{"time integration", "end time", exact_string(3 * period)},
                           Override{"time integration", "output interval", "0"}},
                          "output/dynamics_benchmark/dt" + std::to_string(n)));
     }
@@ -127,22 +136,17 @@ main(int argc, char **argv)
         row << std::fixed << std::setprecision(2) << std::log2(runs[k - 1].error / runs[k].error);
       row << " | ";
       // self-convergence: max difference to the run with half the step at common times
+      // self-convergence: change of the tip value at t = 3T when dt is halved
       double diff = -1;
       if (k + 1 < runs.size())
         {
-          diff = 0;
-          for (unsigned int i = 0; i < runs[k].t.size(); ++i)
-            diff = std::max(diff, std::abs(runs[k].w[i] - runs[k + 1].w[2 * i]));
-          diff /= a;
+          diff = std::abs(runs[k].w.back() - runs[k + 1].w.back()) / a;
           row << sci(diff);
         }
       row << " | ";
       if (k > 0 && k + 1 < runs.size())
         {
-          double prev = 0;
-          for (unsigned int i = 0; i < runs[k - 1].t.size(); ++i)
-            prev = std::max(prev, std::abs(runs[k - 1].w[i] - runs[k].w[2 * i]));
-          prev /= a;
+          const double prev = std::abs(runs[k - 1].w.back() - runs[k].w.back()) / a;
           row << std::fixed << std::setprecision(2) << std::log2(prev / diff);
         }
       row << " | " << std::fixed << std::setprecision(1) << runs[k].seconds << " |\n";
@@ -150,6 +154,12 @@ main(int argc, char **argv)
       std::cout << row.str() << std::flush;
     }
 
+  if (argc > 3 && std::string(argv[3]) == "dt-only")
+    {
+      if (argc > 2)
+        std::ofstream(argv[2]) << md.str();
+      return 0;
+    }
   std::ostringstream mesh;
   mesh
     << "\n## Mesh (dt = T/200)\n\n| mesh | error vs exact | rate | wall (s) |\n|---|---|---|---|\n";
@@ -162,8 +172,8 @@ main(int argc, char **argv)
       const Run          r  = run(scene,
                         {Override{"shell/mesh/rectangle", "subdivisions x", std::to_string(nx)},
                                    Override{"shell/mesh/rectangle", "subdivisions y", std::to_string(ny)},
-                                   Override{"time integration", "time step", std::to_string(period / 200)},
-                                   Override{"time integration", "end time", std::to_string(3 * period)},
+                                   Override{"time integration", "time step", exact_string(period / 200)},
+                                   Override{"time integration", "end time", exact_string(3 * period)},
                                    Override{"time integration", "output interval", "0"}},
                         "output/dynamics_benchmark/mesh" + std::to_string(nx));
       std::ostringstream row;
