@@ -1,5 +1,7 @@
 // Problem "shell dynamics": one to three shells in time, with contact between and within them.
+#include <valvefsi/core/csv.h>
 #include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/expression.h>
 #include <valvefsi/core/output.h>
 #include <valvefsi/core/parameters.h>
 #include <valvefsi/core/problem.h>
@@ -155,69 +157,6 @@ namespace valvefsi
       const bool dynamics_parameters_registered =
         ModuleParameters::add("shell dynamics", declare_dynamics_parameters);
 
-      /// (time, value) table, linearly interpolated, optionally periodic.
-      struct Table
-      {
-        std::vector<double> t, y;
-        bool                periodic = false;
-        double
-        operator()(double time) const
-        {
-          if (periodic)
-            time = std::fmod(time - t.front(), t.back() - t.front()) + t.front();
-          if (time <= t.front())
-            return y.front();
-          if (time >= t.back())
-            return y.back();
-          const auto   k = std::upper_bound(t.begin(), t.end(), time) - t.begin();
-          const double s = (time - t[k - 1]) / (t[k] - t[k - 1]);
-          return (1. - s) * y[k - 1] + s * y[k];
-        }
-      };
-
-      Table
-      read_table(const std::string &file, const std::string &key)
-      {
-        std::ifstream in(file);
-        if (!in)
-          throw InputError("parameter '" + key + "': cannot open '" + file + "'");
-        Table        table;
-        std::string  line;
-        unsigned int number = 0;
-        while (std::getline(in, line))
-          {
-            ++number;
-            const auto hash = line.find('#');
-            if (hash != std::string::npos)
-              line.erase(hash);
-            const auto cells = split(line, ',');
-            if (cells.empty())
-              continue;
-            double a, b;
-            try
-              {
-                if (cells.size() < 2)
-                  throw std::invalid_argument("");
-                std::size_t p1, p2;
-                a = std::stod(cells[0], &p1);
-                b = std::stod(cells[1], &p2);
-              }
-            catch (const std::exception &)
-              {
-                if (table.t.empty())
-                  continue; // header row
-                throw InputError(file + ":" + std::to_string(number) + ": expected 'time, value'");
-              }
-            if (!table.t.empty() && !(a > table.t.back()))
-              throw InputError(file + ":" + std::to_string(number) + ": times must increase");
-            table.t.push_back(a);
-            table.y.push_back(b);
-          }
-        if (table.t.size() < 2)
-          throw InputError(file + ": a load curve needs at least two rows");
-        return table;
-      }
-
       struct ExactCheck
       {
         std::string                                monitor;
@@ -276,30 +215,20 @@ namespace valvefsi
         verbose                = prm.get_bool("verbose iterations");
         if (!prm.get("load curve file").empty())
           {
-            std::string file = prm.get("load curve file");
-            if (std::filesystem::path(file).is_relative())
-              file = (std::filesystem::path(scene_directory()) / file).string();
-            auto table      = std::make_shared<Table>(read_table(file,
-                                                            "time integration/load "
-                                                                 "curve file"));
-            table->periodic = prm.get_bool("periodic load curve");
+            const std::string file = scene_file(prm.get("load curve file"));
+            auto table = std::make_shared<Waveform>(file, 1, prm.get_bool("periodic load curve"));
             const double sc = prm.get_double("load curve scale");
-            load_curve      = [table, sc](double t) { return sc * (*table)(t); };
+            load_curve      = [table, sc](double t) { return sc * table->value(t); };
             load_curve_text = "table " + std::filesystem::path(file).filename().string();
           }
         else
           {
-            auto f = std::make_shared<dealii::FunctionParser<1>>(1);
-            try
-              {
-                f->initialize("t", prm.get("load curve"), {});
-                f->value(dealii::Point<1>(0.)); // deal.II parses on first use
-              }
-            catch (const std::exception &e)
-              {
-                throw InputError("parameter 'time integration/load curve': cannot parse '" +
-                                 prm.get("load curve") + "': " + exception_message(e));
-              }
+            std::shared_ptr<dealii::FunctionParser<1>> f =
+              parse_function<1>(prm.get("load curve"),
+                                1,
+                                "t",
+                                false,
+                                "time integration/load curve");
             load_curve      = [f](double t) { return f->value(dealii::Point<1>(t)); };
             load_curve_text = prm.get("load curve");
           }
@@ -351,19 +280,9 @@ namespace valvefsi
                 }))
               throw InputError("parameter '" + key + "': no monitor point '" + c.monitor + "'");
             c.expression = parts[2];
-            c.f          = std::make_shared<dealii::FunctionParser<1>>(1);
-            try
-              {
-                c.f->initialize("t", c.expression, {});
-                c.f->value(dealii::Point<1>(0.)); // deal.II parses on first use
-              }
-            catch (const std::exception &e)
-              {
-                throw InputError("parameter '" + key + "': cannot parse '" + c.expression +
-                                 "': " + exception_message(e));
-              }
-            c.start     = parse_double(parts[3], key);
-            c.tolerance = parse_double(parts[4], key);
+            c.f          = parse_function<1>(c.expression, 1, "t", false, key);
+            c.start      = parse_double(parts[3], key);
+            c.tolerance  = parse_double(parts[4], key);
             exact.push_back(c);
           }
 
@@ -579,8 +498,6 @@ namespace valvefsi
               cb.near.emplace_back(two.begin(), two.end());
             }
           cb.body_name.push_back(scenes[b].name);
-          const shell::ShellModel *model = models[b].get();
-          (void)model;
           cb.body_area.push_back(models[b]->reference_area());
         }
       mean_edge = edge_sum / std::max(1u, n_edges);
@@ -807,10 +724,14 @@ namespace valvefsi
               response->coupling(u, R, tr);
             };
           shell::NewmarkSolver::StepReport report;
-          const bool ok = solver.step(s, h, lambda, coupling, report, verbose ? &out : nullptr);
+          // F_ext at the converged state comes with the step; recomputed below only if the
+          // contact response moves nodes (follower loads depend on the positions)
+          const bool ok =
+            solver.step(s, h, lambda, coupling, report, verbose ? &out : nullptr, &F_ext);
           if (!ok)
             {
-              s = old;
+              s     = old;
+              F_ext = F_old;
               if (depth >= max_cuts)
                 {
                   std::ostringstream msg;
@@ -824,18 +745,21 @@ namespace valvefsi
               return;
             }
           iterations += report.iterations;
+          bool moved = false;
           if (response)
             {
-              const double ke0 = solver.kinetic_energy(s.v), se0 = solver.strain_energy(s.u);
+              const double          ke0      = solver.kinetic_energy(s.v);
               const Eigen::VectorXd u_before = s.u;
-              if (response->end_step(s.u, s.v, s.a, stats) && s.u != u_before)
+              response->end_step(s.u, s.v, s.a, stats);
+              moved = s.u != u_before;
+              if (moved)
                 {
                   if (response->needs_consistent_acceleration())
                     solver.consistent_acceleration(s, lambda);
-                  W_contact += solver.kinetic_energy(s.v) + solver.strain_energy(s.u) - ke0 - se0;
+                  // strain energies only when a projection changed them
+                  W_contact += solver.strain_energy(s.u) - solver.strain_energy(u_before);
                 }
-              else if (s.u == u_before)
-                W_contact += solver.kinetic_energy(s.v) - ke0;
+              W_contact += solver.kinetic_energy(s.v) - ke0;
               max_pen_before = std::max(max_pen_before, stats.max_penetration);
               max_pen_after  = std::max(max_pen_after, stats.max_penetration_after);
               double travel  = 0.;
@@ -860,8 +784,11 @@ namespace valvefsi
                   << step + 1 << ")";
               throw SolverError(msg.str());
             }
-          Eigen::VectorXd R;
-          solver.static_forces(s.u, lambda, R, &F_ext);
+          if (moved)
+            {
+              Eigen::VectorXd R;
+              solver.static_forces(s.u, lambda, R, &F_ext);
+            }
           W_ext += 0.5 * (F_old + F_ext).dot(s.u - old.u);
           W_damp += 0.5 * (solver.damping().cwiseProduct(v_start + s.v)).dot(s.u - old.u);
           solver.accept(s.u);

@@ -5,6 +5,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace valvefsi
@@ -130,6 +131,13 @@ namespace valvefsi
   set_scene_directory(const std::string &directory)
   {
     scene_directory_storage() = directory.empty() ? "." : directory;
+  }
+
+  std::string
+  relative_to(const std::string &directory, const std::string &file)
+  {
+    const std::filesystem::path p(file);
+    return p.is_relative() ? (std::filesystem::path(directory) / p).string() : file;
   }
 
   void

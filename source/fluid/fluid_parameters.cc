@@ -407,10 +407,7 @@ namespace valvefsi
         {
           if (m.file.empty())
             throw InputError("parameter 'fluid/mesh/file': type = file needs a file name");
-          std::filesystem::path p(m.file);
-          if (p.is_relative())
-            p = std::filesystem::path(scene_directory()) / p;
-          m.file = p.string();
+          m.file = scene_file(m.file);
           if (!std::filesystem::exists(m.file))
             throw InputError("parameter 'fluid/mesh/file': " + m.file + ": no such file");
         }
@@ -505,12 +502,7 @@ namespace valvefsi
             throw InputError("parameter '" + path + "/function': the boundary ids of this "
                              "subsection need a velocity function");
           if (!v.waveform_file.empty())
-            {
-              std::filesystem::path p(v.waveform_file);
-              if (p.is_relative())
-                p = std::filesystem::path(scene_directory()) / p;
-              v.waveform_file = p.string();
-            }
+            v.waveform_file = scene_file(v.waveform_file);
           b.velocity.push_back(v);
         }
       prm.leave_subsection();
@@ -616,10 +608,7 @@ namespace valvefsi
               r.component != "p")
             throw InputError("parameter '" + key + "': component '" + r.component +
                              "' is not ux, uy, uz or p");
-          std::filesystem::path f(r.file);
-          if (f.is_relative())
-            f = std::filesystem::path(scene_directory()) / f;
-          r.file = f.string();
+          r.file = scene_file(r.file);
           if (!std::filesystem::exists(r.file))
             throw InputError("parameter '" + key + "': " + r.file + ": no such file");
           mo.references.push_back(r);

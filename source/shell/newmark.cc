@@ -85,7 +85,8 @@ namespace valvefsi
                         const double          lambda,
                         const CouplingForces &coupling,
                         StepReport           &report,
-                        std::ostream         *log)
+                        std::ostream         *log,
+                        Eigen::VectorXd      *external)
     {
       const double beta = settings.beta, gamma = settings.gamma;
       const double c0 = 1. / (beta * dt * dt), c1 = gamma / (beta * dt);
@@ -103,13 +104,15 @@ namespace valvefsi
       const double motion_scale =
         std::max(M.cwiseProduct(s.v).norm() / dt, M.cwiseProduct(s.a).norm());
       std::vector<double>                 history;
-      Eigen::VectorXd                     a, v, R, Rb;
+      Eigen::VectorXd                     a, v, R, Rb, Rl, F;
       std::vector<Eigen::Triplet<double>> triplets, coupling_triplets;
       for (unsigned int it = 0; it <= settings.max_iterations; ++it)
         {
           a = c0 * (u - s.u) + a_star;
           v = s.v + dt * ((1. - gamma) * s.a + gamma * a);
           R.setZero(total_dofs);
+          if (external)
+            F.setZero(total_dofs);
           triplets.clear();
           double scale = 0.;
           try
@@ -118,9 +121,12 @@ namespace valvefsi
                 {
                   Eigen::SparseMatrix<double> Kb;
                   double                      sb = 0.;
-                  bodies[b]->assemble(body_part(u, b), lambda, Rb, &Kb, nullptr, &sb);
+                  bodies[b]
+                    ->assemble(body_part(u, b), lambda, Rb, &Kb, external ? &Rl : nullptr, &sb);
                   R.segment(offsets[b], Rb.size()) = Rb;
-                  scale                            = std::max(scale, sb);
+                  if (external)
+                    F.segment(offsets[b], Rb.size()) = -lambda * Rl;
+                  scale = std::max(scale, sb);
                   for (int col = 0; col < Kb.outerSize(); ++col)
                     for (Eigen::SparseMatrix<double>::InnerIterator e(Kb, col); e; ++e)
                       triplets.emplace_back(offsets[b] + e.row(), offsets[b] + e.col(), e.value());
@@ -156,6 +162,8 @@ namespace valvefsi
               s.u               = u;
               s.v               = v;
               s.a               = a;
+              if (external)
+                *external = F;
               return true;
             }
           if (it == settings.max_iterations)

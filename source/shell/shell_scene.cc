@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/expression.h>
 #include <valvefsi/core/parameters.h>
 #include <valvefsi/core/problem.h>
 
@@ -429,12 +430,10 @@ namespace valvefsi
           }
         else
           {
-            std::string file = prm.get("file name");
-            if (file.empty())
+            if (prm.get("file name").empty())
               throw InputError((sec + "/mesh: generator = file needs a 'file name'"));
-            if (std::filesystem::path(file).is_relative())
-              file = (std::filesystem::path(base) / file).string();
-            mesh = read_surface_mesh(file);
+            const std::string file = relative_to(base, prm.get("file name"));
+            mesh                   = read_surface_mesh(file);
             d << "file " << std::filesystem::path(file).filename().string();
           }
         for (int k = 0; k < prm.get_integer("refinements"); ++k)
@@ -500,21 +499,8 @@ namespace valvefsi
       std::function<Eigen::Vector3d(const Eigen::Vector3d &)>
       vector_expression(const std::string &text, const std::string &key)
       {
-        const auto parts = split(text, ';');
-        if (parts.size() != 3)
-          throw InputError("parameter '" + key + "': '" + text +
-                           "' must be three expressions separated by ';'");
-        auto f = std::make_shared<dealii::FunctionParser<3>>(3);
-        try
-          {
-            f->initialize("x,y,z", parts, {});
-            f->value(dealii::Point<3>()); // deal.II parses on first use
-          }
-        catch (const std::exception &e)
-          {
-            throw InputError("parameter '" + key + "': cannot parse '" + text +
-                             "': " + exception_message(e));
-          }
+        std::shared_ptr<dealii::FunctionParser<3>> f =
+          parse_function<3>(text, 3, "x,y,z", false, key);
         return [f](const Eigen::Vector3d &X) {
           const dealii::Point<3> p(X[0], X[1], X[2]);
           return Eigen::Vector3d(f->value(p, 0), f->value(p, 1), f->value(p, 2));
@@ -552,17 +538,12 @@ namespace valvefsi
       s.fiber_angle = prm.get_double("fiber angle");
       if (!prm.get("modulus scale").empty())
         {
-          auto f = std::make_shared<dealii::FunctionParser<3>>(1);
-          try
-            {
-              f->initialize("x,y,z", prm.get("modulus scale"), {});
-              f->value(dealii::Point<3>()); // deal.II parses on first use
-            }
-          catch (const std::exception &e)
-            {
-              throw InputError("parameter '" + sec + "/material/modulus scale': cannot parse '" +
-                               prm.get("modulus scale") + "': " + exception_message(e));
-            }
+          std::shared_ptr<dealii::FunctionParser<3>> f =
+            parse_function<3>(prm.get("modulus scale"),
+                              1,
+                              "x,y,z",
+                              false,
+                              sec + "/material/modulus scale");
           s.modulus_scale = [f](const Eigen::Vector3d &X) {
             return f->value(dealii::Point<3>(X[0], X[1], X[2]));
           };

@@ -66,6 +66,15 @@ namespace valvefsi
   void
   set_scene_directory(const std::string &directory);
 
+  /// @p file as given if absolute, else relative to @p directory (default: the scene's).
+  std::string
+  relative_to(const std::string &directory, const std::string &file);
+  inline std::string
+  scene_file(const std::string &file)
+  {
+    return relative_to(scene_directory(), file);
+  }
+
   /// Top-level entries: dimension, problem, output directory, test mode, timer output.
   void
   declare_global_parameters(dealii::ParameterHandler &prm);

@@ -2,6 +2,8 @@
 #ifndef valvefsi_fluid_functions_h
 #define valvefsi_fluid_functions_h
 
+#include <valvefsi/core/csv.h>
+
 #include <valvefsi/fluid/fluid_parameters.h>
 
 #include <deal.II/base/function.h>
@@ -16,29 +18,6 @@ namespace valvefsi
 {
   namespace fluid
   {
-    /// A time series read from a CSV file (header row, then rows of numbers), interpolated
-    /// linearly, optionally repeated with the period of its time span.
-    class Waveform
-    {
-    public:
-      Waveform(const std::string &file, unsigned int column, bool periodic);
-      double
-      value(double t) const;
-      double
-      period() const
-      {
-        return times.back() - times.front();
-      }
-
-    private:
-      std::vector<double> times, values;
-      bool                periodic;
-    };
-
-    /// Named columns of a CSV file with a header row (lines starting with '#' are comments).
-    std::map<std::string, std::vector<double>>
-    read_csv_table(const std::string &file);
-
     /// A muParser function of x, y, (z), t with @p n_components components; the expression is
     /// checked here (syntax, number of components, one evaluation), errors name the parameter.
     /// An empty expression gives the zero function.

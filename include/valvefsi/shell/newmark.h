@@ -98,7 +98,9 @@ namespace valvefsi
 
       /**
        * Advance @p s by @p dt to load factor @p lambda (prescribed displacements take
-       * lambda times their value). Returns false if Newton fails (s is left unchanged).
+       * lambda times their value). Returns false if Newton fails (s is left unchanged). If
+       * @p external is given, it receives lambda F_ext at the converged state (as
+       * static_forces() would compute it there).
        */
       bool
       step(DynamicState         &s,
@@ -106,7 +108,8 @@ namespace valvefsi
            double                lambda,
            const CouplingForces &coupling,
            StepReport           &report,
-           std::ostream         *log = nullptr);
+           std::ostream         *log      = nullptr,
+           Eigen::VectorXd      *external = nullptr);
 
       /// Kinetic energy 1/2 v^T M v.
       double
