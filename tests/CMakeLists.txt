@@ -5,5 +5,6 @@ set(TEST_TARGET valvefsi)
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 
 # tests that drive the executable (bad input) find it here
-add_compile_definitions(VALVEFSI_EXECUTABLE="$<TARGET_FILE:valvefsi>")
+add_compile_definitions(VALVEFSI_EXECUTABLE="$<TARGET_FILE:valvefsi>"
+                        VALVEFSI_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 deal_ii_pickup_tests()

@@ -52,6 +52,12 @@ namespace valvefsi
                           Double(0.5),
                           "Newmark gamma (0.5: no numerical damping).");
         prm.declare_entry("max iterations", "20", Integer(1), "Newton iterations per step.");
+        prm.declare_entry("backtrack growth",
+                          "4",
+                          Double(0.),
+                          "Damped Newton: an update that makes the residual grow by more than "
+                          "this factor, or leaves the material's range, is halved (up to 8 "
+                          "times). 0: plain Newton.");
         prm.declare_entry("tolerance",
                           "1e-8",
                           Double(0.),
@@ -208,6 +214,7 @@ namespace valvefsi
         newmark.gamma          = prm.get_double("gamma");
         newmark.max_iterations = prm.get_integer("max iterations");
         newmark.tolerance      = prm.get_double("tolerance");
+        newmark.backtrack_growth = prm.get_double("backtrack growth");
         max_cuts               = prm.get_integer("max step cuts");
         output_interval        = prm.get_double("output interval");
         monitor_every          = prm.get_integer("monitor every");
@@ -519,11 +526,25 @@ namespace valvefsi
       for (unsigned int b = 0; b < models.size(); ++b)
         {
           const auto           &sc   = scenes[b];
-          const Eigen::VectorXd area = models[b]->lumped_vertex_areas();
+          Eigen::VectorXd area = models[b]->lumped_vertex_areas();
+          const auto     &mesh = models[b]->get_mesh();
+          if (sc.ghost_mass > 0. && !mesh.ghost_vertex.empty())
+            {
+              double       sum = 0.;
+              unsigned int n   = 0;
+              for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+                if (!mesh.ghost_vertex[v])
+                  {
+                    sum += area[v];
+                    ++n;
+                  }
+              for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+                if (mesh.ghost_vertex[v])
+                  area[v] = sc.ghost_mass * sum / n;
+            }
           const double          h    = sc.settings.thickness;
           min_thickness              = std::min(min_thickness, h);
           Eigen::VectorXd m = sc.density * h * area, c = sc.damping * area;
-          const auto     &mesh = models[b]->get_mesh();
           for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
             if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
               c[v] += sc.nodal_damping;

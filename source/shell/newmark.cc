@@ -105,6 +105,21 @@ namespace valvefsi
         std::max(M.cwiseProduct(s.v).norm() / dt, M.cwiseProduct(s.a).norm());
       std::vector<double>                 history;
       Eigen::VectorXd                     a, v, R, Rb, Rl, F;
+      // damped Newton: take back half of the last update when it made things much worse
+      Eigen::VectorXd du;
+      unsigned int    backtracks = 0;
+      auto            backtrack  = [&]() {
+        if (du.size() == 0 || backtracks >= settings.max_backtracks ||
+            settings.backtrack_growth <= 0.)
+          return false;
+        ++backtracks;
+        ++report.backtracks;
+        du *= 0.5;
+        u -= du;
+        if (log)
+          *log << "      backtrack: update halved (" << backtracks << ")" << std::endl;
+        return true;
+      };
       std::vector<Eigen::Triplet<double>> triplets, coupling_triplets;
       for (unsigned int it = 0; it <= settings.max_iterations; ++it)
         {
@@ -136,6 +151,11 @@ namespace valvefsi
             {
               if (log)
                 *log << "      newton " << it << ": " << e.what() << std::endl;
+              if (backtrack())
+                {
+                  --it; // a backtrack is not a Newton iteration
+                  continue;
+                }
               return false;
             }
           const Eigen::VectorXd inertia = M.cwiseProduct(a), dashpot = C.cwiseProduct(v);
@@ -147,13 +167,24 @@ namespace valvefsi
             R[c.first] = 0.;
           const double r = R.norm();
           scale          = std::max({scale, inertia.norm(), dashpot.norm(), motion_scale, 1e-300});
-          history.push_back(r);
           if (log)
             *log << "      newton " << std::setw(2) << it << "  |R| = " << std::scientific
                  << std::setprecision(3) << r << " (scale " << scale << ")" << std::defaultfloat
                  << std::endl;
-          if (!std::isfinite(r))
-            return false;
+          if (!std::isfinite(r) ||
+              (settings.backtrack_growth > 0. && !history.empty() &&
+               r > settings.backtrack_growth * history.back()))
+            {
+              if (backtrack())
+                {
+                  --it;
+                  continue;
+                }
+              if (!std::isfinite(r))
+                return false;
+            }
+          history.push_back(r);
+          backtracks = 0;
           const bool floor = it >= 2 && r > 0.3 * history[it - 1] && r < 1e-6 * scale;
           if (r <= settings.tolerance * scale || floor)
             {
@@ -191,7 +222,7 @@ namespace valvefsi
             {
               return false;
             }
-          const Eigen::VectorXd du = solver.solve(-R);
+          du = solver.solve(-R);
           if (!du.allFinite())
             return false;
           u += du;

@@ -45,6 +45,17 @@ namespace valvefsi
           "Mass per unit reference volume rho (kg/m^3); lumped at the control "
           "vertices, rho h times a third of every adjacent triangle's area. Used by "
           "'shell dynamics'.");
+        prm.declare_entry(
+          "ghost mass",
+          "0",
+          Double(0.),
+          "Mass (and area damping) given to every ghost vertex, as a fraction of the "
+          "mean of the physical vertices' lumped values; 0: none (thesis 2.2.2). The "
+          "ghost vertices beyond a free edge are held only by the stiffness of the "
+          "boundary elements and, without mass, can take huge Newton updates (the "
+          "valve's free edges and commissures). A small share regularises them; it "
+          "adds that mass to the body (reported), so use it for quasi-static runs "
+          "and check its effect on dynamic ones.");
         prm.declare_entry("damping",
                           "0",
                           Double(0.),
@@ -523,6 +534,7 @@ namespace valvefsi
       scene.density          = prm.get_double("density");
       scene.damping          = prm.get_double("damping");
       scene.nodal_damping    = prm.get_double("nodal damping");
+      scene.ghost_mass       = prm.get_double("ghost mass");
       scene.initial_velocity = parse_vector(prm.get("initial velocity"), sec + "/initial velocity");
       if (!prm.get("initial displacement").empty())
         scene.initial_displacement =

@@ -20,6 +20,13 @@ namespace valvefsi
       unsigned int max_iterations = 20;
       /// Converged when |R| <= tolerance * max(|F_int|, |F_ext|, |M a|, |C v|).
       double tolerance = 1e-8;
+      /**
+       * Backtracking: a Newton update whose residual grows by more than this factor (or whose
+       * assembly fails, e.g. a Fung exponent out of range) is halved, up to max_backtracks
+       * times per iteration. 0 switches it off.
+       */
+      double       backtrack_growth = 4.;
+      unsigned int max_backtracks   = 8;
     };
 
     /// Global state: displacement, velocity and acceleration of all bodies, concatenated.
@@ -94,6 +101,7 @@ namespace valvefsi
       {
         unsigned int iterations = 0;
         double       residual   = 0.;
+        unsigned int backtracks = 0; ///< halved updates (see NewmarkSettings)
       };
 
       /**
