@@ -382,72 +382,82 @@ namespace valvefsi
         stats.energy_change = step_energy;
         n_predicted         = 0;
         step_energy         = 0.;
-        // per node the penetrated triangle closest to the surface
-        struct Hit
-        {
-          Pair   p;
-          double d;
-        };
-        std::map<int, Hit> hits;
-        for (const auto &p : pairs)
+        // Projections are done node by node; a later one can move a triangle that an earlier
+        // node was put on (three leaflets meeting at the valve's centre), so the pass is
+        // repeated on what is left, a few times at most.
+        for (unsigned int pass = 0; pass < 5; ++pass)
           {
-            double          d, w[3];
-            Eigen::Vector3d n;
-            if (!measure(p, b.surfaces.x, d, w, n) || !(d < 0.) || -d >= settings.search_distance)
-              continue;
-            auto it = hits.find(p.node);
-            if (it == hits.end() || d > it->second.d)
-              hits[p.node] = {p, d};
-          }
-        auto                 &x     = b.surfaces.x;
-        const bool            exact = exact_energy && b.strain_energy;
-        std::map<int, double> energy_of_body;
-        if (exact)
-          for (const auto &[node, hit] : hits)
+            const unsigned int corrected_before = stats.corrected;
+            // per node the penetrated triangle closest to the surface
+            struct Hit
             {
-              const int body = b.surfaces.node_body[node];
-              if (!energy_of_body.count(body))
-                energy_of_body[body] = b.strain_energy(u, body);
-            }
-        for (const auto &[node, hit] : hits)
-          {
-            double          d, w[3];
-            Eigen::Vector3d n;
-            // re-measure: an earlier correction may have moved this triangle
-            if (!measure(hit.p, x, d, w, n) || !(d < 0.))
-              continue;
-            // impenetrability: project A onto the triangle's plane; at a converged step the
-            // net force on A is -(m a + c v), the potential energy grows by about -m a . dx
-            double Ep =
-              compensate && !exact ? -b.mass[node] * a.segment<3>(b.dof[node]).dot(-d * n) : 0.;
-            u.segment<3>(b.dof[node]) -= d * n;
-            x[node] -= d * n;
+              Pair   p;
+              double d;
+            };
+            std::map<int, Hit> hits;
+            for (const auto &p : pairs)
+              {
+                double          d, w[3];
+                Eigen::Vector3d n;
+                if (!measure(p, b.surfaces.x, d, w, n) || !(d < 0.) ||
+                    -d >= settings.search_distance)
+                  continue;
+                auto it = hits.find(p.node);
+                if (it == hits.end() || d > it->second.d)
+                  hits[p.node] = {p, d};
+              }
+            auto                 &x     = b.surfaces.x;
+            const bool            exact = exact_energy && b.strain_energy;
+            std::map<int, double> energy_of_body;
             if (exact)
+              for (const auto &[node, hit] : hits)
+                {
+                  const int body = b.surfaces.node_body[node];
+                  if (!energy_of_body.count(body))
+                    energy_of_body[body] = b.strain_energy(u, body);
+                }
+            for (const auto &[node, hit] : hits)
               {
-                const int    body = b.surfaces.node_body[node];
-                const double E    = b.strain_energy(u, body);
-                Ep                = E - energy_of_body[body];
-                if (external_force.size())
-                  Ep -= external_force.segment<3>(b.dof[node]).dot(-d * n);
-                energy_of_body[body] = E;
+                double          d, w[3];
+                Eigen::Vector3d n;
+                // re-measure: an earlier correction may have moved this triangle
+                if (!measure(hit.p, x, d, w, n) || !(d < 0.))
+                  continue;
+                // impenetrability: project A onto the triangle's plane; at a converged step the
+                // net force on A is -(m a + c v), the potential energy grows by about -m a . dx
+                double Ep =
+                  compensate && !exact ? -b.mass[node] * a.segment<3>(b.dof[node]).dot(-d * n) : 0.;
+                u.segment<3>(b.dof[node]) -= d * n;
+                x[node] -= d * n;
+                if (exact)
+                  {
+                    const int    body = b.surfaces.node_body[node];
+                    const double E    = b.strain_energy(u, body);
+                    Ep                = E - energy_of_body[body];
+                    if (external_force.size())
+                      Ep -= external_force.segment<3>(b.dof[node]).dot(-d * n);
+                    energy_of_body[body] = E;
+                  }
+                ++stats.corrected;
+                const auto &t = b.surfaces.triangles[hit.p.triangle];
+                exchange(node, t, n, v, stats.energy_change, Ep);
+                // the contact force cancels the normal acceleration of A into the triangle
+                double mB = 0., aB = 0.;
+                for (const int k : t)
+                  {
+                    mB += b.mass[k];
+                    aB += b.mass[k] * a.segment<3>(b.dof[k]).dot(n);
+                  }
+                if (mB > 0. && acceleration == "contact")
+                  {
+                    aB /= mB;
+                    const double aA = a.segment<3>(b.dof[node]).dot(n);
+                    if (aA < aB)
+                      a.segment<3>(b.dof[node]) += (aB - aA) * n;
+                  }
               }
-            ++stats.corrected;
-            const auto &t = b.surfaces.triangles[hit.p.triangle];
-            exchange(node, t, n, v, stats.energy_change, Ep);
-            // the contact force cancels the normal acceleration of A into the triangle
-            double mB = 0., aB = 0.;
-            for (const int k : t)
-              {
-                mB += b.mass[k];
-                aB += b.mass[k] * a.segment<3>(b.dof[k]).dot(n);
-              }
-            if (mB > 0. && acceleration == "contact")
-              {
-                aB /= mB;
-                const double aA = a.segment<3>(b.dof[node]).dot(n);
-                if (aA < aB)
-                  a.segment<3>(b.dof[node]) += (aB - aA) * n;
-              }
+            if (stats.corrected == corrected_before)
+              break;
           }
         return stats.corrected > 0 || stats.predicted > 0;
       }

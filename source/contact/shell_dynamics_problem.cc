@@ -526,22 +526,8 @@ namespace valvefsi
       for (unsigned int b = 0; b < models.size(); ++b)
         {
           const auto           &sc   = scenes[b];
-          Eigen::VectorXd area = models[b]->lumped_vertex_areas();
-          const auto     &mesh = models[b]->get_mesh();
-          if (sc.ghost_mass > 0. && !mesh.ghost_vertex.empty())
-            {
-              double       sum = 0.;
-              unsigned int n   = 0;
-              for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
-                if (!mesh.ghost_vertex[v])
-                  {
-                    sum += area[v];
-                    ++n;
-                  }
-              for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
-                if (mesh.ghost_vertex[v])
-                  area[v] = sc.ghost_mass * sum / n;
-            }
+          const Eigen::VectorXd area = models[b]->lumped_vertex_areas();
+          const auto           &mesh = models[b]->get_mesh();
           const double          h    = sc.settings.thickness;
           min_thickness              = std::min(min_thickness, h);
           Eigen::VectorXd m = sc.density * h * area, c = sc.damping * area;
@@ -616,7 +602,19 @@ namespace valvefsi
             std::make_unique<PvdSeries>(context.output_directory + "/" + base + ".pvd"));
         }
       unsigned int n_written = 0, frame = 0;
-      auto         write_surfaces = [&](const double time) {
+      // region strains of tagged meshes (the valve) at every surface output
+      std::unique_ptr<CsvMonitor> region_csv;
+      for (const auto &m : models)
+        if (!m->get_mesh().triangle_tag.empty() && !region_csv)
+          region_csv = std::make_unique<CsvMonitor>(
+            context.output_directory + "/regions.csv",
+            std::vector<std::string>{
+              "time", "load_factor", "body", "region", "major_strain", "minor_strain", "area"});
+      auto write_surfaces = [&](const double time) {
+        if (region_csv)
+          for (const auto &[key, x] : region_strains(solver, s.u))
+            region_csv->add_row(
+              {time, load_curve(time), double(key.first), double(key.second), x[0], x[1], x[2]});
         for (unsigned int b = 0; b < models.size(); ++b)
           {
             std::ostringstream name;
@@ -775,6 +773,7 @@ namespace valvefsi
               moved = s.u != u_before;
               if (moved)
                 {
+                  solver.enforce_linear_constraints(s); // ghosts follow projected nodes
                   if (response->needs_consistent_acceleration())
                     solver.consistent_acceleration(s, lambda);
                   // strain energies only when a projection changed them

@@ -2,6 +2,7 @@
 
 #include <valvefsi/shell/mesh_generators.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -280,13 +281,33 @@ namespace valvefsi
               return SurfaceMesh::Point(R * std::cos(phi), R * std::sin(phi), z);
             };
             const SurfaceMesh::Point Cm = cylinder_point(-1, H), Cp = cylinder_point(1, H);
-            auto                     map = [&](const double u, const double v) {
-              const double             s = 2. * u - 1., t = v;
-              const SurfaceMesh::Point A = cylinder_point(s, (H - hc) * s * s);
+            auto free_edge = [&](const double s) {
               const SurfaceMesh::Point P = 0.5 * (1. - s) * Cm + 0.5 * (1. + s) * Cp;
               const double             b = g.free_edge_reach * (1. - s * s);
               SurfaceMesh::Point       F = (1. - b) * P;
-              F[2]                       = H;
+              F[2]                       = H * (1. + g.free_edge_rise * (1. - s * s));
+              return F;
+            };
+            // the free edge is spaced evenly by arc length (with a reach near 1 the curve
+            // slows down at its middle and equal steps in s would crowd the vertices there)
+            const unsigned int  n_table = 4000;
+            std::vector<double> arc(n_table + 1, 0.);
+            for (unsigned int i = 1; i <= n_table; ++i)
+              arc[i] = arc[i - 1] + (free_edge(-1. + 2. * i / n_table) -
+                                     free_edge(-1. + 2. * (i - 1) / n_table))
+                                      .norm();
+            auto even = [&](const double s) {
+              const double target = 0.5 * (s + 1.) * arc.back();
+              const auto   it     = std::lower_bound(arc.begin(), arc.end(), target);
+              const unsigned int i =
+                std::max<long>(1, std::min<long>(n_table, it - arc.begin()));
+              const double w = (target - arc[i - 1]) / std::max(arc[i] - arc[i - 1], 1e-300);
+              return -1. + 2. * (i - 1 + w) / n_table;
+            };
+            auto map = [&](const double u, const double v) {
+              const double             s = 2. * u - 1., t = v;
+              const SurfaceMesh::Point A = cylinder_point(s, (H - hc) * s * s);
+              const SurfaceMesh::Point F = free_edge(even(s));
               SurfaceMesh::Point X       = (1. - t) * A + t * F;
               X[2] -= g.belly_sag * H * std::sin(M_PI * t) * (1. - s * s);
               return X;
@@ -328,14 +349,14 @@ namespace valvefsi
                   }
               }
           }
-        // boundary ids: the free edge is the t = 1 line of each leaflet
-        const double H_tol = 1e-9 * H;
-        valve.find_boundary_edges([&](const SurfaceMesh::Point &m) {
-          const double r = std::hypot(m[0], m[1]);
-          // free-edge midpoints lie at z = H inside the cylinder; the vertical commissure
-          // attachment lies on the cylinder
-          return (std::abs(m[2] - H) < H_tol && r < R * (1. - 1e-9)) ? 1 : 0;
-        });
+        // boundary ids: the free edge is the t = 1 row of each leaflet's structured net
+        valve.find_boundary_edges();
+        const int per_leaflet = (g.n_across + 1) * (g.n_along + 1);
+        auto      on_free_edge = [&](const int v) {
+          return int((v % per_leaflet) / (g.n_across + 1)) == int(g.n_along);
+        };
+        for (auto &e : valve.boundary_edges)
+          e.boundary_id = (on_free_edge(e.a) && on_free_edge(e.b)) ? 1 : 0;
         return valve;
       }
     } // namespace generators

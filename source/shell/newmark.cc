@@ -39,6 +39,32 @@ namespace valvefsi
           for (const auto &[dof, value] : bodies[b]->constrained_dofs())
             constraints.emplace_back(offsets[b] + dof, value);
         }
+      linearly_constrained.assign(total_dofs, false);
+      std::vector<Eigen::Triplet<double>> t;
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        for (const auto &[dof, masters] : bodies[b]->linear_constraints())
+          {
+            linearly_constrained[offsets[b] + dof] = true;
+            for (const auto &[m, c] : masters)
+              t.emplace_back(offsets[b] + dof, offsets[b] + m, c);
+            has_linear = true;
+          }
+      for (unsigned int i = 0; i < total_dofs; ++i)
+        if (!linearly_constrained[i])
+          t.emplace_back(i, i, 1.);
+      T.resize(total_dofs, total_dofs);
+      T.setFromTriplets(t.begin(), t.end());
+      T_transpose = T.transpose();
+    }
+
+    void
+    NewmarkSolver::enforce_linear_constraints(DynamicState &s) const
+    {
+      if (!has_linear)
+        return;
+      s.u = T * s.u;
+      s.v = T * s.v;
+      s.a = T * s.a;
     }
 
     void
@@ -77,6 +103,8 @@ namespace valvefsi
           s.a[i] = -(R[i] + C[i] * s.v[i]) / M[i];
       for (const auto &[dof, value] : constraints)
         s.a[dof] = 0.;
+      if (has_linear)
+        s.a = T * s.a;
     }
 
     bool
@@ -88,6 +116,7 @@ namespace valvefsi
                         std::ostream         *log,
                         Eigen::VectorXd      *external)
     {
+      enforce_linear_constraints(s);
       const double beta = settings.beta, gamma = settings.gamma;
       const double c0 = 1. / (beta * dt * dt), c1 = gamma / (beta * dt);
       // Newmark: a = c0 (u - u_n) - v_n / (beta dt) - (1/(2 beta) - 1) a_n,
@@ -96,6 +125,8 @@ namespace valvefsi
       Eigen::VectorXd       u      = s.u + dt * s.v + (0.5 * dt * dt) * s.a;
       for (const auto &[dof, value] : constraints)
         u[dof] = lambda * value;
+      if (has_linear)
+        u = T * u;
       std::vector<bool> fixed(total_dofs, false);
       for (const auto &c : constraints)
         fixed[c.first] = true;
@@ -165,6 +196,12 @@ namespace valvefsi
             coupling(u, R, &coupling_triplets);
           for (const auto &c : constraints)
             R[c.first] = 0.;
+          if (has_linear)
+            {
+              R = T_transpose * R; // extrapolated dofs drop out (empty columns of T)
+              for (const auto &c : constraints)
+                R[c.first] = 0.;
+            }
           const double r = R.norm();
           scale          = std::max({scale, inertia.norm(), dashpot.norm(), motion_scale, 1e-300});
           if (log)
@@ -209,6 +246,17 @@ namespace valvefsi
             triplets.emplace_back(c.first, c.first, 1.);
           Eigen::SparseMatrix<double> K(total_dofs, total_dofs);
           K.setFromTriplets(triplets.begin(), triplets.end());
+          if (has_linear)
+            {
+              Eigen::SparseMatrix<double> KT = K * T;
+              K                              = T_transpose * KT;
+              K.prune([&](const Eigen::Index i, const Eigen::Index j, const double) {
+                return !(fixed[i] || fixed[j]) || i == j;
+              });
+              for (unsigned int i = 0; i < total_dofs; ++i)
+                if (linearly_constrained[i] || fixed[i])
+                  K.coeffRef(i, i) = 1.;
+            }
           // contact terms change the pattern from step to step
           const bool has_coupling = !coupling_triplets.empty();
           if (has_coupling || pattern_has_coupling)
@@ -223,8 +271,21 @@ namespace valvefsi
               return false;
             }
           du = solver.solve(-R);
+          if (has_linear)
+            du = T * du;
           if (!du.allFinite())
             return false;
+          if (log)
+            {
+              Eigen::Index where;
+              const double largest = du.cwiseAbs().maxCoeff(&where);
+              unsigned int body    = 0;
+              while (body + 1 < bodies.size() && offsets[body + 1] <= where)
+                ++body;
+              *log << "               largest update " << std::scientific << std::setprecision(2)
+                   << largest << std::defaultfloat << " at body " << body << " vertex "
+                   << (where - offsets[body]) / 3 << std::endl;
+            }
           u += du;
         }
       return false;

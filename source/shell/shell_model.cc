@@ -4,6 +4,7 @@
 #include <valvefsi/shell/sparse_direct.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -455,6 +456,50 @@ namespace valvefsi
       for (const auto &[v, g] : value_of)
         for (int c = 0; c < 3; ++c)
           constraints.emplace_back(3 * v + c, g[c]);
+
+      // extrapolated ghosts: those made for at least one unsupported boundary edge and not
+      // prescribed; their stencils are resolved down to vertices that are not extrapolated
+      if (!settings.extrapolate_free_ghosts || mesh.ghost_stencil.size() != mesh.n_vertices())
+        return;
+      std::set<int> supported;
+      for (const auto &sup : settings.supports)
+        supported.insert(sup.boundary_id);
+      std::vector<char> extrapolated(mesh.n_vertices(), 0);
+      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+        if (mesh.ghost_vertex[v] && !value_of.count(v))
+          for (const int id : mesh.ghost_boundary_ids[v])
+            if (!supported.count(id))
+              extrapolated[v] = 1;
+      std::map<int, std::map<int, double>> resolved;
+      std::function<const std::map<int, double> &(int)> resolve =
+        [&](const int v) -> const std::map<int, double> & {
+        auto it = resolved.find(v);
+        if (it != resolved.end())
+          return it->second;
+        std::map<int, double> r;
+        for (const auto &[w, c] : mesh.ghost_stencil[v])
+          {
+            if (w >= int(extrapolated.size()) || !extrapolated[w])
+              r[w] += c;
+            else
+              for (const auto &[x, d] : resolve(w))
+                r[x] += c * d;
+          }
+        return resolved[v] = r;
+      };
+      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+        if (extrapolated[v])
+          {
+            const auto &r = resolve(v);
+            for (int c = 0; c < 3; ++c)
+              {
+                std::vector<std::pair<int, double>> masters;
+                for (const auto &[w, weight] : r)
+                  if (weight != 0.)
+                    masters.emplace_back(3 * w + c, weight);
+                ghost_constraints.emplace_back(3 * v + c, masters);
+              }
+          }
     }
 
     void

@@ -31,6 +31,15 @@ namespace valvefsi
       declare_body_parameters(dealii::ParameterHandler &prm)
       {
         prm.declare_entry("thickness", "1", Double(0.), "Shell thickness h (m).");
+        prm.declare_entry("free edge ghosts",
+                          "free",
+                          Selection("free|extrapolated"),
+                          "Ghost vertices beyond free boundary edges (no support): free "
+                          "unknowns, held only by the stiffness of the boundary elements, or "
+                          "extrapolated from the boundary, u_g = u_a + u_b - u_r as they were "
+                          "placed (Cirak & Ortiz 2001). Extrapolated removes near-singular "
+                          "Newton directions at free edges of soft membranes (the valve). "
+                          "'shell dynamics' only.");
         prm.declare_entry("kinematics",
                           "nonlinear",
                           Selection("nonlinear|linear"),
@@ -45,17 +54,6 @@ namespace valvefsi
           "Mass per unit reference volume rho (kg/m^3); lumped at the control "
           "vertices, rho h times a third of every adjacent triangle's area. Used by "
           "'shell dynamics'.");
-        prm.declare_entry(
-          "ghost mass",
-          "0",
-          Double(0.),
-          "Mass (and area damping) given to every ghost vertex, as a fraction of the "
-          "mean of the physical vertices' lumped values; 0: none (thesis 2.2.2). The "
-          "ghost vertices beyond a free edge are held only by the stiffness of the "
-          "boundary elements and, without mass, can take huge Newton updates (the "
-          "valve's free edges and commissures). A small share regularises them; it "
-          "adds that mass to the body (reported), so use it for quasi-static runs "
-          "and check its effect on dynamic ones.");
         prm.declare_entry("damping",
                           "0",
                           Double(0.),
@@ -177,6 +175,12 @@ namespace valvefsi
                             "The middle of a free edge lies this fraction of the way from the "
                             "chord between its commissures to the axis.");
           prm.declare_entry("belly sag", "0.1", Double(0., 1.), "Downward sag of the belly / H.");
+          prm.declare_entry("free edge rise",
+                            "0",
+                            Double(0., 1.),
+                            "Rise of the middle of the free edge above the commissure tops, / H "
+                            "(z = H (1 + rise (1 - s^2))): leaflet material beyond the closing "
+                            "line that the closed leaflets press together (the coaptation band).");
           prm.declare_entry("subdivisions across",
                             "20",
                             Integer(2),
@@ -430,6 +434,7 @@ namespace valvefsi
             g.commissure_gap    = prm.get_double("commissure gap");
             g.free_edge_reach   = prm.get_double("free edge reach");
             g.belly_sag         = prm.get_double("belly sag");
+            g.free_edge_rise    = prm.get_double("free edge rise");
             g.n_across          = prm.get_integer("subdivisions across");
             g.n_along           = prm.get_integer("subdivisions along");
             g.fibers            = prm.get("fibers");
@@ -531,10 +536,10 @@ namespace valvefsi
       s.quadrature_points    = prm.get_integer("quadrature points");
       s.penalty_factor       = prm.get_double("penalty factor");
       s.linear_kinematics    = prm.get("kinematics") == "linear";
+      s.extrapolate_free_ghosts = prm.get("free edge ghosts") == "extrapolated";
       scene.density          = prm.get_double("density");
       scene.damping          = prm.get_double("damping");
       scene.nodal_damping    = prm.get_double("nodal damping");
-      scene.ghost_mass       = prm.get_double("ghost mass");
       scene.initial_velocity = parse_vector(prm.get("initial velocity"), sec + "/initial velocity");
       if (!prm.get("initial displacement").empty())
         scene.initial_displacement =

@@ -20,7 +20,11 @@ namespace valvefsi
       , log(log)
       , verbose(verbose_iterations)
       , lu(std::make_shared<SparseDirectSolver>())
-    {}
+    {
+      if (!model.linear_constraints().empty())
+        throw InputError("shell: 'free edge ghosts = extrapolated' is implemented for the "
+                         "'shell dynamics' problem only; use 'free' with the static solver");
+    }
 
     void
     StaticSolver::constrain(Eigen::SparseMatrix<double> &K, Eigen::VectorXd &R) const

@@ -43,9 +43,17 @@ namespace valvefsi
       if (!triangle_tag.empty())
         triangle_tag.resize(triangles.size(), -1);
 
-      auto add_vertex = [&](const Point &x) {
+      ghost_stencil.assign(vertices.size(), {});
+      ghost_boundary_ids.assign(vertices.size(), {});
+      auto add_vertex = [&](const std::vector<std::pair<int, double>> &stencil,
+                            const std::vector<int>                    &ids) {
+        Point x = Point::Zero();
+        for (const auto &[w, c] : stencil)
+          x += c * vertices[w];
         vertices.push_back(x);
         ghost_vertex.push_back(true);
+        ghost_stencil.push_back(stencil);
+        ghost_boundary_ids.push_back(ids);
         return static_cast<int>(vertices.size() - 1);
       };
       auto add_triangle = [&](const int a, const int b, const int c) {
@@ -67,7 +75,7 @@ namespace valvefsi
           for (const int v : t)
             if (v != e.a && v != e.b)
               r = v;
-          const int g = add_vertex(vertices[e.a] + vertices[e.b] - vertices[r]);
+          const int g = add_vertex({{e.a, 1.}, {e.b, 1.}, {r, -1.}}, {e.boundary_id});
           add_triangle(e.b, e.a, g);
           if (ghost_of_outgoing.count(e.a) || ghost_of_incoming.count(e.b))
             {
@@ -88,19 +96,35 @@ namespace valvefsi
         if (!ghost_triangle[t])
           for (const int v : triangles[t])
             ++n_interior[v];
+      using Stencil = std::map<int, double>;
+      auto combine  = [](const Stencil &p, const double a, const Stencil &q, const double b) {
+        Stencil r = p;
+        for (auto &[w, c] : r)
+          c *= a;
+        for (const auto &[w, c] : q)
+          r[w] += b * c;
+        return r;
+      };
       for (const auto &[v, g_out] : ghost_of_outgoing)
         {
-          const int    g_in       = ghost_of_incoming.at(v);
-          const int    a          = incoming_neighbour.at(v);
-          const int    n_private  = std::max(0, 3 - n_interior[v]);
-          const Point &x          = vertices[v];
-          Point        d_previous = vertices[a] - x, d = vertices[g_in] - x;
-          int          previous = g_in;
+          const int        g_in      = ghost_of_incoming.at(v);
+          const int        a         = incoming_neighbour.at(v);
+          const int        n_private = std::max(0, 3 - n_interior[v]);
+          const Stencil    x         = {{v, 1.}};
+          Stencil          d_previous = combine({{a, 1.}}, 1., x, -1.);
+          Stencil          d          = combine({{g_in, 1.}}, 1., x, -1.);
+          const std::vector<int> ids = {ghost_boundary_ids[g_in][0], ghost_boundary_ids[g_out][0]};
+          int              previous   = g_in;
           for (int k = 0; k < n_private; ++k)
             {
               // next direction of a hexagonal lattice: d_{j+1} = d_j - d_{j-1}
-              const Point d_next = d - d_previous;
-              const int   q      = add_vertex(x + d_next);
+              const Stencil d_next = combine(d, 1., d_previous, -1.);
+              const Stencil q_at   = combine(x, 1., d_next, 1.);
+              std::vector<std::pair<int, double>> stencil;
+              for (const auto &[w, c] : q_at)
+                if (c != 0.)
+                  stencil.emplace_back(w, c);
+              const int q = add_vertex(stencil, ids);
               add_triangle(v, previous, q);
               previous   = q;
               d_previous = d;

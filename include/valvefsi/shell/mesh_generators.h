@@ -76,6 +76,7 @@ namespace valvefsi
         double       commissure_gap    = 1.5;     // azimuthal gap between leaflets (degrees)
         double       free_edge_reach   = 0.6;     // mid free edge: fraction of the way chord->axis
         double       belly_sag         = 0.1;     // downward sag of the belly, / H
+        double       free_edge_rise    = 0.;      // rise of the mid free edge above H, / H
         unsigned int n_across = 20, n_along = 12; // intervals per leaflet
         std::string  fibers      = "asymmetric";  // asymmetric | symmetric | none
         double       fiber_angle = 45.;           // to z x a3 (thesis Fig. 3.14)
@@ -86,9 +87,9 @@ namespace valvefsi
        * axis; leaflet k spans the azimuths 120 k +- (60 - gap/2) degrees. Parameters s in
        * [-1, 1] (commissure to commissure) and t in [0, 1] (attachment to free edge):
        * attachment A(s) on the cylinder at height (H - h_c) s^2 (belly bottom at z = 0), a
-       * vertical attachment of height h_c at each commissure, free edge F(s) at z = H running
+       * vertical attachment of height h_c at each commissure, free edge F(s) at z = H (1 + rise (1 - s^2)) running
        * from commissure to commissure through (1 - b) P(s) + b O, P the chord between the
-       * commissures, O the axis, b = reach (1 - s^2); the surface is (1 - t) A + t F sagged by
+       * commissures, O the axis, b = reach (1 - s^2), its vertices spaced evenly by arc length; the surface is (1 - t) A + t F sagged by
        * sag H sin(pi t)(1 - s^2) downwards. Normals point to the aortic side (up and out).
        * Boundary ids: 0 attachment (clamped in the valve scenes), 1 free edge. Triangle tags:
        * 1 commissure region (|s| > 0.8), 2 central free edge (|s| < 0.25, t > 0.8), 3 belly

@@ -138,6 +138,11 @@ namespace valvefsi
       void
       accept(const Eigen::VectorXd &u);
 
+      /// Impose the bodies' linear constraints (extrapolated ghost vertices) on u, v and a,
+      /// e.g. after a contact response moved boundary nodes.
+      void
+      enforce_linear_constraints(DynamicState &s) const;
+
     private:
       std::vector<ShellModel *>           bodies;
       std::vector<unsigned int>           offsets;
@@ -148,6 +153,11 @@ namespace valvefsi
       bool                                symmetric = true;
       SparseDirectSolver                  solver;
       bool                                pattern_has_coupling = false;
+      /// u = T u for the linear constraints (identity without them; constrained dofs have empty
+      /// columns); the Newton system is T^T K T du = -T^T R with unit rows for them.
+      Eigen::SparseMatrix<double> T, T_transpose;
+      std::vector<bool>           linearly_constrained;
+      bool                        has_linear = false;
     };
   } // namespace shell
 } // namespace valvefsi

@@ -35,6 +35,10 @@ namespace valvefsi
       /// Geometrically linear strains (small displacements and rotations) instead of the
       /// Green-Lagrange membrane strain and the exact change of curvature.
       bool linear_kinematics = false;
+      /// Ghost vertices beyond free (unsupported) boundary edges follow the boundary by the
+      /// extrapolation that placed them, u_g = u_a + u_b - u_r (Cirak & Ortiz), instead of being
+      /// free unknowns held only by the boundary elements' stiffness.
+      bool extrapolate_free_ghosts = false;
       /// Preferred material direction (projected on the tangent plane) and a rotation of it about
       /// the normal, in degrees; used by anisotropic materials when the mesh has no fibers.
       Eigen::Vector3d fiber_direction = Eigen::Vector3d::UnitX();
@@ -136,6 +140,14 @@ namespace valvefsi
       constrained_dofs() const
       {
         return constraints;
+      }
+
+      /// Linear constraints u_dof = sum c u_master of the extrapolated ghost vertices (see
+      /// ShellSettings::extrapolate_free_ghosts), masters free or strongly prescribed dofs.
+      const std::vector<std::pair<int, std::vector<std::pair<int, double>>>> &
+      linear_constraints() const
+      {
+        return ghost_constraints;
       }
 
       /// Record a converged state (the reference for unwrapping edge rotation angles).
@@ -263,6 +275,7 @@ namespace valvefsi
       std::vector<std::vector<std::pair<int, double>>> limit_stencil;
       std::vector<std::pair<int, Eigen::Vector3d>>     point_forces; // dof-vertex, force
       std::vector<std::pair<int, double>>              constraints;
+      std::vector<std::pair<int, std::vector<std::pair<int, double>>>> ghost_constraints;
     };
   } // namespace shell
 } // namespace valvefsi

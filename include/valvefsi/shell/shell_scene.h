@@ -51,7 +51,6 @@ namespace valvefsi
       unsigned int                    output_subdivisions = 1;
       // dynamics
       double          density = 0., damping = 0., nodal_damping = 0.;
-      double          ghost_mass = 0.; // fraction of the mean vertex mass per ghost vertex
       Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
       std::function<Eigen::Vector3d(const Eigen::Vector3d &)> initial_displacement;
     };

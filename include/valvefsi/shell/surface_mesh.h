@@ -43,6 +43,12 @@ namespace valvefsi
       };
       std::vector<BoundaryEdge> boundary_edges;
 
+      /// Per ghost vertex (empty for physical ones): its position as a linear combination of
+      /// other vertices, (vertex, weight), as add_ghost_layer() placed it, and the boundary ids
+      /// of the edges it was made for (one for an edge ghost, two for a corner's fan ghosts).
+      std::vector<std::vector<std::pair<int, double>>> ghost_stencil;
+      std::vector<std::vector<int>>                    ghost_boundary_ids;
+
       /// Optional per-triangle in-plane fiber direction (reference configuration, unit vector).
       std::vector<Point> fiber_direction;
 
