@@ -385,7 +385,7 @@ namespace valvefsi
         // Projections are done node by node; a later one can move a triangle that an earlier
         // node was put on (three leaflets meeting at the valve's centre), so the pass is
         // repeated on what is left, a few times at most.
-        for (unsigned int pass = 0; pass < 5; ++pass)
+        for (unsigned int pass = 0; pass < 20; ++pass)
           {
             const unsigned int corrected_before = stats.corrected;
             // per node the penetrated triangle closest to the surface
