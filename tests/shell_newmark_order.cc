@@ -6,12 +6,12 @@
 // A smooth start leaves the high, undamped modes of the mesh unexcited (starting on the exact
 // beam solution excites them through the spatial error, and their phase error is not in the
 // asymptotic range: the dynamics benchmark shows that). The test asserts rates >= 1.85.
+#include <valvefsi/core/csv.h>
 #include <valvefsi/core/problem.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "../doc/benchmarks/benchmark_tools.h"
@@ -59,26 +59,9 @@ namespace
     context.screen = &screen;
     ProblemRegistry::instance().create(prm, "problem", false)->run(context);
 
-    std::ifstream in(dir + "/monitor.csv");
-    std::string   line;
-    std::getline(in, line);
-    std::vector<std::string> head;
-    {
-      std::stringstream s(line);
-      for (std::string c; std::getline(s, c, ',');)
-        head.push_back(c);
-    }
-    const auto col = std::find(head.begin(), head.end(), "tip_uz") - head.begin();
-    VALVEFSI_CHECK(col < long(head.size()), "monitor.csv has a tip_uz column");
-    std::vector<double> w;
-    while (std::getline(in, line))
-      {
-        std::stringstream   s(line);
-        std::vector<double> v;
-        for (std::string c; std::getline(s, c, ',');)
-          v.push_back(std::stod(c));
-        w.push_back(v[col]);
-      }
+    const auto table = read_csv_table(dir + "/monitor.csv");
+    VALVEFSI_CHECK(table.count("tip_uz"), "monitor.csv has a tip_uz column");
+    const std::vector<double> w = table.at("tip_uz");
     return w;
   }
 } // namespace

@@ -4,6 +4,7 @@
 // (fixed mesh) and of the mesh (fixed small time step), with wall times.
 //
 //   build/dynamics_benchmarks <repository root> [output.md] [dt-only]
+#include <valvefsi/core/csv.h>
 #include <valvefsi/core/problem.h>
 
 #include <chrono>
@@ -51,31 +52,20 @@ namespace
     ProblemRegistry::instance().create(prm, "problem", false)->run(context);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // tip uz column of monitor.csv
-    std::ifstream in(dir + "/monitor.csv");
-    std::string   line;
-    std::getline(in, line);
-    std::vector<std::string> head;
-    {
-      std::stringstream s(line);
-      for (std::string c; std::getline(s, c, ',');)
-        head.push_back(c);
-    }
-    const auto   col    = std::find(head.begin(), head.end(), "tip_uz") - head.begin();
+    const auto   table  = read_csv_table(dir + "/monitor.csv");
+    const auto  &time   = table.at("time");
+    const auto  &tip    = table.at("tip_uz");
     const double period = 2 * M_PI / eta, t0 = 2 * period;
     double       max_exact = 0;
-    while (std::getline(in, line))
+    for (unsigned int k = 0; k < time.size(); ++k)
       {
-        std::stringstream   s(line);
-        std::vector<double> v;
-        for (std::string c; std::getline(s, c, ',');)
-          v.push_back(std::stod(c));
-        if (v[0] < t0 - 1e-9)
+        if (time[k] < t0 - 1e-9)
           continue;
-        const double exact = a * std::cos(eta * v[0]);
-        r.error            = std::max(r.error, std::abs(v[col] - exact));
+        const double exact = a * std::cos(eta * time[k]);
+        r.error            = std::max(r.error, std::abs(tip[k] - exact));
         max_exact          = std::max(max_exact, std::abs(exact));
-        r.t.push_back(v[0]);
-        r.w.push_back(v[col]);
+        r.t.push_back(time[k]);
+        r.w.push_back(tip[k]);
       }
     r.error /= max_exact;
     return r;
