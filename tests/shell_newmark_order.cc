@@ -11,26 +11,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <sstream>
 
 #include "../doc/benchmarks/benchmark_tools.h"
 #include "tests.h"
 
 using namespace valvefsi;
+using valvefsi_benchmarks::exact_string;
 using valvefsi_benchmarks::Override;
 
 namespace
 {
   const double eta = 1.9, period = 2. * M_PI / eta;
-
-  std::string
-  exact(const double v)
-  {
-    std::ostringstream s;
-    s << std::setprecision(17) << v;
-    return s.str();
-  }
 
   /// tip uz at every step of one period with n steps per period
   std::vector<double>
@@ -44,20 +36,12 @@ namespace
       {Override{"", "output directory", dir},
               Override{"shell", "initial displacement", "0; 0; 0"},
        Override{"time integration", "load curve", "sin(0.95 * t)^4"},
-       Override{"time integration", "time step", exact(period / n)},
-       Override{"time integration", "end time", exact(period)},
+       Override{"time integration", "time step", exact_string(period / n)},
+       Override{"time integration", "end time", exact_string(period)},
        Override{"time integration", "progress every", "100000"},
        Override{"time integration/checks", "exact displacement", ""},
        Override{"time integration/checks", "energy tolerance", "0"}});
-    std::filesystem::create_directories(dir);
-    RunContext context;
-    context.scene_name       = "newmark_order";
-    context.output_directory = dir;
-    context.test_mode        = true;
-    context.timer_output     = false;
-    std::ostringstream screen;
-    context.screen = &screen;
-    ProblemRegistry::instance().create(prm, "problem", false)->run(context);
+    valvefsi_benchmarks::run_quietly(prm, "newmark_order", dir);
 
     const auto table = read_csv_table(dir + "/monitor.csv");
     VALVEFSI_CHECK(table.count("tip_uz"), "monitor.csv has a tip_uz column");

@@ -7,6 +7,8 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <array>
+#include <filesystem>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -40,6 +42,31 @@ namespace valvefsi_benchmarks
         for (unsigned int i = 0; i < path.size(); ++i)
           prm.leave_subsection();
       }
+  }
+  /// A double as text that reads back to the same value (time steps given as overrides).
+  inline std::string
+  exact_string(const double v)
+  {
+    std::ostringstream s;
+    s << std::setprecision(17) << v;
+    return s.str();
+  }
+
+  /// Run the problem of @p prm in test mode, screen output discarded, outputs in @p directory.
+  inline void
+  run_quietly(dealii::ParameterHandler &prm,
+              const std::string        &scene_name,
+              const std::string        &directory)
+  {
+    std::filesystem::create_directories(directory);
+    valvefsi::RunContext context;
+    context.scene_name       = scene_name;
+    context.output_directory = directory;
+    context.test_mode        = true;
+    context.timer_output     = false;
+    std::ostringstream screen;
+    context.screen = &screen;
+    valvefsi::ProblemRegistry::instance().create(prm, "problem", false)->run(context);
   }
 } // namespace valvefsi_benchmarks
 

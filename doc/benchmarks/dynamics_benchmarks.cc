@@ -21,6 +21,7 @@ using namespace valvefsi;
 
 namespace
 {
+  using valvefsi_benchmarks::exact_string;
   using valvefsi_benchmarks::Override;
 
   constexpr double a = 0.5, eta = 1.9;
@@ -39,17 +40,9 @@ namespace
     // the scene's own 2 % check would stop the coarse runs; the error is computed here
     all.push_back(Override{"time integration/checks", "exact displacement", ""});
     valvefsi_benchmarks::read_scene(prm, scene, all);
-    std::filesystem::create_directories(dir);
-    RunContext context;
-    context.scene_name       = "dynamic_cantilever";
-    context.output_directory = dir;
-    context.test_mode        = true;
-    context.timer_output     = false;
-    std::ostringstream screen;
-    context.screen = &screen;
     Run        r;
     const auto start = std::chrono::steady_clock::now();
-    ProblemRegistry::instance().create(prm, "problem", false)->run(context);
+    valvefsi_benchmarks::run_quietly(prm, "dynamic_cantilever", dir);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // tip uz column of monitor.csv
     const auto   table  = read_csv_table(dir + "/monitor.csv");
@@ -69,14 +62,6 @@ namespace
       }
     r.error /= max_exact;
     return r;
-  }
-
-  std::string
-  exact_string(const double v)
-  {
-    std::ostringstream s;
-    s << std::setprecision(17) << v;
-    return s.str();
   }
 
   std::string

@@ -55,6 +55,15 @@ namespace valvefsi
       T.resize(total_dofs, total_dofs);
       T.setFromTriplets(t.begin(), t.end());
       T_transpose = T.transpose();
+      std::vector<Eigen::Triplet<double>> unit;
+      std::vector<bool>                   prescribed(total_dofs, false);
+      for (const auto &c : constraints)
+        prescribed[c.first] = true;
+      for (unsigned int i = 0; i < total_dofs; ++i)
+        if (linearly_constrained[i] || prescribed[i])
+          unit.emplace_back(i, i, 1.);
+      unit_rows.resize(total_dofs, total_dofs);
+      unit_rows.setFromTriplets(unit.begin(), unit.end());
     }
 
     void
@@ -248,14 +257,14 @@ namespace valvefsi
           K.setFromTriplets(triplets.begin(), triplets.end());
           if (has_linear)
             {
+              // T^T K T mixes the extrapolated rows into their masters, prescribed ones too:
+              // drop the prescribed rows and columns and add the unit rows built once
               Eigen::SparseMatrix<double> KT = K * T;
               K                              = T_transpose * KT;
               K.prune([&](const Eigen::Index i, const Eigen::Index j, const double) {
-                return !(fixed[i] || fixed[j]) || i == j;
+                return !(fixed[i] || fixed[j]);
               });
-              for (unsigned int i = 0; i < total_dofs; ++i)
-                if (linearly_constrained[i] || fixed[i])
-                  K.coeffRef(i, i) = 1.;
+              K += unit_rows;
             }
           // contact terms change the pattern from step to step
           const bool has_coupling = !coupling_triplets.empty();

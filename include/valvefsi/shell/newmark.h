@@ -156,6 +156,7 @@ namespace valvefsi
       /// u = T u for the linear constraints (identity without them; constrained dofs have empty
       /// columns); the Newton system is T^T K T du = -T^T R with unit rows for them.
       Eigen::SparseMatrix<double> T, T_transpose;
+      Eigen::SparseMatrix<double> unit_rows; // 1 on extrapolated and prescribed diagonals
       std::vector<bool>           linearly_constrained;
       bool                        has_linear = false;
     };
