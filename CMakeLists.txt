@@ -13,6 +13,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # CHOLMOD (SuiteSparse) factorises the symmetric shell tangents
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+# UMFPACK (SuiteSparse) factorises the unsymmetric and indefinite ones
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 # the shell assembly loop runs on OpenMP threads
 find_package(OpenMP REQUIRED)
 
@@ -35,7 +37,7 @@ set_target_properties(valvefsi_lib PROPERTIES OUTPUT_NAME valvefsi)
 target_include_directories(valvefsi_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(valvefsi_lib)
 target_include_directories(valvefsi_lib PRIVATE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(valvefsi_lib Eigen3::Eigen ${CHOLMOD_LIBRARY} OpenMP::OpenMP_CXX)
+target_link_libraries(valvefsi_lib Eigen3::Eigen ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} OpenMP::OpenMP_CXX)
 target_compile_options(valvefsi_lib PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
 add_executable(valvefsi ${CMAKE_SOURCE_DIR}/source/main.cc)

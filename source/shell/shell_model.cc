@@ -322,6 +322,10 @@ namespace valvefsi
           elements.push_back(std::move(e));
           element_triangle.push_back(t);
         }
+      elements_of_vertex.assign(mesh.n_vertices(), {});
+      for (unsigned int k = 0; k < elements.size(); ++k)
+        for (const int v : elements[k].vertices)
+          elements_of_vertex[v].push_back(k);
     }
 
     void
@@ -470,7 +474,7 @@ namespace valvefsi
           for (const int id : mesh.ghost_boundary_ids[v])
             if (!supported.count(id))
               extrapolated[v] = 1;
-      std::map<int, std::map<int, double>> resolved;
+      std::map<int, std::map<int, double>>              resolved;
       std::function<const std::map<int, double> &(int)> resolve =
         [&](const int v) -> const std::map<int, double> & {
         auto it = resolved.find(v);
@@ -873,21 +877,56 @@ namespace valvefsi
         }
     }
 
+    namespace
+    {
+      template <typename Element, typename Material>
+      double
+      element_strain_energy(const Element         &e,
+                            const Eigen::VectorXd &u,
+                            const Material        &material,
+                            const double           thickness,
+                            const bool             linear)
+      {
+        double total = 0.;
+        for (const auto &q : e.qp)
+          {
+            Vec3<double> d[5];
+            displacement_derivatives(q, e.vertices, u, d);
+            const auto                               s = cartesian_strains(d, q, linear);
+            std::array<typename Material::Number, 6> m;
+            for (int i = 0; i < 6; ++i)
+              m[i] = typename Material::Number(s[i]);
+            total += q.jxw * q.modulus * material.energy(m, thickness).v;
+          }
+        return total;
+      }
+    } // namespace
+
     double
     ShellModel::strain_energy(const Eigen::VectorXd &u) const
     {
       double total = 0.;
       for (const auto &e : elements)
-        for (const auto &q : e.qp)
-          {
-            Vec3<double> d[5];
-            displacement_derivatives(q, e.vertices, u, d);
-            const auto                      s = cartesian_strains(d, q, settings.linear_kinematics);
-            std::array<Material::Number, 6> m;
-            for (int i = 0; i < 6; ++i)
-              m[i] = Material::Number(s[i]);
-            total += q.jxw * q.modulus * material->energy(m, settings.thickness).v;
-          }
+        total +=
+          element_strain_energy(e, u, *material, settings.thickness, settings.linear_kinematics);
+      return total;
+    }
+
+    double
+    ShellModel::strain_energy_near(const Eigen::VectorXd &u, const std::vector<int> &vertices) const
+    {
+      std::vector<int> patch;
+      for (const int v : vertices)
+        patch.insert(patch.end(), elements_of_vertex[v].begin(), elements_of_vertex[v].end());
+      std::sort(patch.begin(), patch.end());
+      patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
+      double total = 0.;
+      for (const int k : patch)
+        total += element_strain_energy(elements[k],
+                                       u,
+                                       *material,
+                                       settings.thickness,
+                                       settings.linear_kinematics);
       return total;
     }
 

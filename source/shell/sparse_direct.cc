@@ -3,7 +3,7 @@
 #include <valvefsi/shell/sparse_direct.h>
 
 #include <Eigen/CholmodSupport>
-#include <Eigen/SparseLU>
+#include <Eigen/UmfPackSupport>
 
 namespace valvefsi
 {
@@ -11,8 +11,8 @@ namespace valvefsi
   {
     struct SparseDirectSolver::Data
     {
-      Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>   llt;
+      Eigen::UmfPackLU<Eigen::SparseMatrix<double>>                          lu;
+      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
       bool lu_analyzed = false, llt_analyzed = false, use_llt = false;
     };
 

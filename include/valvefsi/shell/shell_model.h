@@ -158,6 +158,11 @@ namespace valvefsi
       double
       strain_energy(const Eigen::VectorXd &u) const;
 
+      /// Strain energy of the elements whose support contains any of @p vertices (the part of
+      /// strain_energy() that moving these vertices changes).
+      double
+      strain_energy_near(const Eigen::VectorXd &u, const std::vector<int> &vertices) const;
+
       /// Reference area of the physical surface.
       double
       reference_area() const;
@@ -270,6 +275,7 @@ namespace valvefsi
       ShellSettings                                    settings;
       std::vector<std::vector<int>>                    v2t;
       std::vector<Element>                             elements;
+      std::vector<std::vector<int>>                    elements_of_vertex; // support of each
       std::vector<int>                                 element_triangle;
       std::vector<EdgePoint>                           edge_points;
       std::vector<std::vector<std::pair<int, double>>> limit_stencil;

@@ -1,5 +1,5 @@
 // Sparse direct solves of shell tangents: CHOLMOD Cholesky when symmetric positive definite,
-// Eigen's SparseLU otherwise.
+// UMFPACK's LU otherwise.
 #ifndef valvefsi_shell_sparse_direct_h
 #define valvefsi_shell_sparse_direct_h
 
@@ -15,9 +15,9 @@ namespace valvefsi
     /**
      * Factorises a sparse matrix and solves with it. Symmetric matrices go to CHOLMOD's
      * supernodal Cholesky (SuiteSparse) first; if that fails (not positive definite, e.g. past
-     * a limit point) or the matrix is not symmetric (follower pressure), to SparseLU with COLAMD
-     * ordering. The sparsity pattern is analysed once unless reanalyse() is called (contact
-     * terms change it).
+     * a limit point) or the matrix is not symmetric (follower pressure), to UMFPACK's multifrontal
+     * LU. The sparsity pattern is analysed once unless reanalyse() is called (contact terms change
+     * it).
      */
     class SparseDirectSolver
     {

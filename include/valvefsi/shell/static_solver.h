@@ -44,7 +44,8 @@ namespace valvefsi
      * Solves R(u, lambda) = 0 of a ShellModel along a load path. Load control: Newton at fixed
      * lambda, with step cutting on divergence. Arc length: Riks' method with an updated normal
      * plane (Crisfield 1991, ch. 9), which follows the path through limit points (snap-through).
-     * The sparse tangent is factorised with Eigen's SparseLU; its pattern is analysed once.
+     * The sparse tangent is factorised by SparseDirectSolver (CHOLMOD or UMFPACK); its pattern is
+     * analysed once.
      */
     class StaticSolver
     {
