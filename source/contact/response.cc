@@ -244,6 +244,16 @@ namespace valvefsi
                           "external forces is taken from the kinetic energy of the impact (a "
                           "smaller effective e, never below 0); estimate: the same with the "
                           "first-order change -m_A a_A . dx_A; ignore: as in the thesis.");
+        prm.declare_entry("projection",
+                          "node",
+                          dealii::Patterns::Selection("node|shared"),
+                          "node: a penetrating node is moved onto the triangle (thesis 2.3); "
+                          "shared: node and triangle vertices move towards each other in "
+                          "inverse proportion to their masses (barycentric weights for the "
+                          "triangle; strongly prescribed vertices stay), which keeps the "
+                          "centre of mass and lets three surfaces pressed together (valve "
+                          "leaflets at the centre) settle where node-only moves undo each "
+                          "other.");
         prm.declare_entry("acceleration after projection",
                           "keep",
                           dealii::Patterns::Selection("consistent|contact|keep"),
@@ -267,6 +277,7 @@ namespace valvefsi
         , compensate(prm.get("projection energy") != "ignore")
         , exact_energy(prm.get("projection energy") == "exact")
         , acceleration(prm.get("acceleration after projection"))
+        , shared(prm.get("projection") == "shared")
       {}
 
       bool
@@ -406,16 +417,8 @@ namespace valvefsi
                 if (it == hits.end() || d > it->second.d)
                   hits[p.node] = {p, d};
               }
-            auto                 &x     = b.surfaces.x;
-            const bool            exact = exact_energy && b.strain_energy;
-            std::map<int, double> energy_of_body;
-            if (exact)
-              for (const auto &[node, hit] : hits)
-                {
-                  const int body = b.surfaces.node_body[node];
-                  if (!energy_of_body.count(body))
-                    energy_of_body[body] = b.strain_energy(u, body);
-                }
+            auto      &x     = b.surfaces.x;
+            const bool exact = exact_energy && b.strain_energy;
             for (const auto &[node, hit] : hits)
               {
                 double          d, w[3];
@@ -423,23 +426,62 @@ namespace valvefsi
                 // re-measure: an earlier correction may have moved this triangle
                 if (!measure(hit.p, x, d, w, n) || !(d < 0.))
                   continue;
-                // impenetrability: project A onto the triangle's plane; at a converged step the
-                // net force on A is -(m a + c v), the potential energy grows by about -m a . dx
-                double Ep =
-                  compensate && !exact ? -b.mass[node] * a.segment<3>(b.dof[node]).dot(-d * n) : 0.;
-                u.segment<3>(b.dof[node]) -= d * n;
-                x[node] -= d * n;
-                if (exact)
+                const auto &tri = b.surfaces.triangles[hit.p.triangle];
+                // impenetrability: the node (and with 'shared' the triangle) moves along n
+                // until the gap closes; moves[k] = (contact node, displacement)
+                std::array<std::pair<int, Eigen::Vector3d>, 4> moves;
+                unsigned int                                   n_moves = 0;
+                if (shared)
                   {
-                    const int    body = b.surfaces.node_body[node];
-                    const double E    = b.strain_energy(u, body);
-                    Ep                = E - energy_of_body[body];
-                    if (external_force.size())
-                      Ep -= external_force.segment<3>(b.dof[node]).dot(-d * n);
-                    energy_of_body[body] = E;
+                    // shares inversely proportional to the masses (the centre of mass stays;
+                    // a strongly prescribed vertex does not move): the linearised constraint
+                    // d + dx_A.n - sum w_k dx_k.n = 0 with dx = lambda grad C / m
+                    auto inverse_mass = [&](const int k) {
+                      return b.fixed[k] || !(b.mass[k] > 0.) ? 0. : 1. / b.mass[k];
+                    };
+                    double denominator = inverse_mass(node);
+                    for (int k = 0; k < 3; ++k)
+                      denominator += w[k] * w[k] * inverse_mass(tri[k]);
+                    if (!(denominator > 0.))
+                      continue;
+                    const double lambda = -d / denominator;
+                    moves[n_moves++]    = {node, lambda * inverse_mass(node) * n};
+                    for (int k = 0; k < 3; ++k)
+                      if (inverse_mass(tri[k]) > 0.)
+                        moves[n_moves++] = {tri[k], -lambda * w[k] * inverse_mass(tri[k]) * n};
                   }
+                else
+                  moves[n_moves++] = {node, -d * n};
+                // vertices per body whose elements' strain energy the moves change
+                std::map<int, std::vector<int>> patch;
+                if (exact)
+                  for (unsigned int k = 0; k < n_moves; ++k)
+                    patch[b.surfaces.node_body[moves[k].first]].push_back(b.vertex[moves[k].first]);
+                auto patch_energy = [&]() {
+                  double E = 0.;
+                  for (const auto &[body, vertices] : patch)
+                    E += b.strain_energy(u, body, vertices);
+                  return E;
+                };
+                const double E_before = exact ? patch_energy() : 0.;
+                // at a converged step the net force on a node is -(m a + c v): a move dx
+                // raises the potential energy by about -m a . dx (the estimate), or exactly by
+                // the change of strain energy minus the work of the external forces
+                double Ep = 0.;
+                for (unsigned int k = 0; k < n_moves; ++k)
+                  {
+                    const auto &[j, dx] = moves[k];
+                    if (compensate && !exact)
+                      Ep -= b.mass[j] * a.segment<3>(b.dof[j]).dot(dx);
+                    if (exact && external_force.size())
+                      Ep -= external_force.segment<3>(b.dof[j]).dot(dx);
+                    u.segment<3>(b.dof[j]) += dx;
+                    x[j] += dx;
+                  }
+                if (exact)
+                  Ep += patch_energy() - E_before;
                 ++stats.corrected;
-                const auto &t = b.surfaces.triangles[hit.p.triangle];
+                const auto &t = tri;
                 exchange(node, t, n, v, stats.energy_change, Ep);
                 // the contact force cancels the normal acceleration of A into the triangle
                 double mB = 0., aB = 0.;
@@ -466,6 +508,7 @@ namespace valvefsi
       double       e;
       bool         equal, predicted, compensate, exact_energy;
       std::string  acceleration;
+      bool         shared;
       unsigned int n_predicted = 0;
       double       step_energy = 0.;
     };

@@ -210,16 +210,16 @@ namespace valvefsi
         dt       = prm.get_double("time step");
         if (!(dt > 0.) || !(end_time > 0.))
           throw InputError("time integration: 'time step' and 'end time' must be > 0");
-        newmark.beta           = prm.get_double("beta");
-        newmark.gamma          = prm.get_double("gamma");
-        newmark.max_iterations = prm.get_integer("max iterations");
-        newmark.tolerance      = prm.get_double("tolerance");
+        newmark.beta             = prm.get_double("beta");
+        newmark.gamma            = prm.get_double("gamma");
+        newmark.max_iterations   = prm.get_integer("max iterations");
+        newmark.tolerance        = prm.get_double("tolerance");
         newmark.backtrack_growth = prm.get_double("backtrack growth");
-        max_cuts               = prm.get_integer("max step cuts");
-        output_interval        = prm.get_double("output interval");
-        monitor_every          = prm.get_integer("monitor every");
-        progress_every         = prm.get_integer("progress every");
-        verbose                = prm.get_bool("verbose iterations");
+        max_cuts                 = prm.get_integer("max step cuts");
+        output_interval          = prm.get_double("output interval");
+        monitor_every            = prm.get_integer("monitor every");
+        progress_every           = prm.get_integer("progress every");
+        verbose                  = prm.get_bool("verbose iterations");
         if (!prm.get("load curve file").empty())
           {
             const std::string file = scene_file(prm.get("load curve file"));
@@ -462,6 +462,9 @@ namespace valvefsi
           const Eigen::VectorXd area = models[b]->lumped_vertex_areas();
           std::vector<int>      node_of(mesh.n_vertices(), -1);
           const unsigned int    first = cb.reference.size();
+          std::vector<char>     fixed(mesh.n_vertices(), 0);
+          for (const auto &c : models[b]->constrained_dofs())
+            fixed[c.first / 3] = 1;
           for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
             if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
               {
@@ -470,6 +473,8 @@ namespace valvefsi
                 cb.surfaces.x.push_back(mesh.vertices[v]);
                 cb.surfaces.node_body.push_back(b);
                 cb.dof.push_back(solver.offset(b) + 3 * v);
+                cb.vertex.push_back(v);
+                cb.fixed.push_back(fixed[v]);
                 cb.mass.push_back(solver.mass()[solver.offset(b) + 3 * v]);
                 cb.area.push_back(area[v]);
               }
@@ -554,8 +559,10 @@ namespace valvefsi
       if (response)
         {
           ContactBodies cb = make_contact_bodies(solver, mean_edge);
-          cb.strain_energy = [this, &solver](const Eigen::VectorXd &u, const int b) {
-            return models[b]->strain_energy(solver.body_part(u, b));
+          cb.strain_energy = [this, &solver](const Eigen::VectorXd  &u,
+                                             const int               b,
+                                             const std::vector<int> &vertices) {
+            return models[b]->strain_energy_near(solver.body_part(u, b), vertices);
           };
           if (contact_settings.search_distance == 0.)
             contact_settings.search_distance = 0.5 * mean_edge;
@@ -606,10 +613,14 @@ namespace valvefsi
       std::unique_ptr<CsvMonitor> region_csv;
       for (const auto &m : models)
         if (!m->get_mesh().triangle_tag.empty() && !region_csv)
-          region_csv = std::make_unique<CsvMonitor>(
-            context.output_directory + "/regions.csv",
-            std::vector<std::string>{
-              "time", "load_factor", "body", "region", "major_strain", "minor_strain", "area"});
+          region_csv = std::make_unique<CsvMonitor>(context.output_directory + "/regions.csv",
+                                                    std::vector<std::string>{"time",
+                                                                             "load_factor",
+                                                                             "body",
+                                                                             "region",
+                                                                             "major_strain",
+                                                                             "minor_strain",
+                                                                             "area"});
       auto write_surfaces = [&](const double time) {
         if (region_csv)
           for (const auto &[key, x] : region_strains(solver, s.u))

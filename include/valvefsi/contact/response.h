@@ -27,15 +27,19 @@ namespace valvefsi
     {
       SurfaceSet                    surfaces; // positions are set from the state by update()
       std::vector<Eigen::Vector3d>  reference;
-      std::vector<int>              dof;  // first global dof of each node
-      std::vector<double>           mass; // lumped nodal mass
-      std::vector<double>           area; // lumped nodal reference area
-      std::vector<std::vector<int>> near; // per node: nodes within two rings (self-contact)
+      std::vector<int>              dof;    // first global dof of each node
+      std::vector<int>              vertex; // its vertex in the body's mesh
+      std::vector<char>             fixed;  // displacement strongly prescribed
+      std::vector<double>           mass;   // lumped nodal mass
+      std::vector<double>           area;   // lumped nodal reference area
+      std::vector<std::vector<int>> near;   // per node: nodes within two rings (self-contact)
       std::vector<std::string>      body_name;
       std::vector<double>           body_area;
-      /// Strain energy of body b at the global displacement u (for energy-consistent
-      /// projections; may be empty).
-      std::function<double(const Eigen::VectorXd &u, int b)> strain_energy;
+      /// Strain energy at the global displacement u of the elements of body b whose support
+      /// contains any of the mesh vertices given (for energy-consistent projections; may be
+      /// empty).
+      std::function<double(const Eigen::VectorXd &u, int b, const std::vector<int> &vertices)>
+        strain_energy;
 
       /// Node positions from the global displacement vector.
       void
