@@ -268,6 +268,8 @@ namespace valvefsi
         require(g.free_edge_reach >= 0 && g.free_edge_reach < 1,
                 "valve free edge reach must lie in [0, 1)");
         require(g.n_across >= 2 && g.n_along >= 2, "a leaflet needs at least 2 x 2 intervals");
+        require(g.coaptation_height >= 0 && g.coaptation_height < 1 + g.free_edge_rise,
+                "valve coaptation height must lie in [0, 1 + free edge rise) (fraction of H)");
         require(g.fibers == "asymmetric" || g.fibers == "symmetric" || g.fibers == "none",
                 "valve fibers must be asymmetric, symmetric or none");
         const double R = g.radius, H = g.height, hc = g.commissure_height * H;
@@ -281,35 +283,59 @@ namespace valvefsi
               return SurfaceMesh::Point(R * std::cos(phi), R * std::sin(phi), z);
             };
             const SurfaceMesh::Point Cm = cylinder_point(-1, H), Cp = cylinder_point(1, H);
+            const bool               coapted = g.coaptation_height > 0.;
+            // the point near the axis where a coapted leaflet's two free-edge lines meet
+            const SurfaceMesh::Point C0 =
+              (R * std::sin(0.5 * g.commissure_gap * M_PI / 180.) / std::sin(M_PI / 3.)) *
+              SurfaceMesh::Point(std::cos(phi_c), std::sin(phi_c), 0.);
             auto free_edge = [&](const double s) {
-              const SurfaceMesh::Point P = 0.5 * (1. - s) * Cm + 0.5 * (1. + s) * Cp;
-              const double             b = g.free_edge_reach * (1. - s * s);
-              SurfaceMesh::Point       F = (1. - b) * P;
-              F[2]                       = H * (1. + g.free_edge_rise * (1. - s * s));
+              SurfaceMesh::Point F;
+              if (coapted)
+                F = C0 + std::abs(s) * ((s < 0. ? Cm : Cp) - C0);
+              else
+                {
+                  const SurfaceMesh::Point P = 0.5 * (1. - s) * Cm + 0.5 * (1. + s) * Cp;
+                  const double             b = g.free_edge_reach * (1. - s * s);
+                  F                          = (1. - b) * P;
+                }
+              F[2] = H * (1. + g.free_edge_rise * (1. - s * s));
               return F;
             };
+            const double band = g.coaptation_height * H;
+            // fraction of t in the band: its share of the leaflet's length at s = 0
+            const double tau =
+              coapted ? band / (band + (free_edge(0.) - band * SurfaceMesh::Point::UnitZ() -
+                                        cylinder_point(0., 0.))
+                                         .norm())
+                      : 0.;
             // the free edge is spaced evenly by arc length (with a reach near 1 the curve
             // slows down at its middle and equal steps in s would crowd the vertices there)
             const unsigned int  n_table = 4000;
             std::vector<double> arc(n_table + 1, 0.);
             for (unsigned int i = 1; i <= n_table; ++i)
-              arc[i] = arc[i - 1] + (free_edge(-1. + 2. * i / n_table) -
-                                     free_edge(-1. + 2. * (i - 1) / n_table))
-                                      .norm();
+              arc[i] = arc[i - 1] +
+                       (free_edge(-1. + 2. * i / n_table) - free_edge(-1. + 2. * (i - 1) / n_table))
+                         .norm();
             auto even = [&](const double s) {
-              const double target = 0.5 * (s + 1.) * arc.back();
-              const auto   it     = std::lower_bound(arc.begin(), arc.end(), target);
-              const unsigned int i =
-                std::max<long>(1, std::min<long>(n_table, it - arc.begin()));
-              const double w = (target - arc[i - 1]) / std::max(arc[i] - arc[i - 1], 1e-300);
+              const double       target = 0.5 * (s + 1.) * arc.back();
+              const auto         it     = std::lower_bound(arc.begin(), arc.end(), target);
+              const unsigned int i = std::max<long>(1, std::min<long>(n_table, it - arc.begin()));
+              const double       w = (target - arc[i - 1]) / std::max(arc[i] - arc[i - 1], 1e-300);
               return -1. + 2. * (i - 1 + w) / n_table;
             };
             auto map = [&](const double u, const double v) {
               const double             s = 2. * u - 1., t = v;
               const SurfaceMesh::Point A = cylinder_point(s, (H - hc) * s * s);
               const SurfaceMesh::Point F = free_edge(even(s));
-              SurfaceMesh::Point X       = (1. - t) * A + t * F;
-              X[2] -= g.belly_sag * H * std::sin(M_PI * t) * (1. - s * s);
+              // lower edge of the coaptation band (F itself without one); at a commissure it
+              // lies on the vertical attachment, tau of the way down
+              const SurfaceMesh::Point B =
+                F - (band * (1. - s * s) + tau * hc * s * s) * SurfaceMesh::Point::UnitZ();
+              if (t > 1. - tau)
+                return SurfaceMesh::Point(B + (t - 1. + tau) / tau * (F - B));
+              const double       tb = t / (1. - tau);
+              SurfaceMesh::Point X  = (1. - tb) * A + tb * B;
+              X[2] -= g.belly_sag * H * std::sin(M_PI * tb) * (1. - s * s);
               return X;
             };
             SurfaceMesh leaflet = structured(map, g.n_across, g.n_along, false);
@@ -351,7 +377,7 @@ namespace valvefsi
           }
         // boundary ids: the free edge is the t = 1 row of each leaflet's structured net
         valve.find_boundary_edges();
-        const int per_leaflet = (g.n_across + 1) * (g.n_along + 1);
+        const int per_leaflet  = (g.n_across + 1) * (g.n_along + 1);
         auto      on_free_edge = [&](const int v) {
           return int((v % per_leaflet) / (g.n_across + 1)) == int(g.n_along);
         };

@@ -181,6 +181,14 @@ namespace valvefsi
                             "Rise of the middle of the free edge above the commissure tops, / H "
                             "(z = H (1 + rise (1 - s^2))): leaflet material beyond the closing "
                             "line that the closed leaflets press together (the coaptation band).");
+          prm.declare_entry("coaptation height",
+                            "0",
+                            Double(0., 2.),
+                            "0: the free edge bows towards the axis (free edge reach). > 0: it "
+                            "runs in plan view along the lines where the neighbouring leaflets "
+                            "meet (a gap of R sin(gap/2) to each) and a vertical band of this "
+                            "height (/ H, times 1 - s^2 along the edge) hangs below it: the "
+                            "coaptation surfaces of a closed valve.");
           prm.declare_entry("subdivisions across",
                             "20",
                             Integer(2),
@@ -435,6 +443,7 @@ namespace valvefsi
             g.free_edge_reach   = prm.get_double("free edge reach");
             g.belly_sag         = prm.get_double("belly sag");
             g.free_edge_rise    = prm.get_double("free edge rise");
+            g.coaptation_height = prm.get_double("coaptation height");
             g.n_across          = prm.get_integer("subdivisions across");
             g.n_along           = prm.get_integer("subdivisions along");
             g.fibers            = prm.get("fibers");
@@ -531,15 +540,15 @@ namespace valvefsi
       ShellScene scene;
       scene.name = sec;
       prm.enter_subsection(sec);
-      ShellSettings &s       = scene.settings;
-      s.thickness            = prm.get_double("thickness");
-      s.quadrature_points    = prm.get_integer("quadrature points");
-      s.penalty_factor       = prm.get_double("penalty factor");
-      s.linear_kinematics    = prm.get("kinematics") == "linear";
+      ShellSettings &s          = scene.settings;
+      s.thickness               = prm.get_double("thickness");
+      s.quadrature_points       = prm.get_integer("quadrature points");
+      s.penalty_factor          = prm.get_double("penalty factor");
+      s.linear_kinematics       = prm.get("kinematics") == "linear";
       s.extrapolate_free_ghosts = prm.get("free edge ghosts") == "extrapolated";
-      scene.density          = prm.get_double("density");
-      scene.damping          = prm.get_double("damping");
-      scene.nodal_damping    = prm.get_double("nodal damping");
+      scene.density             = prm.get_double("density");
+      scene.damping             = prm.get_double("damping");
+      scene.nodal_damping       = prm.get_double("nodal damping");
       scene.initial_velocity = parse_vector(prm.get("initial velocity"), sec + "/initial velocity");
       if (!prm.get("initial displacement").empty())
         scene.initial_displacement =

@@ -77,6 +77,7 @@ namespace valvefsi
         double       free_edge_reach   = 0.6;     // mid free edge: fraction of the way chord->axis
         double       belly_sag         = 0.1;     // downward sag of the belly, / H
         double       free_edge_rise    = 0.;      // rise of the mid free edge above H, / H
+        double       coaptation_height = 0.;      // band below a radial free edge, / H (0: none)
         unsigned int n_across = 20, n_along = 12; // intervals per leaflet
         std::string  fibers      = "asymmetric";  // asymmetric | symmetric | none
         double       fiber_angle = 45.;           // to z x a3 (thesis Fig. 3.14)
@@ -87,12 +88,19 @@ namespace valvefsi
        * axis; leaflet k spans the azimuths 120 k +- (60 - gap/2) degrees. Parameters s in
        * [-1, 1] (commissure to commissure) and t in [0, 1] (attachment to free edge):
        * attachment A(s) on the cylinder at height (H - h_c) s^2 (belly bottom at z = 0), a
-       * vertical attachment of height h_c at each commissure, free edge F(s) at z = H (1 + rise (1 - s^2)) running
-       * from commissure to commissure through (1 - b) P(s) + b O, P the chord between the
-       * commissures, O the axis, b = reach (1 - s^2), its vertices spaced evenly by arc length; the surface is (1 - t) A + t F sagged by
-       * sag H sin(pi t)(1 - s^2) downwards. Normals point to the aortic side (up and out).
-       * Boundary ids: 0 attachment (clamped in the valve scenes), 1 free edge. Triangle tags:
-       * 1 commissure region (|s| > 0.8), 2 central free edge (|s| < 0.25, t > 0.8), 3 belly
+       * vertical attachment of height h_c at each commissure, free edge F(s) at z = H (1 + rise (1
+       * - s^2)) running from commissure to commissure through (1 - b) P(s) + b O, P the chord
+       * between the commissures, O the axis, b = reach (1 - s^2), its vertices spaced evenly by arc
+       * length; the surface is (1 - t) A + t F sagged by sag H sin(pi t)(1 - s^2) downwards. With a
+       * coaptation height c > 0 the free edge runs instead in plan view along two straight lines
+       * from the commissures to a point near the axis, parallel to the lines where neighbouring
+       * leaflets meet (the closed valve's three-pointed star) and R sin(gap/2) off them, and a
+       * vertical band of height c H (1 - s^2) (towards a commissure: tau h_c) hangs below it (the
+       * leaflets' coaptation surfaces, facing the neighbours across the gap); the belly (1 - t) A +
+       * t B with sag joins the attachment to the band's lower edge B. Normals point to the aortic
+       * side (up and out). Boundary ids: 0 attachment (clamped in the valve scenes), 1 free edge.
+       * Triangle tags: 1 commissure region (|s| > 0.8), 2 central free edge (|s| < 0.25, t > 0.8),
+       * 3 belly
        * (|s| < 0.4, 0.3 < t < 0.6), 0 elsewhere; tag + 10 k for leaflet k. Fiber directions:
        * z x a3 turned by the fiber angle about a3 (asymmetric) or by +angle for s < 0 and
        * -angle for s > 0 (symmetric).
