@@ -196,6 +196,27 @@ namespace valvefsi
           }
       for (const double a : stats.body_area)
         stats.area += 0.5 * a;
+      // deformed area: the node's reference area stretched as its control-net triangles are
+      if (stats.active > 0)
+        {
+          std::vector<double> current(touching.size(), 0.), reference(touching.size(), 0.);
+          const auto         &x = b.surfaces.x;
+          const auto         &X = b.reference;
+          for (const auto &t : b.surfaces.triangles)
+            if (touching[t[0]] || touching[t[1]] || touching[t[2]])
+              {
+                const double a = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).norm();
+                const double A = (X[t[1]] - X[t[0]]).cross(X[t[2]] - X[t[0]]).norm();
+                for (const int k : t)
+                  {
+                    current[k] += a;
+                    reference[k] += A;
+                  }
+              }
+          for (unsigned int i = 0; i < touching.size(); ++i)
+            if (touching[i] && reference[i] > 0.)
+              stats.area_current += 0.5 * b.area[i] * current[i] / reference[i];
+        }
       return changed;
     }
 

@@ -111,7 +111,8 @@ namespace valvefsi
         prm.declare_entry("final contact area",
                           "",
                           Anything(),
-                          "'expected : relative tolerance' for the coaptation area at the end.");
+                          "'expected : relative tolerance [: deformed]' for the coaptation area "
+                          "at the end (with 'deformed': the area in the current configuration).");
         prm.declare_entry("max penetration",
                           "0",
                           Double(0.),
@@ -246,11 +247,13 @@ namespace valvefsi
         if (!prm.get("final contact area").empty())
           {
             const auto parts = split(prm.get("final contact area"), ':');
-            if (parts.size() != 2)
+            if (parts.size() < 2 || parts.size() > 3 ||
+                (parts.size() == 3 && parts[2] != "deformed"))
               throw InputError("time integration/checks/final contact area: expected "
-                               "'expected : tolerance'");
+                               "'expected : tolerance' or 'expected : tolerance : deformed'");
             area_expected  = parse_double(parts[0], "time integration/checks/final contact area");
             area_tolerance = parse_double(parts[1], "time integration/checks/final contact area");
+            area_deformed  = parts.size() == 3;
           }
         exact_text = prm.get("exact displacement");
         prm.leave_subsection();
@@ -337,6 +340,7 @@ namespace valvefsi
       std::string                                     load_curve_text;
       double      energy_tolerance = 0., penetration_tolerance = 0., rest_tolerance = 0.;
       double      area_expected = -1., area_tolerance = 0.;
+      bool        area_deformed = false;
       std::string response_name;
       std::unique_ptr<ContactResponse> response;
       ContactSettings                  contact_settings;
@@ -651,6 +655,7 @@ namespace valvefsi
                               "predicted_impacts",
                               "corrected_nodes",
                               "coaptation_area",
+                              "contact_area_current",
                               "max_penetration",
                               "max_penetration_after"})
           columns.push_back(c);
@@ -699,6 +704,7 @@ namespace valvefsi
                       double(stats.predicted),
                       double(stats.corrected),
                       stats.area,
+                      stats.area_current,
                       stats.max_penetration,
                       stats.max_penetration_after});
         if (free_edge_id >= 0)
@@ -921,6 +927,7 @@ namespace valvefsi
           for (unsigned int b = 0; b < models.size(); ++b)
             l << ", " << scenes[b].name << " "
               << (stats.body_area.size() > b ? stats.body_area[b] : 0.);
+          l << " (reference); deformed " << stats.area_current;
           l << "; deepest penetration before the response " << std::setprecision(3)
             << max_pen_before / min_thickness << ", after it " << max_pen_after / min_thickness
             << " of the thickness";
@@ -948,11 +955,13 @@ namespace valvefsi
         }
       if (area_expected >= 0.)
         {
-          const double       e = std::abs(stats.area - area_expected) / area_expected;
+          const double       area = area_deformed ? stats.area_current : stats.area;
+          const double       e    = std::abs(area - area_expected) / area_expected;
           std::ostringstream l;
-          l << "check coaptation area: " << std::setprecision(6) << stats.area << ", expected "
-            << area_expected << ", relative error " << std::setprecision(3) << e << " (tolerance "
-            << area_tolerance << ") " << (e <= area_tolerance ? "ok" : "FAILED");
+          l << "check " << (area_deformed ? "deformed " : "")
+            << "coaptation area: " << std::setprecision(6) << area << ", expected " << area_expected
+            << ", relative error " << std::setprecision(3) << e << " (tolerance " << area_tolerance
+            << ") " << (e <= area_tolerance ? "ok" : "FAILED");
           report(l.str(), e <= area_tolerance);
         }
       if (penetration_tolerance > 0.)

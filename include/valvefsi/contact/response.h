@@ -70,6 +70,7 @@ namespace valvefsi
       unsigned int        active          = 0;  // nodes in contact (penetrating or touching)
       unsigned int        corrected       = 0;  // nodes projected (restitution) this step
       double              area            = 0.; // coaptation area: half the area of touching nodes
+      double              area_current    = 0.; // the same with the deformed (current) areas
       double              max_penetration = 0.; // deepest penetration before the response (>= 0)
       double              max_penetration_after = 0.; // after it
       double              energy_change         = 0.; // kinetic energy change by the response
