@@ -104,6 +104,12 @@ namespace valvefsi
     void
     NewmarkSolver::consistent_acceleration(DynamicState &s, const double lambda) const
     {
+      // the forces of the constrained state (an initial displacement may not satisfy u = T u)
+      if (has_linear)
+        {
+          s.u = T * s.u;
+          s.v = T * s.v;
+        }
       Eigen::VectorXd R;
       static_forces(s.u, lambda, R);
       s.a.setZero(total_dofs);

@@ -104,6 +104,13 @@ namespace valvefsi
                           "0, 0, 0",
                           Anything(),
                           "Shift of the generated or read net (m), applied after refinement.");
+        prm.declare_entry("perturbation",
+                          "",
+                          Anything(),
+                          "Geometric imperfection added to the net's vertices after the shift: "
+                          "three muParser expressions in x, y, z separated by ';' (m); the "
+                          "perturbed net is the stress-free reference (e.g. a buckling mode "
+                          "that breaks a symmetry); empty: none.");
         prm.enter_subsection("rectangle");
         prm.declare_entry("length x", "1", Double(0.), "Side along x (m).");
         prm.declare_entry("length y", "1", Double(0.), "Side along y (m).");
@@ -492,6 +499,20 @@ namespace valvefsi
             for (auto &x : mesh.vertices)
               x += shift;
             d << ", shifted by (" << shift[0] << ", " << shift[1] << ", " << shift[2] << ")";
+          }
+        if (!prm.get("perturbation").empty())
+          {
+            const auto f = parse_function<3>(prm.get("perturbation"),
+                                             3,
+                                             "x,y,z",
+                                             false,
+                                             sec + "/mesh/perturbation");
+            for (auto &x : mesh.vertices)
+              {
+                const dealii::Point<3> p(x[0], x[1], x[2]);
+                x += Eigen::Vector3d(f->value(p, 0), f->value(p, 1), f->value(p, 2));
+              }
+            d << ", perturbed";
           }
         prm.leave_subsection();
         mesh.validate((sec + "/mesh (") + generator + ")");
