@@ -106,4 +106,27 @@ if exists(monitor):
     fig.tight_layout()
     fig.savefig(os.path.join(figures, 'dfg_2d_2.png'), dpi=110)
     plt.close(fig)
+# ------------------------------------------------------------------ sphere-sphere energies
+cases = [(scene, label) for scene, label in
+         [('sphere_sphere_impact', 'case 1: +-20 m/s'),
+          ('sphere_sphere_impact_case2', 'case 2: u2 = 2 u1'),
+          ('sphere_sphere_impact_case3', 'case 3: rho2 = 3 rho1')]
+         if exists(os.path.join(out, scene, 'monitor.csv'))]
+if cases:
+    fig, ax = plt.subplots(1, len(cases), figsize=(4 * len(cases), 3.6), squeeze=False)
+    for a, (scene, label) in zip(ax[0], cases):
+        m = read(os.path.join(out, scene, 'monitor.csv'))
+        t = [1e3 * x for x in m['time']]
+        for column, name in [('kinetic', 'kinetic'), ('strain', 'strain'), ('total', 'total')]:
+            a.plot(t, m[column], label=name)
+        drift = max(abs(x - m['total'][0]) for x in m['total']) / max(m['total'][0], 1e-300)
+        a.set_title('%s, drift %.2f %%' % (label, 100 * drift), fontsize=9)
+        a.set_xlabel('t (ms)')
+        a.set_ylabel('energy (J)')
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(figures, 'sphere_sphere_energy.png'), dpi=110)
+    plt.close(fig)
+
 print('figures in', figures)

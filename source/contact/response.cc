@@ -265,6 +265,14 @@ namespace valvefsi
                           "external forces is taken from the kinetic energy of the impact (a "
                           "smaller effective e, never below 0); estimate: the same with the "
                           "first-order change -m_A a_A . dx_A; ignore: as in the thesis.");
+        prm.declare_entry("unpaid projection energy",
+                          "carry",
+                          dealii::Patterns::Selection("carry|drop"),
+                          "An impact can take at most its own e^2 mu v_rel^2 / 2 for a "
+                          "projection's energy (e' = 0). drop: the rest stays in the system; "
+                          "carry: it is asked of the following impacts (predicted or after a "
+                          "projection) until paid. Only with 'projection energy' exact or "
+                          "estimate, and only where e > 0.");
         prm.declare_entry("projection",
                           "node",
                           dealii::Patterns::Selection("node|shared"),
@@ -299,6 +307,7 @@ namespace valvefsi
         , exact_energy(prm.get("projection energy") == "exact")
         , acceleration(prm.get("acceleration after projection"))
         , shared(prm.get("projection") == "shared")
+        , carry_debt(prm.get("unpaid projection energy") == "carry" && compensate)
       {}
 
       bool
@@ -364,7 +373,7 @@ namespace valvefsi
                const Eigen::Vector3d    &n,
                Eigen::VectorXd          &v,
                double                   &energy_change,
-               const double              projection_energy = 0.) const
+               const double              projection_energy = 0.)
       {
         const int    iA = b.dof[node];
         const double mA = b.mass[node];
@@ -378,14 +387,29 @@ namespace valvefsi
           return false;
         const double vA = v.segment<3>(iA).dot(n), vB = pB / mB;
         if (vA - vB >= 0.)
-          return false; // already separating
+          {
+            if (carry_debt)
+              energy_debt += std::max(0., projection_energy);
+            return false; // already separating
+          }
         // an impact with restitution e loses mu (1 - e^2) v_rel^2 / 2 of kinetic energy; a
-        // projection that raised the potential energy by E_p asks for the loss to grow by E_p
-        double       e_eff = e;
-        const double mu    = mA * mB / (mA + mB);
-        if (projection_energy > 0.)
-          e_eff =
-            std::sqrt(std::max(0., e * e - 2. * projection_energy / (mu * (vA - vB) * (vA - vB))));
+        // projection that raised the potential energy by E_p asks for the loss to grow by E_p,
+        // at most to e' = 0; with 'carry' what this impact cannot take is asked of later ones
+        double       e_eff   = e;
+        const double mu      = mA * mB / (mA + mB);
+        const double w_rel   = 0.5 * mu * (vA - vB) * (vA - vB);
+        double       request = std::max(0., projection_energy);
+        if (carry_debt)
+          request += energy_debt;
+        if (request > 0. && w_rel > 0.)
+          {
+            const double taken = std::min(request, e * e * w_rel);
+            e_eff              = std::sqrt(std::max(0., e * e - taken / w_rel));
+            if (carry_debt)
+              energy_debt = request - taken;
+          }
+        else if (carry_debt)
+          energy_debt = request;
         const double vA_new = ((mA - e_eff * mB) * vA + mB * (1. + e_eff) * vB) / (mA + mB);
         const double vB_new = (mA * (1. + e_eff) * vA + (mB - e_eff * mA) * vB) / (mA + mB);
         double       ke0    = 0.5 * mA * v.segment<3>(iA).squaredNorm(), ke1;
@@ -529,7 +553,8 @@ namespace valvefsi
       double       e;
       bool         equal, predicted, compensate, exact_energy;
       std::string  acceleration;
-      bool         shared;
+      bool         shared, carry_debt;
+      double       energy_debt = 0.; // projection energy no impact could take yet (J)
       unsigned int n_predicted = 0;
       double       step_energy = 0.;
     };
