@@ -280,9 +280,8 @@ namespace valvefsi
                           "shared: node and triangle vertices move towards each other in "
                           "inverse proportion to their masses (barycentric weights for the "
                           "triangle; strongly prescribed vertices stay), which keeps the "
-                          "centre of mass and lets three surfaces pressed together (valve "
-                          "leaflets at the centre) settle where node-only moves undo each "
-                          "other.");
+                          "centre of mass (measured: no better for the valve, a larger "
+                          "energy drift for the sphere impacts; doc/contact-benchmarks.md).");
         prm.declare_entry("acceleration after projection",
                           "keep",
                           dealii::Patterns::Selection("consistent|contact|keep"),
@@ -526,11 +525,10 @@ namespace valvefsi
                 if (exact)
                   Ep += patch_energy() - E_before;
                 ++stats.corrected;
-                const auto &t = tri;
-                exchange(node, t, n, v, stats.energy_change, Ep);
+                exchange(node, tri, n, v, stats.energy_change, Ep);
                 // the contact force cancels the normal acceleration of A into the triangle
                 double mB = 0., aB = 0.;
-                for (const int k : t)
+                for (const int k : tri)
                   {
                     mB += b.mass[k];
                     aB += b.mass[k] * a.segment<3>(b.dof[k]).dot(n);
