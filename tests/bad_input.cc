@@ -223,6 +223,17 @@ main()
     check("exact check without monitor", "dyn_exact.prm", 2, "no monitor point 'tip'");
     write("dyn_contact.prm", dyn + "end\nsubsection contact\n  set response = bouncing\nend\n");
     check("unknown contact response", "dyn_contact.prm", 2, "bouncing");
+    write("dyn_area.prm",
+          dyn + "  subsection checks\n    set final contact area = 1e-3 : 0.1 : current\n  "
+                "end\nend\n");
+    check("malformed area check", "dyn_area.prm", 2, "final contact area");
+    write("dyn_perturbation.prm",
+          replace(dyn,
+                  "set generator = rectangle",
+                  "set generator = rectangle\n    set "
+                  "perturbation = 0; sin(x; 0") +
+            "end\n");
+    check("bad mesh perturbation", "dyn_perturbation.prm", 2, "mesh/perturbation");
   }
   // a flow that blows up: inviscid limit, a huge time step; the run must stop with status 3
   // and say what happened instead of writing NaN fields
