@@ -400,15 +400,13 @@ namespace valvefsi
         double       request = std::max(0., projection_energy);
         if (carry_debt)
           request += energy_debt;
-        if (request > 0. && w_rel > 0.)
+        if (request > 0.) // w_rel > 0: A and B approach each other
           {
             const double taken = std::min(request, e * e * w_rel);
             e_eff              = std::sqrt(std::max(0., e * e - taken / w_rel));
             if (carry_debt)
               energy_debt = request - taken;
           }
-        else if (carry_debt)
-          energy_debt = request;
         const double vA_new = ((mA - e_eff * mB) * vA + mB * (1. + e_eff) * vB) / (mA + mB);
         const double vB_new = (mA * (1. + e_eff) * vA + (mB - e_eff * mA) * vB) / (mA + mB);
         double       ke0    = 0.5 * mA * v.segment<3>(iA).squaredNorm(), ke1;

@@ -377,6 +377,18 @@ namespace valvefsi
       const bool shell_parameters_registered =
         ModuleParameters::add("shell", declare_shell_parameters);
 
+      /// Three muParser expressions in x, y, z separated by ';' as a vector function.
+      std::function<Eigen::Vector3d(const Eigen::Vector3d &)>
+      vector_expression(const std::string &text, const std::string &key)
+      {
+        std::shared_ptr<dealii::FunctionParser<3>> f =
+          parse_function<3>(text, 3, "x,y,z", false, key);
+        return [f](const Eigen::Vector3d &X) {
+          const dealii::Point<3> p(X[0], X[1], X[2]);
+          return Eigen::Vector3d(f->value(p, 0), f->value(p, 1), f->value(p, 2));
+        };
+      }
+
       SurfaceMesh
       make_mesh(dealii::ParameterHandler &prm,
                 const std::string        &base,
@@ -502,16 +514,9 @@ namespace valvefsi
           }
         if (!prm.get("perturbation").empty())
           {
-            const auto f = parse_function<3>(prm.get("perturbation"),
-                                             3,
-                                             "x,y,z",
-                                             false,
-                                             sec + "/mesh/perturbation");
+            const auto f = vector_expression(prm.get("perturbation"), sec + "/mesh/perturbation");
             for (auto &x : mesh.vertices)
-              {
-                const dealii::Point<3> p(x[0], x[1], x[2]);
-                x += Eigen::Vector3d(f->value(p, 0), f->value(p, 1), f->value(p, 2));
-              }
+              x += f(x);
             d << ", perturbed";
           }
         prm.leave_subsection();
@@ -538,21 +543,6 @@ namespace valvefsi
     {
       return parse_shell_body(prm, base, "shell");
     }
-
-    namespace
-    {
-      /// Three muParser expressions in x, y, z separated by ';' as a vector function.
-      std::function<Eigen::Vector3d(const Eigen::Vector3d &)>
-      vector_expression(const std::string &text, const std::string &key)
-      {
-        std::shared_ptr<dealii::FunctionParser<3>> f =
-          parse_function<3>(text, 3, "x,y,z", false, key);
-        return [f](const Eigen::Vector3d &X) {
-          const dealii::Point<3> p(X[0], X[1], X[2]);
-          return Eigen::Vector3d(f->value(p, 0), f->value(p, 1), f->value(p, 2));
-        };
-      }
-    } // namespace
 
     ShellScene
     parse_shell_body(dealii::ParameterHandler &prm, const std::string &base, const std::string &sec)
