@@ -86,48 +86,63 @@ main(int argc, char **argv)
   std::ostringstream md;
   md << "# Dynamic cantilever (thesis 3.2.5): tip error over the last of three periods\n\n"
      << "Exact W(1, t) = 0.5 cos(1.9 t); error = max |w_tip - W| / 0.5 for 2T <= t <= 3T.\n\n"
-     << "## Time step (mesh 40 x 4)\n\n"
-     << "| steps per period | dt | error vs exact | rate | change of w(1, 3T) to dt/2 | rate | "
-        "wall (s) |\n"
-     << "|---|---|---|---|---|---|---|\n";
+     ;
   std::cout << md.str() << std::flush;
-  std::vector<Run>       runs;
   const std::vector<int> per_period = {25, 50, 100, 200, 400};
-  for (const int n : per_period)
-    {
-      const double dt = period / n;
-      runs.push_back(run(scene,
-                         {Override{"time integration", "time step", exact_string(dt)},
-                          Override{"time integration", "end time", exact_string(3 * period)},
-                          Override{"time integration", "output interval", "0"}},
-                         "output/dynamics_benchmark/dt" + std::to_string(n)));
-    }
-  for (unsigned int k = 0; k < runs.size(); ++k)
-    {
-      std::ostringstream row;
-      row << "| " << per_period[k] << " | " << sci(period / per_period[k]) << " | "
-          << sci(runs[k].error) << " | ";
-      if (k > 0)
-        row << std::fixed << std::setprecision(2) << std::log2(runs[k - 1].error / runs[k].error);
-      row << " | ";
-      // self-convergence: max difference to the run with half the step at common times
-      // self-convergence: change of the tip value at t = 3T when dt is halved
-      double diff = -1;
-      if (k + 1 < runs.size())
-        {
-          diff = std::abs(runs[k].w.back() - runs[k + 1].w.back()) / a;
-          row << sci(diff);
-        }
-      row << " | ";
-      if (k > 0 && k + 1 < runs.size())
-        {
-          const double prev = std::abs(runs[k - 1].w.back() - runs[k].w.back()) / a;
-          row << std::fixed << std::setprecision(2) << std::log2(prev / diff);
-        }
-      row << " | " << std::fixed << std::setprecision(1) << runs[k].seconds << " |\n";
-      md << row.str();
-      std::cout << row.str() << std::flush;
-    }
+  // the time-step table for one scheme (Newmark's trapezoidal rule or generalized-alpha)
+  auto dt_table = [&](const std::string &title, const std::vector<Override> &scheme,
+                      const std::string &tag) {
+    std::ostringstream head;
+    head << "## Time step (mesh 40 x 4), " << title << "\n\n"
+         << "| steps per period | dt | error vs exact | rate | change of w(1, 3T) to dt/2 | rate | "
+            "wall (s) |\n"
+         << "|---|---|---|---|---|---|---|\n";
+    md << head.str();
+    std::cout << head.str() << std::flush;
+    std::vector<Run> runs;
+    for (const int n : per_period)
+      {
+        const double          dt = period / n;
+        std::vector<Override> o  = {
+          Override{"time integration", "time step", exact_string(dt)},
+          Override{"time integration", "end time", exact_string(3 * period)},
+          Override{"time integration", "output interval", "0"}};
+        o.insert(o.end(), scheme.begin(), scheme.end());
+        runs.push_back(run(scene, o, "output/dynamics_benchmark/" + tag + std::to_string(n)));
+      }
+    for (unsigned int k = 0; k < runs.size(); ++k)
+      {
+        std::ostringstream row;
+        row << "| " << per_period[k] << " | " << sci(period / per_period[k]) << " | "
+            << sci(runs[k].error) << " | ";
+        if (k > 0)
+          row << std::fixed << std::setprecision(2) << std::log2(runs[k - 1].error / runs[k].error);
+        row << " | ";
+        // self-convergence: change of the tip value at t = 3T when dt is halved
+        double diff = -1;
+        if (k + 1 < runs.size())
+          {
+            diff = std::abs(runs[k].w.back() - runs[k + 1].w.back()) / a;
+            row << sci(diff);
+          }
+        row << " | ";
+        if (k > 0 && k + 1 < runs.size())
+          {
+            const double prev = std::abs(runs[k - 1].w.back() - runs[k].w.back()) / a;
+            row << std::fixed << std::setprecision(2) << std::log2(prev / diff);
+          }
+        row << " | " << std::fixed << std::setprecision(1) << runs[k].seconds << " |\n";
+        md << row.str();
+        std::cout << row.str() << std::flush;
+      }
+    md << "\n";
+    std::cout << "\n";
+  };
+  dt_table("Newmark beta = 1/4, gamma = 1/2", {}, "dt");
+  dt_table("generalized-alpha, spectral radius 0.8",
+           {Override{"time integration", "scheme", "generalized-alpha"},
+            Override{"time integration", "spectral radius", "0.8"}},
+           "ga");
 
   if (argc > 3 && std::string(argv[3]) == "dt-only")
     {

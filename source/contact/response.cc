@@ -699,6 +699,48 @@ namespace valvefsi
           }
       }
 
+      /// A node of a chosen pair that ended behind another watched triangle, deeper than
+      /// behind its own (by more than a small margin), takes that triangle for this step:
+      /// with one pair per node, a node that slides over an edge into a concave fold of the
+      /// other surface can pass behind the neighbouring triangle unopposed.
+      bool
+      revise(const Eigen::VectorXd &u) override
+      {
+        if (step_count != chosen_step)
+          choose_pairs();
+        b.update(u);
+        const double margin = 2e-3 * settings.search_distance;
+        std::map<int, std::pair<double, std::size_t>> deepest; // node: (depth, pair index)
+        for (std::size_t i = 0; i < pairs.size(); ++i)
+          {
+            double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
+            Eigen::Vector3d n;
+            if (!measure(pairs[i], b.surfaces.x, d, w, n) || !(d < 0.) ||
+                -d >= settings.search_distance)
+              continue;
+            const auto it = deepest.find(pairs[i].node);
+            if (it == deepest.end() || -d > it->second.first)
+              deepest[pairs[i].node] = {-d, i};
+          }
+        bool changed = false;
+        for (auto &p : chosen)
+          {
+            const auto it = deepest.find(p.node);
+            if (it == deepest.end() || pairs[it->second.second].triangle == p.triangle)
+              continue;
+            double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
+            Eigen::Vector3d n;
+            measure(p, b.surfaces.x, d, w, n);
+            const double own = std::isfinite(d) ? std::max(0., -d) : 0.;
+            if (it->second.first > own + margin)
+              {
+                p       = pairs[it->second.second];
+                changed = true;
+              }
+          }
+        return changed;
+      }
+
       double
       stored_energy() const override
       {

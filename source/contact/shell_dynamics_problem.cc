@@ -46,11 +46,26 @@ namespace valvefsi
                           "shell 3.");
         prm.declare_entry("end time", "1", Double(0.), "Final time (s).");
         prm.declare_entry("time step", "1e-3", Double(0.), "Time step dt (s).");
+        prm.declare_entry("scheme",
+                          "newmark",
+                          Selection("newmark|generalized-alpha"),
+                          "newmark: beta and gamma below (thesis 2.2.2); generalized-alpha: "
+                          "Chung and Hulbert's scheme with the spectral radius below (second "
+                          "order, damps the highest frequencies; beta and gamma are derived "
+                          "from the spectral radius and the entries below are ignored).");
         prm.declare_entry("beta", "0.25", Double(0.), "Newmark beta (0.25: trapezoidal rule).");
         prm.declare_entry("gamma",
                           "0.5",
                           Double(0.5),
-                          "Newmark gamma (0.5: no numerical damping).");
+                          "Newmark gamma (0.5: no numerical damping; above 0.5 the scheme damps "
+                          "and is first order).");
+        prm.declare_entry("spectral radius",
+                          "0.8",
+                          Double(0., 1.),
+                          "Generalized-alpha: amplification of the highest frequencies per step "
+                          "(1: no damping, as the trapezoidal rule; 0: annihilated in one "
+                          "step). alpha_m = (2 rho - 1) / (rho + 1), alpha_f = rho / (rho + 1), "
+                          "gamma = 1/2 - alpha_m + alpha_f, beta = (1 - alpha_m + alpha_f)^2 / 4.");
         prm.declare_entry("max iterations", "20", Integer(1), "Newton iterations per step.");
         prm.declare_entry("backtrack growth",
                           "4",
@@ -161,6 +176,14 @@ namespace valvefsi
                           "vertices (the Loop limit stencil; forces, projections and velocity "
                           "changes are spread over the stencil's control vertices). On coarse "
                           "curved nets the two differ by a few per cent of the curvature radius.");
+        prm.declare_entry("max travel",
+                          "0.5",
+                          Double(0.),
+                          "A converged step in which a vertex moved further than this fraction "
+                          "of the search distance is repeated as two half steps (at most 'max "
+                          "step cuts' deep), so that a node and a triangle cannot approach each "
+                          "other by more than the search distance unwatched (0: no limit, a "
+                          "warning only).");
         prm.declare_entry("touch distance",
                           "0",
                           Double(0.),
@@ -221,6 +244,15 @@ namespace valvefsi
           throw InputError("time integration: 'time step' and 'end time' must be > 0");
         newmark.beta             = prm.get_double("beta");
         newmark.gamma            = prm.get_double("gamma");
+        generalized_alpha        = prm.get("scheme") == "generalized-alpha";
+        if (generalized_alpha)
+          {
+            const double rho = prm.get_double("spectral radius");
+            newmark.alpha_m  = (2. * rho - 1.) / (rho + 1.);
+            newmark.alpha_f  = rho / (rho + 1.);
+            newmark.gamma    = 0.5 - newmark.alpha_m + newmark.alpha_f;
+            newmark.beta     = 0.25 * std::pow(1. - newmark.alpha_m + newmark.alpha_f, 2);
+          }
         newmark.max_iterations   = prm.get_integer("max iterations");
         newmark.tolerance        = prm.get_double("tolerance");
         newmark.backtrack_growth = prm.get_double("backtrack growth");
@@ -313,6 +345,7 @@ namespace valvefsi
             contact_settings.two_sided       = prm.get("sides") == "both";
             contact_settings.search_distance = prm.get_double("search distance");
             contact_settings.touch_distance  = prm.get_double("touch distance");
+            max_travel                       = prm.get_double("max travel");
             limit_surface_contact            = prm.get("surface") == "limit";
           }
         free_edge_id = prm.get_integer("free edge");
@@ -342,6 +375,8 @@ namespace valvefsi
       shell::NewmarkSettings                          newmark;
       double                                          end_time = 1., dt = 1e-3;
       unsigned int                                    max_cuts        = 4;
+      double                                          max_travel      = 0.5;
+      bool                                            generalized_alpha = false;
       double                                          output_interval = 0.;
       unsigned int                                    monitor_every = 1, progress_every = 100;
       bool                                            verbose = false;
@@ -403,7 +438,7 @@ namespace valvefsi
                                          const Eigen::VectorXd      &u,
                                          const double                touch) const
     {
-      // all physical triangles with their connected part, current control-net positions
+      // all physical triangles with their connected part, current positions
       struct Tri
       {
         Eigen::Vector3d x[3];
@@ -426,7 +461,12 @@ namespace valvefsi
             if (mesh.ghost_triangle.empty() || !mesh.ghost_triangle[t])
               for (int k = 1; k < 3; ++k)
                 parent[find(mesh.triangles[t][k])] = find(mesh.triangles[t][0]);
-          auto x = [&](int v) { return Eigen::Vector3d(mesh.vertices[v] + ub.segment<3>(3 * v)); };
+          // on the surface where the contact acts: control vertices or their limit points
+          auto x = [&](int v) {
+            return limit_surface_contact ?
+                     models[b]->limit_point(v, ub) :
+                     Eigen::Vector3d(mesh.vertices[v] + ub.segment<3>(3 * v));
+          };
           for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
             if (mesh.ghost_triangle.empty() || !mesh.ghost_triangle[t])
               tris.push_back(
@@ -588,7 +628,11 @@ namespace valvefsi
         }
       shell::NewmarkSolver solver(bodies, mass, damping, newmark);
       out << "  unknowns: " << solver.n_dofs() << ", dt = " << dt << ", end time " << end_time
-          << ", Newmark beta = " << newmark.beta << ", gamma = " << newmark.gamma
+          << (generalized_alpha ? ", generalized-alpha: alpha_m = " +
+                                    std::to_string(newmark.alpha_m) +
+                                    ", alpha_f = " + std::to_string(newmark.alpha_f) + "," :
+                                  ", Newmark")
+          << " beta = " << newmark.beta << ", gamma = " << newmark.gamma
           << ", load curve: " << load_curve_text << std::endl;
 
       double mean_edge = 0.;
@@ -710,7 +754,8 @@ namespace valvefsi
       double            E0    = solver.kinetic_energy(s.v) + solver.strain_energy(s.u);
       double            E_ref = std::abs(E0), max_drift = 0., max_kinetic = 0., kinetic = 0.;
       double            max_pen_after = 0., max_pen_before = 0.;
-      unsigned int      step = 0, total_newton = 0, cuts = 0;
+      unsigned int      step = 0, total_newton = 0, cuts = 0, travel_cuts = 0, revisions = 0;
+      const unsigned int max_revisions = 4; // re-solves of one step with revised contact pairs
       ContactStatistics stats;
       bool              warned_search = false;
 
@@ -796,8 +841,21 @@ namespace valvefsi
           shell::NewmarkSolver::StepReport report;
           // F_ext at the converged state comes with the step; recomputed below only if the
           // contact response moves nodes (follower loads depend on the positions)
-          const bool ok =
-            solver.step(s, h, lambda, coupling, report, verbose ? &out : nullptr, &F_ext);
+          const shell::DynamicState start = s;
+          bool                      ok    = false;
+          for (unsigned int revision = 0;; ++revision)
+            {
+              ok = solver.step(
+                s, h, lambda, coupling, report, verbose ? &out : nullptr, &F_ext, load_curve(t));
+              // the response may choose other pairs for the converged state (penalty: a node
+              // that ended behind a triangle other than its own); then solve the step again
+              if (!ok || !response || revision >= max_revisions || !response->revise(s.u))
+                break;
+              iterations += report.iterations;
+              ++revisions;
+              s     = start;
+              F_ext = F_old;
+            }
           if (!ok)
             {
               s     = old;
@@ -815,6 +873,23 @@ namespace valvefsi
               return;
             }
           iterations += report.iterations;
+          double travel = 0.; // largest displacement of a vertex in this step
+          if (response)
+            for (unsigned int i = 0; i + 2 < s.u.size(); i += 3)
+              if (solver.mass()[i] > 0.)
+                travel = std::max(travel, (s.u.segment<3>(i) - old.u.segment<3>(i)).norm());
+          if (response && max_travel > 0. &&
+              travel > max_travel * contact_settings.search_distance && depth < max_cuts)
+            {
+              // pairs are watched from the start of the step: a node and a triangle that
+              // approach each other by more than the search distance could pass unseen
+              s     = old;
+              F_ext = F_old;
+              ++travel_cuts;
+              advance(0.5 * h, depth + 1, iterations);
+              advance(0.5 * h, depth + 1, iterations);
+              return;
+            }
           bool moved = false;
           if (response)
             {
@@ -833,10 +908,6 @@ namespace valvefsi
               W_contact += solver.kinetic_energy(s.v) - ke0;
               max_pen_before = std::max(max_pen_before, stats.max_penetration);
               max_pen_after  = std::max(max_pen_after, stats.max_penetration_after);
-              double travel  = 0.;
-              for (unsigned int i = 0; i + 2 < s.u.size(); i += 3)
-                if (solver.mass()[i] > 0.)
-                  travel = std::max(travel, (s.u.segment<3>(i) - old.u.segment<3>(i)).norm());
               if (!warned_search && travel > contact_settings.search_distance)
                 {
                   out << "  warning: a node moved " << travel << " in one step at t = " << t + h
@@ -1020,9 +1091,12 @@ namespace valvefsi
           const double el =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           summary << "newton iterations: " << total_newton << "\nstep cuts: " << cuts
+                  << "\nstep cuts for the travel limit: " << travel_cuts
+                  << "\nsteps solved again with revised contact pairs: " << revisions
                   << "\nwall time: " << el << " s\n";
           out << "  " << step << " steps, " << total_newton << " Newton iterations, " << cuts
-              << " step cuts, wall time " << std::setprecision(4) << el << " s, " << n_written
+              << " step cuts (+" << travel_cuts << " for the travel limit), " << revisions
+              << " steps solved again with revised contact pairs, wall time " << std::setprecision(4) << el << " s, " << n_written
               << " surfaces written to " << context.output_directory << std::endl;
         }
       write_file_atomically(context.output_directory + "/summary.txt", summary.str());

@@ -129,11 +129,18 @@ namespace valvefsi
                         const CouplingForces &coupling,
                         StepReport           &report,
                         std::ostream         *log,
-                        Eigen::VectorXd      *external)
+                        Eigen::VectorXd      *external,
+                        const double          lambda_old)
     {
       enforce_linear_constraints(s);
       const double beta = settings.beta, gamma = settings.gamma;
       const double c0 = 1. / (beta * dt * dt), c1 = gamma / (beta * dt);
+      // generalized-alpha: the equation of motion at the intermediate point (1 - alpha)
+      // x_{n+1} + alpha x_n; its tangent with respect to u_{n+1} carries the factors 1 - alpha
+      const double am = settings.alpha_m, af = settings.alpha_f, kf = 1. - af;
+      const bool   alpha = am != 0. || af != 0.;
+      const double lambda_eval =
+        alpha ? kf * lambda + af * (std::isfinite(lambda_old) ? lambda_old : lambda) : lambda;
       // Newmark: a = c0 (u - u_n) - v_n / (beta dt) - (1/(2 beta) - 1) a_n,
       //          v = v_n + dt ((1 - gamma) a_n + gamma a)
       const Eigen::VectorXd a_star = -s.v / (beta * dt) - (0.5 / beta - 1.) * s.a;
@@ -150,7 +157,7 @@ namespace valvefsi
       const double motion_scale =
         std::max(M.cwiseProduct(s.v).norm() / dt, M.cwiseProduct(s.a).norm());
       std::vector<double>                 history;
-      Eigen::VectorXd                     a, v, R, Rb, Rl, F;
+      Eigen::VectorXd                     a, v, R, Rb, Rl, F, u_eval;
       // damped Newton: take back half of the last update when it made things much worse
       Eigen::VectorXd du;
       unsigned int    backtracks = 0;
@@ -171,6 +178,9 @@ namespace valvefsi
         {
           a = c0 * (u - s.u) + a_star;
           v = s.v + dt * ((1. - gamma) * s.a + gamma * a);
+          if (alpha)
+            u_eval = kf * u + af * s.u;
+          const Eigen::VectorXd &x = alpha ? u_eval : u;
           R.setZero(total_dofs);
           if (external)
             F.setZero(total_dofs);
@@ -182,15 +192,17 @@ namespace valvefsi
                 {
                   Eigen::SparseMatrix<double> Kb;
                   double                      sb = 0.;
-                  bodies[b]
-                    ->assemble(body_part(u, b), lambda, Rb, &Kb, external ? &Rl : nullptr, &sb);
+                  bodies[b]->assemble(
+                    body_part(x, b), lambda_eval, Rb, &Kb, external ? &Rl : nullptr, &sb);
                   R.segment(offsets[b], Rb.size()) = Rb;
                   if (external)
-                    F.segment(offsets[b], Rb.size()) = -lambda * Rl;
+                    F.segment(offsets[b], Rb.size()) = -lambda_eval * Rl;
                   scale = std::max(scale, sb);
                   for (int col = 0; col < Kb.outerSize(); ++col)
                     for (Eigen::SparseMatrix<double>::InnerIterator e(Kb, col); e; ++e)
-                      triplets.emplace_back(offsets[b] + e.row(), offsets[b] + e.col(), e.value());
+                      triplets.emplace_back(offsets[b] + e.row(),
+                                            offsets[b] + e.col(),
+                                            kf * e.value());
                 }
             }
           catch (const SolverError &e)
@@ -204,11 +216,16 @@ namespace valvefsi
                 }
               return false;
             }
-          const Eigen::VectorXd inertia = M.cwiseProduct(a), dashpot = C.cwiseProduct(v);
+          // (with alpha_m = alpha_f = 0 exactly M a and C v)
+          const Eigen::VectorXd inertia = M.cwiseProduct((1. - am) * a + am * s.a),
+                                dashpot = C.cwiseProduct(kf * v + af * s.v);
           R += inertia + dashpot;
           coupling_triplets.clear();
           if (coupling)
-            coupling(u, R, &coupling_triplets);
+            coupling(x, R, &coupling_triplets);
+          if (alpha)
+            for (auto &t : coupling_triplets)
+              t = Eigen::Triplet<double>(t.row(), t.col(), kf * t.value());
           for (const auto &c : constraints)
             R[c.first] = 0.;
           if (has_linear)
@@ -245,14 +262,20 @@ namespace valvefsi
               s.u               = u;
               s.v               = v;
               s.a               = a;
-              if (external)
+              if (external && alpha)
+                {
+                  // F_ext where the step ends (the work of a moving or follower load)
+                  Eigen::VectorXd R_end;
+                  static_forces(u, lambda, R_end, external);
+                }
+              else if (external)
                 *external = F;
               return true;
             }
           if (it == settings.max_iterations)
             break;
           for (unsigned int i = 0; i < total_dofs; ++i)
-            triplets.emplace_back(i, i, c0 * M[i] + c1 * C[i]);
+            triplets.emplace_back(i, i, (1. - am) * c0 * M[i] + kf * c1 * C[i]);
           triplets.insert(triplets.end(), coupling_triplets.begin(), coupling_triplets.end());
           for (auto &t : triplets)
             if (fixed[t.row()] || fixed[t.col()])

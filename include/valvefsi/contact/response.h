@@ -135,6 +135,15 @@ namespace valvefsi
         return false;
       }
 
+      /// After a converged Newton solve of the step: may change the pairs that act in it
+      /// (penalty: a node that ended behind another watched triangle than its own); returns
+      /// true if it did, and the solver then solves the step again. Default: no change.
+      virtual bool
+      revise(const Eigen::VectorXd &)
+      {
+        return false;
+      }
+
       /// Penalty forces and tangent (default: none).
       virtual void
       coupling(const Eigen::VectorXd               &u,

@@ -6,6 +6,7 @@
 #include <valvefsi/shell/sparse_direct.h>
 
 #include <functional>
+#include <limits>
 #include <ostream>
 #include <vector>
 
@@ -17,6 +18,12 @@ namespace valvefsi
     {
       double       beta           = 0.25; // constant average acceleration (thesis 2.2.2)
       double       gamma          = 0.5;
+      /**
+       * Generalized-alpha (Chung and Hulbert 1993): the equation of motion holds at
+       * a_{n+1-alpha_m}, v_{n+1-alpha_f}, u_{n+1-alpha_f} and lambda_{n+1-alpha_f}
+       * (x_{n+1-alpha} = (1 - alpha) x_{n+1} + alpha x_n). 0, 0 is Newmark's method.
+       */
+      double alpha_m = 0., alpha_f = 0.;
       unsigned int max_iterations = 20;
       /// Converged when |R| <= tolerance * max(|F_int|, |F_ext|, |M a|, |C v|).
       double tolerance = 1e-8;
@@ -50,7 +57,9 @@ namespace valvefsi
      * unknown of each step is u^{n+1}; a^{n+1} and v^{n+1} follow from the Newmark formulas, and
      * Newton's method with the exact shell tangent plus M/(beta dt^2) + gamma C/(beta dt) solves
      * the step. With beta = 1/4, gamma = 1/2 the scheme is second order and conserves the energy
-     * of linear undamped systems. Control vertices of the ghost layer carry no mass: their
+     * of linear undamped systems (but not always of nonlinear ones: the energy of a thin valve
+     * leaflet can grow without bound); generalized-alpha (alpha_m, alpha_f of the settings)
+     * stays second order and damps the highest frequencies. Control vertices of the ghost layer carry no mass: their
      * equations are quasi-static, which is what the boundary conditions of 2.2.5 ask.
      */
     class NewmarkSolver
@@ -108,7 +117,8 @@ namespace valvefsi
        * Advance @p s by @p dt to load factor @p lambda (prescribed displacements take
        * lambda times their value). Returns false if Newton fails (s is left unchanged). If
        * @p external is given, it receives lambda F_ext at the converged state (as
-       * static_forces() would compute it there).
+       * static_forces() would compute it there). @p lambda_old is the load factor at
+       * the start of the step (generalized-alpha only; default: lambda).
        */
       bool
       step(DynamicState         &s,
@@ -116,8 +126,9 @@ namespace valvefsi
            double                lambda,
            const CouplingForces &coupling,
            StepReport           &report,
-           std::ostream         *log      = nullptr,
-           Eigen::VectorXd      *external = nullptr);
+           std::ostream         *log        = nullptr,
+           Eigen::VectorXd      *external   = nullptr,
+           double                lambda_old = std::numeric_limits<double>::quiet_NaN());
 
       /// Kinetic energy 1/2 v^T M v.
       double
