@@ -462,10 +462,18 @@ namespace valvefsi
               for (int k = 1; k < 3; ++k)
                 parent[find(mesh.triangles[t][k])] = find(mesh.triangles[t][0]);
           // on the surface where the contact acts: control vertices or their limit points
-          auto x = [&](int v) {
-            return limit_surface_contact ?
-                     models[b]->limit_point(v, ub) :
-                     Eigen::Vector3d(mesh.vertices[v] + ub.segment<3>(3 * v));
+          // (each vertex once: a limit point is a stencil sum, and vertices share triangles)
+          std::vector<Eigen::Vector3d> position(mesh.n_vertices());
+          std::vector<char>            known(mesh.n_vertices(), 0);
+          auto                         x = [&](int v) -> const Eigen::Vector3d & {
+            if (!known[v])
+              {
+                position[v] = limit_surface_contact ?
+                                models[b]->limit_point(v, ub) :
+                                Eigen::Vector3d(mesh.vertices[v] + ub.segment<3>(3 * v));
+                known[v] = 1;
+              }
+            return position[v];
           };
           for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
             if (mesh.ghost_triangle.empty() || !mesh.ghost_triangle[t])
@@ -856,20 +864,26 @@ namespace valvefsi
               s     = start;
               F_ext = F_old;
             }
+          // back to the start of the step, then two half steps
+          auto in_halves = [&]() {
+            s     = old;
+            F_ext = F_old;
+            advance(0.5 * h, depth + 1, iterations);
+            advance(0.5 * h, depth + 1, iterations);
+          };
           if (!ok)
             {
-              s     = old;
-              F_ext = F_old;
               if (depth >= max_cuts)
                 {
+                  s     = old; // the caller reports the state at the start of the step
+                  F_ext = F_old;
                   std::ostringstream msg;
                   msg << "shell dynamics: Newton's method failed at t = " << t + h << " (step "
                       << step + 1 << ") after " << max_cuts << " step cuts (dt = " << h << ")";
                   throw SolverError(msg.str());
                 }
               ++cuts;
-              advance(0.5 * h, depth + 1, iterations);
-              advance(0.5 * h, depth + 1, iterations);
+              in_halves();
               return;
             }
           iterations += report.iterations;
@@ -883,11 +897,8 @@ namespace valvefsi
             {
               // pairs are watched from the start of the step: a node and a triangle that
               // approach each other by more than the search distance could pass unseen
-              s     = old;
-              F_ext = F_old;
               ++travel_cuts;
-              advance(0.5 * h, depth + 1, iterations);
-              advance(0.5 * h, depth + 1, iterations);
+              in_halves();
               return;
             }
           bool moved = false;
