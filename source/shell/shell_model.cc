@@ -3,6 +3,7 @@
 #include <valvefsi/shell/shell_model.h>
 #include <valvefsi/shell/sparse_direct.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -18,7 +19,6 @@ namespace valvefsi
   {
     namespace
     {
-      using HD15 = HyperDual<15>;
       using HD9  = HyperDual<9>;
 
       // quadrature on the parameter triangle {xi1, xi2 >= 0, xi1 + xi2 <= 1}, weights sum to 1/2
@@ -156,6 +156,108 @@ namespace valvefsi
         return s;
       }
 
+      /**
+       * The six Cartesian strains of cartesian_strains() with their first and second derivatives
+       * with respect to the 15 surface derivatives x = (u_1, u_2, u_11, u_22, u_12) of the
+       * displacement, written out by hand. The membrane strains are quadratic in u_1, u_2 and the
+       * curvature changes K_ab = -(a_ab.a3 - A_ab.A3) are linear in a_ab = A_ab + u_ab, so only
+       * the unit normal a3(u_1, u_2) needs second-order automatic differentiation, with 6
+       * variables instead of 15 (about ten times fewer operations per quadrature point than
+       * differentiating everything with HyperDual<15>; same numbers to rounding).
+       */
+      class StrainJet
+      {
+      public:
+        template <typename QP>
+        StrainJet(const Eigen::Vector3d d[5], const QP &q, const bool linear)
+          : nl(linear ? 0. : 1.)
+        {
+          const auto &A = q.A;
+          const auto &T = q.T;
+          R << T[0][0] * T[0][0], T[0][1] * T[0][1], 2 * T[0][0] * T[0][1], //
+            T[1][0] * T[1][0], T[1][1] * T[1][1], 2 * T[1][0] * T[1][1],     //
+            T[0][0] * T[1][0], T[0][1] * T[1][1], T[0][0] * T[1][1] + T[0][1] * T[1][0];
+          // curvilinear strains (11, 22, 12) and their gradients
+          Eigen::Vector3d                e, k;
+          Eigen::Matrix<double, 3, 15> ge = Eigen::Matrix<double, 3, 15>::Zero(), gk = ge;
+          e[0] = d[0].dot(A[0]) + (0.5 * nl) * d[0].dot(d[0]);
+          e[1] = d[1].dot(A[1]) + (0.5 * nl) * d[1].dot(d[1]);
+          e[2] = 0.5 * (d[0].dot(A[1]) + d[1].dot(A[0])) + (0.5 * nl) * d[0].dot(d[1]);
+          ge.block<1, 3>(0, 0) = (A[0] + nl * d[0]).transpose();
+          ge.block<1, 3>(1, 3) = (A[1] + nl * d[1]).transpose();
+          ge.block<1, 3>(2, 0) = 0.5 * (A[1] + nl * d[1]).transpose();
+          ge.block<1, 3>(2, 3) = 0.5 * (A[0] + nl * d[0]).transpose();
+          // change of the unit normal as a function of u_1, u_2
+          using HD6 = HyperDual<6>;
+          Vec3<HD6> d1, d2;
+          for (int c = 0; c < 3; ++c)
+            {
+              d1[c] = HD6::variable(c, d[0][c]);
+              d2[c] = HD6::variable(3 + c, d[1][c]);
+            }
+          const Vec3<HD6> da3 =
+            linear ? linear_normal_change(A[0], A[1], d1, d2) : normal_change(A[0], A[1], d1, d2);
+          Eigen::Vector3d da3_v, a3;
+          for (int c = 0; c < 3; ++c)
+            {
+              da3_v[c] = da3[c].v;
+              J.row(c) = da3[c].g.transpose();
+              Ha3[c]   = da3[c].h;
+            }
+          a3 = q.A3 + nl * da3_v;
+          for (int b = 0; b < 3; ++b)
+            {
+              // K_b = -(u_b.a3 + A_b.(a3 - A3)), b = 11, 22, 12
+              k[b]                         = -(d[2 + b].dot(a3) + A[2 + b].dot(da3_v));
+              c_ab[b]                      = nl * d[2 + b] + A[2 + b];
+              gk.block<1, 3>(b, 3 * (2 + b)) = -a3.transpose();
+              gk.block<1, 6>(b, 0)           = -(c_ab[b].transpose() * J);
+            }
+          const Eigen::Vector3d se = R * e, sk = R * k;
+          for (int i = 0; i < 3; ++i)
+            {
+              value[i]     = se[i];
+              value[3 + i] = sk[i];
+            }
+          S.topRows<3>()    = R * ge;
+          S.bottomRows<3>() = R * gk;
+        }
+
+        /// sum_i w_i d2 s_i / dx2
+        Eigen::Matrix<double, 15, 15>
+        weighted_hessian(const Eigen::Matrix<double, 6, 1> &w) const
+        {
+          const Eigen::Vector3d wm = R.transpose() * w.head<3>(), wk = R.transpose() * w.tail<3>();
+          Eigen::Matrix<double, 15, 15> G = Eigen::Matrix<double, 15, 15>::Zero();
+          const Eigen::Matrix3d         I = Eigen::Matrix3d::Identity();
+          G.block<3, 3>(0, 0) += (nl * wm[0]) * I;
+          G.block<3, 3>(3, 3) += (nl * wm[1]) * I;
+          G.block<3, 3>(0, 3) += (0.5 * nl * wm[2]) * I;
+          G.block<3, 3>(3, 0) += (0.5 * nl * wm[2]) * I;
+          Eigen::Matrix<double, 6, 6> G11 = Eigen::Matrix<double, 6, 6>::Zero();
+          for (int b = 0; b < 3; ++b)
+            {
+              const Eigen::Matrix<double, 3, 6> X = (-nl * wk[b]) * J;
+              G.block<3, 6>(3 * (2 + b), 0) += X;
+              G.block<6, 3>(0, 3 * (2 + b)) += X.transpose();
+              for (int c = 0; c < 3; ++c)
+                G11 -= (wk[b] * c_ab[b][c]) * Ha3[c];
+            }
+          G.block<6, 6>(0, 0) += G11;
+          return G;
+        }
+
+        std::array<double, 6>        value;
+        Eigen::Matrix<double, 6, 15> S; ///< ds_i / dx
+
+      private:
+        double                                     nl;
+        Eigen::Matrix3d                            R; ///< curvilinear (11, 22, 12) -> Cartesian
+        Eigen::Matrix<double, 3, 6>                J; ///< d a3 / d(u_1, u_2)
+        std::array<Eigen::Matrix<double, 6, 6>, 3> Ha3;
+        std::array<Eigen::Vector3d, 3>             c_ab; ///< nl u_ab + A_ab
+      };
+
       /// u_1, u_2, u_11, u_22, u_12 at a quadrature point
       template <typename QP>
       void
@@ -192,6 +294,7 @@ namespace valvefsi
       limit_stencil = limit_position_stencils(mesh, v2t);
       setup_elements();
       setup_edges();
+      setup_pattern();
       setup_constraints();
       for (const auto &p : settings.point_loads)
         point_forces.emplace_back(nearest_vertex(p.position), p.force);
@@ -507,6 +610,76 @@ namespace valvefsi
     }
 
     void
+    ShellModel::setup_pattern()
+    {
+      // vertex couplings, then every coupled vertex pair as a full 3 x 3 block; within column
+      // 3 w + d the rows of vertex v start at outer(3 w + d) + block offset of (v, w), the same
+      // offset for d = 0, 1, 2
+      std::vector<std::vector<int>> coupled(mesh.n_vertices());
+      auto                          add = [&](const std::vector<int> &vs) {
+        for (const int w : vs)
+          coupled[w].insert(coupled[w].end(), vs.begin(), vs.end());
+      };
+      for (const auto &e : elements)
+        add(e.vertices);
+      for (const auto &p : edge_points)
+        add(p.vertices);
+      Eigen::VectorXi nnz(n_dofs());
+      for (unsigned int w = 0; w < coupled.size(); ++w)
+        {
+          auto &c = coupled[w];
+          std::sort(c.begin(), c.end());
+          c.erase(std::unique(c.begin(), c.end()), c.end());
+          for (int d = 0; d < 3; ++d)
+            nnz[3 * w + d] = 3 * c.size();
+        }
+      pattern.resize(n_dofs(), n_dofs());
+      pattern.reserve(nnz);
+      for (unsigned int w = 0; w < coupled.size(); ++w)
+        for (int d = 0; d < 3; ++d)
+          for (const int v : coupled[w])
+            for (int c = 0; c < 3; ++c)
+              pattern.insert(3 * v + c, 3 * w + d) = 0.;
+      pattern.makeCompressed();
+      auto offsets = [&](const std::vector<int> &vs) {
+        std::vector<int> r(vs.size() * vs.size());
+        for (unsigned int J = 0; J < vs.size(); ++J)
+          {
+            const auto &c = coupled[vs[J]];
+            for (unsigned int I = 0; I < vs.size(); ++I)
+              r[I * vs.size() + J] =
+                3 * (std::lower_bound(c.begin(), c.end(), vs[I]) - c.begin());
+          }
+        return r;
+      };
+      for (auto &e : elements)
+        e.block_offset = offsets(e.vertices);
+      for (auto &p : edge_points)
+        p.block_offset = offsets(p.vertices);
+    }
+
+    void
+    ShellModel::add_block_matrix(const std::vector<int> &vertices,
+                                 const std::vector<int> &block_offset,
+                                 const Eigen::MatrixXd  &k,
+                                 double                 *values) const
+    {
+      const unsigned int n     = vertices.size();
+      const int         *outer = pattern.outerIndexPtr();
+      for (unsigned int J = 0; J < n; ++J)
+        for (int d = 0; d < 3; ++d)
+          {
+            const int col = 3 * vertices[J] + d;
+            for (unsigned int I = 0; I < n; ++I)
+              {
+                double *x = values + outer[col] + block_offset[I * n + J];
+                for (int c = 0; c < 3; ++c)
+                  x[c] += k(3 * I + c, 3 * J + d);
+              }
+          }
+    }
+
+    void
     ShellModel::assemble(const Eigen::VectorXd       &u,
                          const double                 lambda,
                          Eigen::VectorXd             &R,
@@ -523,10 +696,10 @@ namespace valvefsi
         }
       if (R_lambda)
         R_lambda->setZero(n_dofs());
-      std::vector<Eigen::Triplet<double>> triplets;
       if (K)
-        triplets.reserve(elements.size() * 1400 + edge_points.size() * 400);
-      const double h = settings.thickness;
+        *K = pattern; // values zero
+      double *const values = K ? K->valuePtr() : nullptr;
+      const double  h      = settings.thickness;
 
       // elements: in parallel, each thread sums into its own vectors and triplets
       const bool  want_lambda = R_lambda != nullptr;
@@ -541,9 +714,7 @@ namespace valvefsi
             internal_t.setZero(n_dofs());
             loads_t.setZero(n_dofs());
           }
-        std::vector<Eigen::Triplet<double>> triplets_t;
-        if (K)
-          triplets_t.reserve(elements.size() * 1400 / std::max(1, omp_get_num_threads()));
+        std::vector<double> values_t(K ? pattern.nonZeros() : 0, 0.);
 #pragma omp for schedule(static)
         for (std::size_t k = 0; k < elements.size(); ++k)
           {
@@ -569,21 +740,14 @@ namespace valvefsi
                       }
                     for (int j = 0; j < 5; ++j)
                       a[j] = q.A[j] + d[j];
-                    // strains as functions of the 15 surface derivatives
-                    Vec3<HD15> ad[5];
-                    for (int j = 0; j < 5; ++j)
-                      for (int c = 0; c < 3; ++c)
-                        ad[j][c] = HD15::variable(3 * j + c, d[j][c]);
-                    const std::array<HD15, 6> s =
-                      cartesian_strains(ad, q, settings.linear_kinematics);
+                    // strains and their derivatives in the 15 surface derivatives
+                    const StrainJet jet(d, q, settings.linear_kinematics);
                     std::array<Material::Number, 6> m;
                     for (int i = 0; i < 6; ++i)
-                      m[i] = Material::Number::variable(i, s[i].v);
+                      m[i] = Material::Number::variable(i, jet.value[i]);
                     const Material::Number W = material->energy(m, h) * q.modulus;
                     // chain rule: dW/da = S^T g, d2W/da2 = S^T H S + sum_i g_i d2s_i/da2
-                    Eigen::Matrix<double, 6, 15> S;
-                    for (int i = 0; i < 6; ++i)
-                      S.row(i) = s[i].g.transpose();
+                    const Eigen::Matrix<double, 6, 15> &S = jet.S;
                     const Eigen::Matrix<double, 15, 1> grad = S.transpose() * W.g;
                     for (unsigned int i = 0; i < n; ++i)
                       for (int j = 0; j < 5; ++j)
@@ -633,9 +797,8 @@ namespace valvefsi
 
                     if (!K)
                       continue;
-                    Eigen::Matrix<double, 15, 15> H = S.transpose() * W.h * S;
-                    for (int i = 0; i < 6; ++i)
-                      H += W.g[i] * s[i].h;
+                    Eigen::Matrix<double, 15, 15> H =
+                      S.transpose() * W.h * S + jet.weighted_hessian(W.g);
                     H *= q.jxw;
                     // M_J = sum_t D_Jt H(:, 3t..3t+2)
                     std::vector<Eigen::Matrix<double, 15, 3>> M(n);
@@ -673,13 +836,7 @@ namespace valvefsi
                 for (unsigned int i = 0; i < n; ++i)
                   R_t.segment<3>(3 * e.vertices[i]) += re.segment<3>(3 * i);
                 if (K)
-                  for (unsigned int I = 0; I < n; ++I)
-                    for (unsigned int J = 0; J < n; ++J)
-                      for (int c = 0; c < 3; ++c)
-                        for (int d = 0; d < 3; ++d)
-                          triplets_t.emplace_back(3 * e.vertices[I] + c,
-                                                  3 * e.vertices[J] + d,
-                                                  ke(3 * I + c, 3 * J + d));
+                  add_block_matrix(e.vertices, e.block_offset, ke, values_t.data());
               }
             catch (const std::exception &e)
               {
@@ -703,7 +860,8 @@ namespace valvefsi
                 internal += internal_t;
                 loads += loads_t;
               }
-            triplets.insert(triplets.end(), triplets_t.begin(), triplets_t.end());
+            for (std::size_t i = 0; i < values_t.size(); ++i)
+              values[i] += values_t[i];
           }
       }
 
@@ -789,17 +947,19 @@ namespace valvefsi
                 }
             }
           if (K)
-            for (unsigned int I = 0; I < n; ++I)
-              for (unsigned int J = 0; J < n; ++J)
-                {
-                  Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
-                  for (int s = 0; s < 3; ++s)
-                    for (int t = 0; t < 3; ++t)
-                      k += (p.shape[I][s] * p.shape[J][t]) * energy.h.block<3, 3>(3 * s, 3 * t);
-                  for (int c = 0; c < 3; ++c)
-                    for (int d = 0; d < 3; ++d)
-                      triplets.emplace_back(3 * p.vertices[I] + c, 3 * p.vertices[J] + d, k(c, d));
-                }
+            {
+              Eigen::MatrixXd kp(3 * n, 3 * n);
+              for (unsigned int I = 0; I < n; ++I)
+                for (unsigned int J = 0; J < n; ++J)
+                  {
+                    Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+                    for (int s = 0; s < 3; ++s)
+                      for (int t = 0; t < 3; ++t)
+                        k += (p.shape[I][s] * p.shape[J][t]) * energy.h.block<3, 3>(3 * s, 3 * t);
+                    kp.block<3, 3>(3 * I, 3 * J) = k;
+                  }
+              add_block_matrix(p.vertices, p.block_offset, kp, values);
+            }
         }
 
       for (const auto &[v, f] : point_forces)
@@ -814,11 +974,6 @@ namespace valvefsi
 
       if (force_scale)
         *force_scale = std::max(internal.norm(), loads.norm());
-      if (K)
-        {
-          K->resize(n_dofs(), n_dofs());
-          K->setFromTriplets(triplets.begin(), triplets.end());
-        }
     }
 
     template <typename Number>

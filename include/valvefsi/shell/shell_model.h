@@ -247,6 +247,7 @@ namespace valvefsi
         std::vector<int>             vertices;
         std::vector<QuadraturePoint> qp;
         QuadraturePoint              centroid; // for element_states(): output, strains
+        std::vector<int>             block_offset; // see setup_pattern()
       };
       struct EdgePoint
       {
@@ -259,6 +260,7 @@ namespace valvefsi
         int                                terms = 0; // support: 1 displacement, 2 rotation
         Eigen::Vector3d                    a3_accepted;
         double                             theta_accepted = 0.;
+        std::vector<int>                   block_offset; // see setup_pattern()
       };
 
       template <typename Number>
@@ -274,6 +276,14 @@ namespace valvefsi
       setup_constraints();
       void
       setup_edges();
+      void
+      setup_pattern();
+      /// Add the 3 x 3 blocks of a dense stencil matrix into the values of #pattern.
+      void
+      add_block_matrix(const std::vector<int> &vertices,
+                       const std::vector<int> &block_offset,
+                       const Eigen::MatrixXd  &k,
+                       double                 *values) const;
       QuadraturePoint
       make_quadrature_point(const Element &e, const ShapeValues &s, double w) const;
 
@@ -285,6 +295,9 @@ namespace valvefsi
       std::vector<std::vector<int>>                    elements_of_vertex; // support of each
       std::vector<int>                                 element_triangle;
       std::vector<EdgePoint>                           edge_points;
+      /// Sparsity of the stiffness (all 3 x 3 vertex blocks that an element or edge point
+      /// couples), values zero; assemble() fills a copy in place instead of sorting triplets.
+      Eigen::SparseMatrix<double> pattern;
       std::vector<std::vector<std::pair<int, double>>> limit_stencil;
       std::vector<std::pair<int, Eigen::Vector3d>>     point_forces; // dof-vertex, force
       std::vector<std::pair<int, double>>              constraints;
