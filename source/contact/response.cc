@@ -657,7 +657,10 @@ namespace valvefsi
             double       F, dF;
             if (d > 0.)
               {
-                if (!(F0 > 0.))
+                // beyond 30 decay lengths F0 / k the force is below 1e-13 F0: such a pair
+                // adds nothing but a dense block of zeros (up to 40 x 40 dofs on the limit
+                // surfaces) to the tangent
+                if (!(F0 > 0.) || k * d > 30. * F0)
                   continue;
                 F  = F0 * std::exp(-k * d / F0);
                 dF = -k * std::exp(-k * d / F0);
@@ -763,6 +766,7 @@ namespace valvefsi
       {
         chosen_step = step_count;
         chosen.clear();
+        const double tie = 1e-9 * settings.search_distance;
         std::map<int, std::pair<double, Pair>> nearest;
         for (const auto &p : pairs)
           {
@@ -772,8 +776,11 @@ namespace valvefsi
               (x_old[p.node] -
                closest_point_on_triangle(x_old[p.node], x_old[t[0]], x_old[t[1]], x_old[t[2]], xi, eta))
                 .norm();
+            // ties (symmetric nets give many) go to the lower triangle index, so that
+            // rounding does not decide the pair
             const auto it = nearest.find(p.node);
-            if (it == nearest.end() || dist < it->second.first)
+            if (it == nearest.end() || dist < it->second.first - tie ||
+                (dist <= it->second.first + tie && p.triangle < it->second.second.triangle))
               nearest[p.node] = {dist, p};
           }
         for (const auto &[node, dp] : nearest)
