@@ -153,7 +153,17 @@ namespace valvefsi
           double     side;
           const auto last = last_side.find({c.node, c.triangle});
           if (last != last_side.end() && keeps_sides())
-            side = last->second; // a watched pair keeps its side (penalty: d < 0 at rest)
+            {
+              side = last->second; // a watched pair keeps its side (penalty: d < 0 at rest)
+              // unless the node is beside the triangle and behind its plane by more than the
+              // touch distance (a penalty contact at rest penetrates by F / k, far less): it
+              // went round an edge, not through the facet, and is on the other side now
+              double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
+              Eigen::Vector3d n;
+              if (!measure({c.node, c.triangle, side}, s.x, d, w, n) &&
+                  d < -settings.touch_distance)
+                side = -side;
+            }
           else if (c.distance > eps)
             side = 1.;
           else if (c.distance < -eps)
@@ -643,8 +653,12 @@ namespace valvefsi
             const bool inside = measure(p, b.surfaces.x, d, w, n); // d stays NaN: degenerate
             if (!std::isfinite(d) || -d >= settings.search_distance)
               continue;
+            double taper = 1.;
             if (!inside)
               {
+                taper = edge_taper(p, d, n);
+                if (!(taper > 0.))
+                  continue;
                 double sum = 0.;
                 for (double &wk : w)
                   sum += (wk = std::max(0., wk));
@@ -654,7 +668,8 @@ namespace valvefsi
                   wk /= sum;
               }
             const double F0 = nodal_external[p.node];
-            double       F, dF;
+            const double e0 = energy;
+            double F, dF;
             if (d > 0.)
               {
                 // beyond 30 decay lengths F0 / k the force is below 1e-13 F0: such a pair
@@ -672,6 +687,10 @@ namespace valvefsi
                 dF = -k;
                 energy += (F0 > 0. ? F0 * F0 / k : 0.) - F0 * d + 0.5 * k * d * d;
               }
+            // (the derivative of the taper is left out of the tangent)
+            F *= taper;
+            dF *= taper;
+            energy = e0 + taper * (energy - e0);
             // the force F n on the node and -F w_k n on the triangle's vertices, spread over
             // the control vertices of each (one each on the control net); the same
             // coefficients give the tangent
@@ -733,8 +752,10 @@ namespace valvefsi
               continue;
             double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
             Eigen::Vector3d n;
-            measure(p, b.surfaces.x, d, w, n);
-            const double own = std::isfinite(d) ? std::max(0., -d) : 0.;
+            const bool   in_own = measure(p, b.surfaces.x, d, w, n);
+            const double own    = !std::isfinite(d) ? 0. :
+                                  in_own            ? std::max(0., -d) :
+                                                      std::max(0., -d) * edge_taper(p, d, n);
             if (it->second.first > own + margin)
               {
                 p       = pairs[it->second.second];
@@ -759,6 +780,35 @@ namespace valvefsi
       }
 
     private:
+      /**
+       * Factor on the force of a node whose projection onto the plane of its triangle lies
+       * outside the triangle, at in-plane distance s from it: (1 - (s / l)^2)^2, zero beyond
+       * l = search distance / 4. The plane of one facet is not the surface beyond its edges:
+       * on a tight fold a node beside the facet can be far behind that plane without being
+       * behind the surface (the neighbouring facet it does penetrate is taken by revise()).
+       */
+      double
+      edge_taper(const Pair &p, const double d, const Eigen::Vector3d &n) const
+      {
+        const double l = 0.25 * settings.search_distance;
+        const double r = outside_offset(p, b.surfaces.x, d, n) / l;
+        return r >= 1. ? 0. : (1. - r * r) * (1. - r * r);
+      }
+
+      /// In-plane distance from the projection of the node onto the triangle's plane to the
+      /// triangle (0 inside).
+      double
+      outside_offset(const Pair                         &p,
+                     const std::vector<Eigen::Vector3d> &x,
+                     const double                        d,
+                     const Eigen::Vector3d              &n) const
+      {
+        const auto           &t = b.surfaces.triangles[p.triangle];
+        const Eigen::Vector3d q = x[p.node] - d * n; // projection onto the plane
+        double                xi, eta;
+        return (q - closest_point_on_triangle(q, x[t[0]], x[t[1]], x[t[2]], xi, eta)).norm();
+      }
+
       /// Per node the pair of the step: the triangle whose closest point is nearest at the
       /// start of the step (a face, an edge or a vertex of it).
       void

@@ -294,6 +294,17 @@ namespace valvefsi
       limit_stencil = limit_position_stencils(mesh, v2t);
       setup_elements();
       setup_edges();
+      for (const auto &x : settings.point_supports)
+        {
+          PointSupport ps;
+          for (const auto &[w, weight] : limit_stencil[nearest_vertex(x)])
+            if (weight != 0.)
+              {
+                ps.vertices.push_back(w);
+                ps.weights.push_back(weight);
+              }
+          point_supports.push_back(ps);
+        }
       setup_pattern();
       setup_constraints();
       for (const auto &p : settings.point_loads)
@@ -624,6 +635,8 @@ namespace valvefsi
         add(e.vertices);
       for (const auto &p : edge_points)
         add(p.vertices);
+      for (const auto &p : point_supports)
+        add(p.vertices);
       Eigen::VectorXi nnz(n_dofs());
       for (unsigned int w = 0; w < coupled.size(); ++w)
         {
@@ -655,6 +668,8 @@ namespace valvefsi
       for (auto &e : elements)
         e.block_offset = offsets(e.vertices);
       for (auto &p : edge_points)
+        p.block_offset = offsets(p.vertices);
+      for (auto &p : point_supports)
         p.block_offset = offsets(p.vertices);
     }
 
@@ -971,6 +986,27 @@ namespace valvefsi
             if (R_lambda)
               R_lambda->segment<3>(3 * w) -= weight * f;
           }
+
+      // point supports: energy beta/2 |x|^2 of the limit point displacement x = sum w_k u_k
+      const double beta_point = settings.penalty_factor * material->reference_modulus() * h;
+      for (const auto &p : point_supports)
+        {
+          const unsigned int n = p.vertices.size();
+          Eigen::Vector3d    x = Eigen::Vector3d::Zero();
+          for (unsigned int i = 0; i < n; ++i)
+            x += p.weights[i] * u.segment<3>(3 * p.vertices[i]);
+          for (unsigned int i = 0; i < n; ++i)
+            R.segment<3>(3 * p.vertices[i]) += (beta_point * p.weights[i]) * x;
+          if (K)
+            {
+              Eigen::MatrixXd kp = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+              for (unsigned int I = 0; I < n; ++I)
+                for (unsigned int J = 0; J < n; ++J)
+                  kp.block<3, 3>(3 * I, 3 * J).diagonal().setConstant(beta_point * p.weights[I] *
+                                                                      p.weights[J]);
+              add_block_matrix(p.vertices, p.block_offset, kp, values);
+            }
+        }
 
       if (force_scale)
         *force_scale = std::max(internal.norm(), loads.norm());

@@ -262,6 +262,13 @@ namespace valvefsi
                           Anything(),
                           "Boundary ids whose displacement is the function of subsection "
                           "'prescribed displacement' times the load factor.");
+        prm.declare_entry("point supports",
+                          "",
+                          Anything(),
+                          "'x, y, z ; ...': the limit points of the vertices nearest to these "
+                          "reference points keep their position (a penalty spring of 'penalty "
+                          "factor' x E h in each direction; rotation free), e.g. a shell hung "
+                          "from a point.");
         prm.enter_subsection("prescribed displacement");
         dealii::Functions::ParsedFunction<3>::declare_parameters(prm, 3);
         prm.leave_subsection();
@@ -619,6 +626,9 @@ namespace valvefsi
           sup.plane_normal.normalize();
           s.supports.push_back(sup);
         }
+      for (const auto &x : split(prm.get("point supports"), ';'))
+        s.point_supports.push_back(
+          parse_vector(x, (sec + "/boundary conditions/point supports")));
       const auto prescribed =
         parse_ids(prm.get("prescribed"), (sec + "/boundary conditions/prescribed"));
       if (!prescribed.empty())

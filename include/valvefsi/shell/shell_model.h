@@ -78,6 +78,10 @@ namespace valvefsi
         Eigen::Vector3d force;
       };
       std::vector<PointLoad> point_loads;
+
+      /// Point supports: the limit points of the vertices nearest to these reference points
+      /// keep their position (penalty spring alpha E h in every direction).
+      std::vector<Eigen::Vector3d> point_supports;
     };
 
     /**
@@ -300,6 +304,13 @@ namespace valvefsi
       Eigen::SparseMatrix<double> pattern;
       std::vector<std::vector<std::pair<int, double>>> limit_stencil;
       std::vector<std::pair<int, Eigen::Vector3d>>     point_forces; // dof-vertex, force
+      struct PointSupport
+      {
+        std::vector<int>    vertices; // limit stencil of the supported vertex
+        std::vector<double> weights;
+        std::vector<int>    block_offset;
+      };
+      std::vector<PointSupport> point_supports;
       std::vector<std::pair<int, double>>              constraints;
       std::vector<std::pair<int, std::vector<std::pair<int, double>>>> ghost_constraints;
     };
