@@ -93,8 +93,10 @@ namespace valvefsi
      * physical boundary for any mesh, curved or irregular.
      *
      * The energy at a quadrature point depends on the 15 components of a_1, a_2, a_11, a_22, a_12;
-     * its gradient and Hessian w.r.t. them come from hyper-dual numbers, which makes the tangent
-     * exact (quadratic Newton convergence) for every material.
+     * its gradient and Hessian w.r.t. them follow from the material's energy in the six strains
+     * (hyper-dual numbers) and the strains' derivatives (written out, the unit normal by
+     * hyper-dual numbers), which makes the tangent exact (quadratic Newton convergence) for
+     * every material.
      */
     class ShellModel
     {
