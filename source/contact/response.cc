@@ -668,8 +668,7 @@ namespace valvefsi
                   wk /= sum;
               }
             const double F0 = nodal_external[p.node];
-            const double e0 = energy;
-            double F, dF;
+            double       F, dF, E; // force, its derivative in d, stored energy
             if (d > 0.)
               {
                 // beyond 30 decay lengths F0 / k the force is below 1e-13 F0: such a pair
@@ -677,20 +676,21 @@ namespace valvefsi
                 // surfaces) to the tangent
                 if (!(F0 > 0.) || k * d > 30. * F0)
                   continue;
-                F  = F0 * std::exp(-k * d / F0);
-                dF = -k * std::exp(-k * d / F0);
-                energy += F0 * F0 / k * std::exp(-k * d / F0);
+                const double decay = std::exp(-k * d / F0);
+                F                  = F0 * decay;
+                dF                 = -k * decay;
+                E                  = F0 * F0 / k * decay;
               }
             else
               {
                 F  = F0 - k * d;
                 dF = -k;
-                energy += (F0 > 0. ? F0 * F0 / k : 0.) - F0 * d + 0.5 * k * d * d;
+                E  = (F0 > 0. ? F0 * F0 / k : 0.) - F0 * d + 0.5 * k * d * d;
               }
             // (the derivative of the taper is left out of the tangent)
             F *= taper;
             dF *= taper;
-            energy = e0 + taper * (energy - e0);
+            energy += taper * E;
             // the force F n on the node and -F w_k n on the triangle's vertices, spread over
             // the control vertices of each (one each on the control net); the same
             // coefficients give the tangent
@@ -790,23 +790,14 @@ namespace valvefsi
       double
       edge_taper(const Pair &p, const double d, const Eigen::Vector3d &n) const
       {
-        const double l = 0.25 * settings.search_distance;
-        const double r = outside_offset(p, b.surfaces.x, d, n) / l;
-        return r >= 1. ? 0. : (1. - r * r) * (1. - r * r);
-      }
-
-      /// In-plane distance from the projection of the node onto the triangle's plane to the
-      /// triangle (0 inside).
-      double
-      outside_offset(const Pair                         &p,
-                     const std::vector<Eigen::Vector3d> &x,
-                     const double                        d,
-                     const Eigen::Vector3d              &n) const
-      {
         const auto           &t = b.surfaces.triangles[p.triangle];
+        const auto           &x = b.surfaces.x;
         const Eigen::Vector3d q = x[p.node] - d * n; // projection onto the plane
         double                xi, eta;
-        return (q - closest_point_on_triangle(q, x[t[0]], x[t[1]], x[t[2]], xi, eta)).norm();
+        const double          s =
+          (q - closest_point_on_triangle(q, x[t[0]], x[t[1]], x[t[2]], xi, eta)).norm();
+        const double r = s / (0.25 * settings.search_distance);
+        return r >= 1. ? 0. : (1. - r * r) * (1. - r * r);
       }
 
       /// Per node the pair of the step: the triangle whose closest point is nearest at the
