@@ -234,6 +234,30 @@ main()
                   "perturbation = 0; sin(x; 0") +
             "end\n");
     check("bad mesh perturbation", "dyn_perturbation.prm", 2, "mesh/perturbation");
+    write("dyn_restart.prm", dyn + "  set restart file = nowhere.bin\nend\n");
+    check("missing checkpoint", "dyn_restart.prm", 2, "nowhere.bin");
+    write("not_a_checkpoint.bin", "valvefsi\n");
+    write("dyn_garbage.prm", dyn + "  set restart file = not_a_checkpoint.bin\nend\n");
+    check("not a checkpoint", "dyn_garbage.prm", 2, "not a complete shell dynamics checkpoint");
+    // a checkpoint of this scene, then a restart of a scene with another net from it
+    std::filesystem::remove_all("checkpoint_output");
+    write("dyn_checkpoint.prm",
+          replace(dyn,
+                  "set output directory = bad_output",
+                  "set output directory = checkpoint_output") +
+            "  set checkpoint interval = 0.005\nend\n");
+    const auto written = run("dyn_checkpoint.prm");
+    VALVEFSI_CHECK(written.first == 0 &&
+                     std::filesystem::exists("checkpoint_output/checkpoint.bin"),
+                   "a dynamics run with a checkpoint interval must write checkpoint.bin");
+    write(
+      "dyn_other_net.prm",
+      replace(
+        dyn,
+        "set generator = rectangle",
+        "set generator = rectangle\n    subsection rectangle\n      set subdivisions x = 6\n    end") +
+        "  set restart file = checkpoint_output/checkpoint.bin\nend\n");
+    check("checkpoint of another net", "dyn_other_net.prm", 2, "other bodies or nets");
   }
   // a flow that blows up: inviscid limit, a huge time step; the run must stop with status 3
   // and say what happened instead of writing NaN fields

@@ -130,6 +130,28 @@ namespace valvefsi
     }
 
     void
+    ContactResponse::save(CheckpointWriter &out) const
+    {
+      out << std::uint64_t(b.reference.size()) << std::uint64_t(b.surfaces.triangles.size())
+          << std::uint64_t(step_count) << last_side;
+      save_state(out);
+    }
+
+    void
+    ContactResponse::load(CheckpointReader &in)
+    {
+      std::uint64_t nodes = 0, triangles = 0, steps = 0;
+      in >> nodes >> triangles >> steps >> last_side;
+      if (nodes != b.reference.size() || triangles != b.surfaces.triangles.size())
+        throw InputError("checkpoint: its contact surfaces have " + std::to_string(nodes) +
+                         " nodes and " + std::to_string(triangles) + " triangles, this scene's " +
+                         std::to_string(b.reference.size()) + " and " +
+                         std::to_string(b.surfaces.triangles.size()));
+      step_count = steps;
+      load_state(in);
+    }
+
+    void
     ContactResponse::begin_step(const Eigen::VectorXd &u_old, const Eigen::VectorXd &external)
     {
       b.update(u_old);
@@ -604,6 +626,17 @@ namespace valvefsi
       double       energy_debt = 0.; // projection energy no impact could take yet (J)
       unsigned int n_predicted = 0;
       double       step_energy = 0.;
+
+      void
+      save_state(CheckpointWriter &out) const override
+      {
+        out << energy_debt;
+      }
+      void
+      load_state(CheckpointReader &in) override
+      {
+        in >> energy_debt;
+      }
     };
 
     /**
@@ -694,7 +727,7 @@ namespace valvefsi
             // the force F n on the node and -F w_k n on the triangle's vertices, spread over
             // the control vertices of each (one each on the control net); the same
             // coefficients give the tangent
-            const auto  &t       = b.surfaces.triangles[p.triangle];
+            const auto  &t        = b.surfaces.triangles[p.triangle];
             const int    nodes[4] = {p.node, t[0], t[1], t[2]};
             const double g[4]     = {1., -w[0], -w[1], -w[2]};
             coefficient.clear(); // (global dof, weight in the gap), in order of appearance
@@ -731,7 +764,7 @@ namespace valvefsi
         if (step_count != chosen_step)
           choose_pairs();
         b.update(u);
-        const double margin = 2e-3 * settings.search_distance;
+        const double                                  margin = 2e-3 * settings.search_distance;
         std::map<int, std::pair<double, std::size_t>> deepest; // node: (depth, pair index)
         for (std::size_t i = 0; i < pairs.size(); ++i)
           {
@@ -752,10 +785,10 @@ namespace valvefsi
               continue;
             double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
             Eigen::Vector3d n;
-            const bool   in_own = measure(p, b.surfaces.x, d, w, n);
-            const double own    = !std::isfinite(d) ? 0. :
-                                  in_own            ? std::max(0., -d) :
-                                                      std::max(0., -d) * edge_taper(p, d, n);
+            const bool      in_own = measure(p, b.surfaces.x, d, w, n);
+            const double    own    = !std::isfinite(d) ? 0.
+                                     : in_own          ? std::max(0., -d)
+                                                       : std::max(0., -d) * edge_taper(p, d, n);
             if (it->second.first > own + margin)
               {
                 p       = pairs[it->second.second];
@@ -777,6 +810,18 @@ namespace valvefsi
       keeps_sides() const override
       {
         return true;
+      }
+
+    protected:
+      void
+      save_state(CheckpointWriter &out) const override
+      {
+        out << energy;
+      }
+      void
+      load_state(CheckpointReader &in) override
+      {
+        in >> energy;
       }
 
     private:
@@ -807,16 +852,19 @@ namespace valvefsi
       {
         chosen_step = step_count;
         chosen.clear();
-        const double tie = 1e-9 * settings.search_distance;
+        const double                           tie = 1e-9 * settings.search_distance;
         std::map<int, std::pair<double, Pair>> nearest;
         for (const auto &p : pairs)
           {
-            const auto &t = b.surfaces.triangles[p.triangle];
-            double      xi, eta;
-            const double dist =
-              (x_old[p.node] -
-               closest_point_on_triangle(x_old[p.node], x_old[t[0]], x_old[t[1]], x_old[t[2]], xi, eta))
-                .norm();
+            const auto  &t = b.surfaces.triangles[p.triangle];
+            double       xi, eta;
+            const double dist = (x_old[p.node] - closest_point_on_triangle(x_old[p.node],
+                                                                           x_old[t[0]],
+                                                                           x_old[t[1]],
+                                                                           x_old[t[2]],
+                                                                           xi,
+                                                                           eta))
+                                  .norm();
             // ties (symmetric nets give many) go to the lower triangle index, so that
             // rounding does not decide the pair
             const auto it = nearest.find(p.node);

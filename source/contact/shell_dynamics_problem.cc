@@ -1,4 +1,5 @@
 // Problem "shell dynamics": one to three shells in time, with contact between and within them.
+#include <valvefsi/core/checkpoint.h>
 #include <valvefsi/core/csv.h>
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/expression.h>
@@ -111,6 +112,23 @@ namespace valvefsi
                           Integer(1),
                           "Print a progress line every n steps.");
         prm.declare_entry("verbose iterations", "false", Bool(), "Print every Newton residual.");
+        prm.declare_entry("checkpoint interval",
+                          "0",
+                          Double(0.),
+                          "Write the state (displacements, velocities, accelerations, energy "
+                          "sums, contact sides) to checkpoint.bin in the output directory every "
+                          "this much time, after the last step and at a solver failure (the "
+                          "last good state; 0: never). The file is replaced atomically.");
+        prm.declare_entry("restart file",
+                          "",
+                          Anything(),
+                          "Continue from a checkpoint (relative to the parameter file) to 'end "
+                          "time' instead of starting at t = 0. The scene must have the same "
+                          "bodies and nets; time step, damping, contact and solver settings may "
+                          "differ (to study a late phase without repeating the early one). The "
+                          "restarted run writes its own monitor.csv and .pvd series from the "
+                          "restart time on (frame numbers continue) and its checks cover only "
+                          "the restarted part.");
         prm.enter_subsection("checks");
         prm.declare_entry("exact displacement",
                           "",
@@ -192,6 +210,10 @@ namespace valvefsi
         prm.leave_subsection();
       }
 
+      // first and last item of a checkpoint file (a file cut short lacks the last)
+      const std::string checkpoint_tag     = "valvefsi shell dynamics checkpoint 1";
+      const std::string checkpoint_end_tag = "end of checkpoint";
+
       const bool dynamics_parameters_registered =
         ModuleParameters::add("shell dynamics", declare_dynamics_parameters);
 
@@ -242,9 +264,9 @@ namespace valvefsi
         dt       = prm.get_double("time step");
         if (!(dt > 0.) || !(end_time > 0.))
           throw InputError("time integration: 'time step' and 'end time' must be > 0");
-        newmark.beta             = prm.get_double("beta");
-        newmark.gamma            = prm.get_double("gamma");
-        generalized_alpha        = prm.get("scheme") == "generalized-alpha";
+        newmark.beta      = prm.get_double("beta");
+        newmark.gamma     = prm.get_double("gamma");
+        generalized_alpha = prm.get("scheme") == "generalized-alpha";
         if (generalized_alpha)
           {
             const double rho = prm.get_double("spectral radius");
@@ -261,6 +283,13 @@ namespace valvefsi
         monitor_every            = prm.get_integer("monitor every");
         progress_every           = prm.get_integer("progress every");
         verbose                  = prm.get_bool("verbose iterations");
+        checkpoint_interval      = prm.get_double("checkpoint interval");
+        if (!prm.get("restart file").empty())
+          {
+            restart_file = scene_file(prm.get("restart file"));
+            if (!std::filesystem::is_regular_file(restart_file))
+              throw InputError("time integration/restart file: no file '" + restart_file + "'");
+          }
         if (!prm.get("load curve file").empty())
           {
             const std::string file = scene_file(prm.get("load curve file"));
@@ -350,6 +379,38 @@ namespace valvefsi
           }
         free_edge_id = prm.get_integer("free edge");
         prm.leave_subsection();
+
+        if (!restart_file.empty())
+          {
+            // read and check the checkpoint now, before anything is written
+            std::ifstream      f(restart_file, std::ios::binary);
+            std::ostringstream buffer;
+            buffer << f.rdbuf();
+            restart_data           = buffer.str();
+            const std::string what = "time integration/restart file: '" + restart_file + "' ";
+            if (restart_data.size() < checkpoint_end_tag.size() ||
+                restart_data.compare(restart_data.size() - checkpoint_end_tag.size(),
+                                     checkpoint_end_tag.size(),
+                                     checkpoint_end_tag) != 0)
+              throw InputError(what + "is not a complete shell dynamics checkpoint");
+            std::istringstream         in(restart_data);
+            CheckpointReader           r(in, restart_file);
+            std::string                tag;
+            std::vector<std::uint64_t> sizes, here;
+            r >> tag;
+            if (tag != checkpoint_tag)
+              throw InputError(what + "is not a shell dynamics checkpoint of this version");
+            r >> sizes;
+            for (const auto &m : models)
+              here.push_back(m->n_dofs());
+            if (sizes != here)
+              throw InputError(what + "holds other bodies or nets than this scene (" +
+                               std::to_string(sizes.size()) + " bodies with " +
+                               std::to_string(std::accumulate(sizes.begin(), sizes.end(), 0ul)) +
+                               " unknowns; here " + std::to_string(here.size()) + " with " +
+                               std::to_string(std::accumulate(here.begin(), here.end(), 0ul)) +
+                               ")");
+          }
       }
 
       void
@@ -374,12 +435,14 @@ namespace valvefsi
       std::string                                     exact_text;
       shell::NewmarkSettings                          newmark;
       double                                          end_time = 1., dt = 1e-3;
-      unsigned int                                    max_cuts        = 4;
-      double                                          max_travel      = 0.5;
+      unsigned int                                    max_cuts          = 4;
+      double                                          max_travel        = 0.5;
       bool                                            generalized_alpha = false;
-      double                                          output_interval = 0.;
+      double                                          output_interval   = 0.;
       unsigned int                                    monitor_every = 1, progress_every = 100;
-      bool                                            verbose = false;
+      bool                                            verbose             = false;
+      double                                          checkpoint_interval = 0.;
+      std::string                                     restart_file, restart_data;
       std::function<double(double)>                   load_curve;
       std::string                                     load_curve_text;
       double      energy_tolerance = 0., penetration_tolerance = 0., rest_tolerance = 0.;
@@ -389,7 +452,7 @@ namespace valvefsi
       std::unique_ptr<ContactResponse> response;
       ContactSettings                  contact_settings;
       bool                             limit_surface_contact = false;
-      int                              free_edge_id = -1;
+      int                              free_edge_id          = -1;
 
       /// Area-weighted mean major and minor principal strains per region (triangle tag % 10)
       /// of every body whose mesh has tags: (body, region) -> (major, minor, area).
@@ -465,13 +528,13 @@ namespace valvefsi
           // (each vertex once: a limit point is a stencil sum, and vertices share triangles)
           std::vector<Eigen::Vector3d> position(mesh.n_vertices());
           std::vector<char>            known(mesh.n_vertices(), 0);
-          auto                         x = [&](int v) -> const Eigen::Vector3d & {
+          auto                         x = [&](int v) -> const Eigen::Vector3d                         &{
             if (!known[v])
               {
-                position[v] = limit_surface_contact ?
-                                models[b]->limit_point(v, ub) :
-                                Eigen::Vector3d(mesh.vertices[v] + ub.segment<3>(3 * v));
-                known[v] = 1;
+                position[v] = limit_surface_contact
+                                                        ? models[b]->limit_point(v, ub)
+                                                        : Eigen::Vector3d(mesh.vertices[v] + ub.segment<3>(3 * v));
+                known[v]    = 1;
               }
             return position[v];
           };
@@ -516,9 +579,9 @@ namespace valvefsi
                                               double                     &mean_edge) const
     {
       ContactBodies cb;
-      cb.limit_surface = limit_surface_contact;
-      double        edge_sum = 0.;
-      unsigned int  n_edges  = 0;
+      cb.limit_surface      = limit_surface_contact;
+      double       edge_sum = 0.;
+      unsigned int n_edges  = 0;
       for (unsigned int b = 0; b < models.size(); ++b)
         {
           const auto           &mesh = models[b]->get_mesh();
@@ -531,10 +594,10 @@ namespace valvefsi
           for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
             if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
               {
-                node_of[v] = cb.reference.size();
-                const Eigen::Vector3d X = limit_surface_contact ?
-                                            models[b]->limit_point(v, Eigen::VectorXd()) :
-                                            Eigen::Vector3d(mesh.vertices[v]);
+                node_of[v]              = cb.reference.size();
+                const Eigen::Vector3d X = limit_surface_contact
+                                            ? models[b]->limit_point(v, Eigen::VectorXd())
+                                            : Eigen::Vector3d(mesh.vertices[v]);
                 cb.reference.push_back(X);
                 cb.surfaces.x.push_back(X);
                 // on the control net the node is its vertex (which projections may move even
@@ -636,10 +699,10 @@ namespace valvefsi
         }
       shell::NewmarkSolver solver(bodies, mass, damping, newmark);
       out << "  unknowns: " << solver.n_dofs() << ", dt = " << dt << ", end time " << end_time
-          << (generalized_alpha ? ", generalized-alpha: alpha_m = " +
-                                    std::to_string(newmark.alpha_m) +
-                                    ", alpha_f = " + std::to_string(newmark.alpha_f) + "," :
-                                  ", Newmark")
+          << (generalized_alpha
+                ? ", generalized-alpha: alpha_m = " + std::to_string(newmark.alpha_m) +
+                    ", alpha_f = " + std::to_string(newmark.alpha_f) + ","
+                : ", Newmark")
           << " beta = " << newmark.beta << ", gamma = " << newmark.gamma
           << ", load curve: " << load_curve_text << std::endl;
 
@@ -660,8 +723,7 @@ namespace valvefsi
           out << "  contact: " << response_name << ", "
               << (contact_settings.self_contact ? "with" : "without") << " self-contact, "
               << (contact_settings.two_sided ? "two-sided" : "outer side")
-              << (limit_surface_contact ? ", on the limit surfaces" : "")
-              << ", search distance "
+              << (limit_surface_contact ? ", on the limit surfaces" : "") << ", search distance "
               << contact_settings.search_distance << ", touch distance "
               << contact_settings.touch_distance << std::endl;
         }
@@ -758,14 +820,86 @@ namespace valvefsi
         Eigen::VectorXd R;
         solver.static_forces(s.u, load_curve(0.), R, &F_ext);
       }
-      double            W_ext = 0., W_damp = 0., W_contact = 0.;
-      double            E0    = solver.kinetic_energy(s.v) + solver.strain_energy(s.u);
-      double            E_ref = std::abs(E0), max_drift = 0., max_kinetic = 0., kinetic = 0.;
-      double            max_pen_after = 0., max_pen_before = 0.;
-      unsigned int      step = 0, total_newton = 0, cuts = 0, travel_cuts = 0, revisions = 0;
+      double             W_ext = 0., W_damp = 0., W_contact = 0.;
+      double             E0    = solver.kinetic_energy(s.v) + solver.strain_energy(s.u);
+      double             E_ref = std::abs(E0), max_drift = 0., max_kinetic = 0., kinetic = 0.;
+      double             max_pen_after = 0., max_pen_before = 0.;
+      unsigned int       step = 0, total_newton = 0, cuts = 0, travel_cuts = 0, revisions = 0;
       const unsigned int max_revisions = 4; // re-solves of one step with revised contact pairs
-      ContactStatistics stats;
-      bool              warned_search = false;
+      ContactStatistics  stats;
+      bool               warned_search = false;
+      double             next_output   = output_interval;
+
+      // checkpoint: the state at the end of a step and the running sums of the summary
+      auto save_checkpoint = [&]() {
+        const std::string file = context.output_directory + "/checkpoint.bin";
+        {
+          std::ofstream              f(file + ".part", std::ios::binary);
+          CheckpointWriter           w(f);
+          std::vector<std::uint64_t> sizes;
+          for (const auto &m : models)
+            sizes.push_back(m->n_dofs());
+          w << checkpoint_tag << sizes << t << std::uint64_t(step) << std::uint64_t(frame)
+            << next_output << s.u << s.v << s.a << F_ext << W_ext << W_damp << W_contact << E0
+            << E_ref << max_drift << max_kinetic << max_pen_before << max_pen_after
+            << std::uint64_t(total_newton) << std::uint64_t(cuts) << std::uint64_t(travel_cuts)
+            << std::uint64_t(revisions) << response_name << std::uint64_t(stats.candidates)
+            << std::uint64_t(stats.active) << std::uint64_t(stats.corrected)
+            << std::uint64_t(stats.predicted) << stats.area << stats.area_current
+            << stats.max_penetration << stats.max_penetration_after << stats.energy_change
+            << stats.body_area;
+          if (response)
+            response->save(w);
+          w << checkpoint_end_tag;
+          if (!f)
+            throw std::runtime_error("cannot write the checkpoint " + file + ".part");
+        }
+        std::filesystem::rename(file + ".part", file);
+      };
+      if (!restart_file.empty())
+        {
+          // header and end checked by the constructor
+          std::istringstream         f(restart_data);
+          CheckpointReader           r(f, restart_file);
+          std::string                tag, name;
+          std::vector<std::uint64_t> sizes;
+          std::uint64_t              n_step, n_frame, n_newton, n_cuts, n_travel, n_revisions;
+          std::uint64_t              n_candidates, n_active, n_corrected, n_predicted;
+          r >> tag >> sizes >> t >> n_step >> n_frame >> next_output >> s.u >> s.v >> s.a >>
+            F_ext >> W_ext >> W_damp >> W_contact >> E0 >> E_ref >> max_drift >> max_kinetic >>
+            max_pen_before >> max_pen_after >> n_newton >> n_cuts >> n_travel >> n_revisions >>
+            name >> n_candidates >> n_active >> n_corrected >> n_predicted >> stats.area >>
+            stats.area_current >> stats.max_penetration >> stats.max_penetration_after >>
+            stats.energy_change >> stats.body_area;
+          stats.candidates = n_candidates;
+          stats.active     = n_active;
+          stats.corrected  = n_corrected;
+          stats.predicted  = n_predicted;
+          if (name != response_name)
+            throw InputError("time integration/restart file: '" + restart_file +
+                             "' was written with contact response '" + name +
+                             "', this scene has '" + response_name + "'");
+          if (response)
+            response->load(r);
+          r >> tag;
+          if (tag != checkpoint_end_tag)
+            throw InputError("time integration/restart file: '" + restart_file +
+                             "' is corrupt (its parts do not add up)");
+          step         = n_step;
+          frame        = n_frame;
+          total_newton = n_newton;
+          cuts         = n_cuts;
+          travel_cuts  = n_travel;
+          revisions    = n_revisions;
+          if (output_interval > 0.)
+            next_output = std::max(next_output, t + 0.5 * output_interval);
+          solver.accept(s.u);
+          out << "  restart from " << restart_file << " at t = " << t << " (step " << step << ")"
+              << std::endl;
+        }
+      const double       restart_time    = t;
+      const unsigned int restart_step    = step;
+      double             next_checkpoint = t + checkpoint_interval;
 
       auto monitor_row = [&](const unsigned int iterations) {
         std::vector<double> row = {t, double(step), double(iterations), load_curve(t)};
@@ -823,8 +957,7 @@ namespace valvefsi
 
       monitor_row(0);
       sample_exact();
-      write_surfaces(0.);
-      double next_output = output_interval;
+      write_surfaces(t);
 
       // one step of size h from the current state, halved on failure
       std::function<void(double, unsigned int, unsigned int &)> advance =
@@ -853,8 +986,14 @@ namespace valvefsi
           bool                      ok    = false;
           for (unsigned int revision = 0;; ++revision)
             {
-              ok = solver.step(
-                s, h, lambda, coupling, report, verbose ? &out : nullptr, &F_ext, load_curve(t));
+              ok = solver.step(s,
+                               h,
+                               lambda,
+                               coupling,
+                               report,
+                               verbose ? &out : nullptr,
+                               &F_ext,
+                               load_curve(t));
               // the response may choose other pairs for the converged state (penalty: a node
               // that ended behind a triangle other than its own); then solve the step again
               if (!ok || !response || revision >= max_revisions || !response->revise(s.u))
@@ -948,10 +1087,15 @@ namespace valvefsi
           t += h;
         };
 
-      const unsigned int n_steps = std::max(1., std::round(end_time / dt));
-      if (std::abs(n_steps * dt - end_time) > 1e-9 * end_time)
-        out << "  note: end time " << end_time << " is not a multiple of dt; running " << n_steps
-            << " steps to t = " << n_steps * dt << std::endl;
+      if (!(end_time > restart_time + 0.5 * dt))
+        throw InputError("time integration: the restart time " + std::to_string(restart_time) +
+                         " is not before the end time " + std::to_string(end_time));
+      const unsigned int n_steps =
+        restart_step + std::max(1., std::round((end_time - restart_time) / dt));
+      if (std::abs(restart_time + (n_steps - restart_step) * dt - end_time) > 1e-9 * end_time)
+        out << "  note: end time " << end_time << " is not a multiple of dt; running "
+            << n_steps - restart_step
+            << " steps to t = " << restart_time + (n_steps - restart_step) * dt << std::endl;
       while (step < n_steps)
         {
           unsigned int iterations = 0;
@@ -963,6 +1107,8 @@ namespace valvefsi
             {
               // keep what was written and put the last good state on disk
               write_surfaces(t);
+              if (checkpoint_interval > 0.)
+                save_checkpoint();
               throw;
             }
           ++step;
@@ -982,7 +1128,7 @@ namespace valvefsi
                   const double el =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                   line << "  newton " << iterations << "  wall " << std::setprecision(3) << el
-                       << " s  ETA " << el * (n_steps - step) / step << " s";
+                       << " s  ETA " << el * (n_steps - step) / (step - restart_step) << " s";
                 }
               out << line.str() << std::endl;
             }
@@ -990,6 +1136,11 @@ namespace valvefsi
             {
               write_surfaces(t);
               next_output += output_interval;
+            }
+          if (checkpoint_interval > 0. && (t >= next_checkpoint - 1e-9 * dt || step == n_steps))
+            {
+              save_checkpoint();
+              next_checkpoint += checkpoint_interval;
             }
         }
       if (output_interval == 0. || frame == 0 || pvds.empty())
@@ -1107,8 +1258,9 @@ namespace valvefsi
                   << "\nwall time: " << el << " s\n";
           out << "  " << step << " steps, " << total_newton << " Newton iterations, " << cuts
               << " step cuts (+" << travel_cuts << " for the travel limit), " << revisions
-              << " steps solved again with revised contact pairs, wall time " << std::setprecision(4) << el << " s, " << n_written
-              << " surfaces written to " << context.output_directory << std::endl;
+              << " steps solved again with revised contact pairs, wall time "
+              << std::setprecision(4) << el << " s, " << n_written << " surfaces written to "
+              << context.output_directory << std::endl;
         }
       write_file_atomically(context.output_directory + "/summary.txt", summary.str());
       if (!failures.empty())

@@ -3,6 +3,7 @@
 #ifndef valvefsi_contact_response_h
 #define valvefsi_contact_response_h
 
+#include <valvefsi/core/checkpoint.h>
 #include <valvefsi/core/registry.h>
 
 #include <valvefsi/contact/detection.h>
@@ -181,7 +182,22 @@ namespace valvefsi
         return false;
       }
 
+      /// Checkpoint of what carries from step to step (the sides of watched pairs, the step
+      /// count and the response's own state); load() expects the same bodies.
+      void
+      save(CheckpointWriter &out) const;
+      void
+      load(CheckpointReader &in);
+
     protected:
+      /// The response's own part of a checkpoint (default: none).
+      virtual void
+      save_state(CheckpointWriter &) const
+      {}
+      virtual void
+      load_state(CheckpointReader &)
+      {}
+
       virtual bool
       correct(Eigen::VectorXd &u, Eigen::VectorXd &v, Eigen::VectorXd &a, ContactStatistics &stats);
 
