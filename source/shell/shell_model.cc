@@ -19,7 +19,7 @@ namespace valvefsi
   {
     namespace
     {
-      using HD9  = HyperDual<9>;
+      using HD9 = HyperDual<9>;
 
       // quadrature on the parameter triangle {xi1, xi2 >= 0, xi1 + xi2 <= 1}, weights sum to 1/2
       std::vector<std::pair<Eigen::Vector2d, double>>
@@ -175,10 +175,10 @@ namespace valvefsi
           const auto &A = q.A;
           const auto &T = q.T;
           R << T[0][0] * T[0][0], T[0][1] * T[0][1], 2 * T[0][0] * T[0][1], //
-            T[1][0] * T[1][0], T[1][1] * T[1][1], 2 * T[1][0] * T[1][1],     //
+            T[1][0] * T[1][0], T[1][1] * T[1][1], 2 * T[1][0] * T[1][1],    //
             T[0][0] * T[1][0], T[0][1] * T[1][1], T[0][0] * T[1][1] + T[0][1] * T[1][0];
           // curvilinear strains (11, 22, 12) and their gradients
-          Eigen::Vector3d                e, k;
+          Eigen::Vector3d              e, k;
           Eigen::Matrix<double, 3, 15> ge = Eigen::Matrix<double, 3, 15>::Zero(), gk = ge;
           e[0] = d[0].dot(A[0]) + (0.5 * nl) * d[0].dot(d[0]);
           e[1] = d[1].dot(A[1]) + (0.5 * nl) * d[1].dot(d[1]);
@@ -208,8 +208,8 @@ namespace valvefsi
           for (int b = 0; b < 3; ++b)
             {
               // K_b = -(u_b.a3 + A_b.(a3 - A3)), b = 11, 22, 12
-              k[b]                         = -(d[2 + b].dot(a3) + A[2 + b].dot(da3_v));
-              c_ab[b]                      = nl * d[2 + b] + A[2 + b];
+              k[b]                           = -(d[2 + b].dot(a3) + A[2 + b].dot(da3_v));
+              c_ab[b]                        = nl * d[2 + b] + A[2 + b];
               gk.block<1, 3>(b, 3 * (2 + b)) = -a3.transpose();
               gk.block<1, 6>(b, 0)           = -(c_ab[b].transpose() * J);
             }
@@ -660,8 +660,7 @@ namespace valvefsi
           {
             const auto &c = coupled[vs[J]];
             for (unsigned int I = 0; I < vs.size(); ++I)
-              r[I * vs.size() + J] =
-                3 * (std::lower_bound(c.begin(), c.end(), vs[I]) - c.begin());
+              r[I * vs.size() + J] = 3 * (std::lower_bound(c.begin(), c.end(), vs[I]) - c.begin());
           }
         return r;
       };
@@ -716,169 +715,183 @@ namespace valvefsi
       double *const values = K ? K->valuePtr() : nullptr;
       const double  h      = settings.thickness;
 
-      // elements: in parallel, each thread sums into its own vectors and triplets
+      // elements: a fixed number of lanes, each a contiguous range of elements summed into
+      // its own vectors and matrix values, merged in lane order; threads take whole lanes.
+      // The sums are then the same for any number of threads (with one partial sum per
+      // thread, a run on 1 and on 2 threads differed in the last digit, which a chaotic
+      // collapse such as the hemisphere's folding amplifies).
       const bool  want_lambda = R_lambda != nullptr;
       std::string failure;
-#pragma omp parallel
+      const int   n_lanes = std::min<std::size_t>(4, std::max<std::size_t>(1, elements.size()));
+      struct Lane
       {
-        Eigen::VectorXd R_t = Eigen::VectorXd::Zero(n_dofs()), Rl_t, internal_t, loads_t;
-        if (want_lambda)
-          Rl_t.setZero(n_dofs());
-        if (force_scale)
-          {
-            internal_t.setZero(n_dofs());
-            loads_t.setZero(n_dofs());
-          }
-        std::vector<double> values_t(K ? pattern.nonZeros() : 0, 0.);
-#pragma omp for schedule(static)
-        for (std::size_t k = 0; k < elements.size(); ++k)
-          {
-            try
-              {
-                const auto        &e  = elements[k];
-                const unsigned int n  = e.vertices.size();
-                Eigen::VectorXd    re = Eigen::VectorXd::Zero(3 * n);
-                Eigen::MatrixXd    ke;
-                if (K)
-                  ke.setZero(3 * n, 3 * n);
-                for (const auto &q : e.qp)
-                  {
-                    // displacement derivatives d_j; current surface derivatives a_j = A_j + d_j
-                    Eigen::Vector3d d[5], a[5];
-                    for (auto &x : d)
-                      x.setZero();
-                    for (unsigned int i = 0; i < n; ++i)
-                      {
-                        const auto ui = u.segment<3>(3 * e.vertices[i]);
-                        for (int j = 0; j < 5; ++j)
-                          d[j] += q.shape[i][j + 1] * ui;
-                      }
-                    for (int j = 0; j < 5; ++j)
-                      a[j] = q.A[j] + d[j];
-                    // strains and their derivatives in the 15 surface derivatives
-                    const StrainJet jet(d, q, settings.linear_kinematics);
-                    std::array<Material::Number, 6> m;
-                    for (int i = 0; i < 6; ++i)
-                      m[i] = Material::Number::variable(i, jet.value[i]);
-                    const Material::Number W = material->energy(m, h) * q.modulus;
-                    // chain rule: dW/da = S^T g, d2W/da2 = S^T H S + sum_i g_i d2s_i/da2
-                    const Eigen::Matrix<double, 6, 15> &S = jet.S;
-                    const Eigen::Matrix<double, 15, 1> grad = S.transpose() * W.g;
-                    for (unsigned int i = 0; i < n; ++i)
+        Eigen::VectorXd     R, Rl, internal, loads;
+        std::vector<double> values;
+      };
+      std::vector<Lane> lanes(n_lanes);
+#pragma omp parallel for schedule(dynamic, 1)
+      for (int l = 0; l < n_lanes; ++l)
+        {
+          Lane &lane = lanes[l];
+          lane.R.setZero(n_dofs());
+          if (want_lambda)
+            lane.Rl.setZero(n_dofs());
+          if (force_scale)
+            {
+              lane.internal.setZero(n_dofs());
+              lane.loads.setZero(n_dofs());
+            }
+          lane.values.assign(K ? pattern.nonZeros() : 0, 0.);
+          Eigen::VectorXd &R_t = lane.R, &Rl_t = lane.Rl, &internal_t = lane.internal,
+                          &loads_t      = lane.loads;
+          std::vector<double> &values_t = lane.values;
+          const std::size_t    first    = elements.size() * l / n_lanes;
+          const std::size_t    last     = elements.size() * (l + 1) / n_lanes;
+          for (std::size_t k = first; k < last; ++k)
+            {
+              try
+                {
+                  const auto        &e  = elements[k];
+                  const unsigned int n  = e.vertices.size();
+                  Eigen::VectorXd    re = Eigen::VectorXd::Zero(3 * n);
+                  Eigen::MatrixXd    ke;
+                  if (K)
+                    ke.setZero(3 * n, 3 * n);
+                  for (const auto &q : e.qp)
+                    {
+                      // displacement derivatives d_j; current surface derivatives a_j = A_j + d_j
+                      Eigen::Vector3d d[5], a[5];
+                      for (auto &x : d)
+                        x.setZero();
+                      for (unsigned int i = 0; i < n; ++i)
+                        {
+                          const auto ui = u.segment<3>(3 * e.vertices[i]);
+                          for (int j = 0; j < 5; ++j)
+                            d[j] += q.shape[i][j + 1] * ui;
+                        }
                       for (int j = 0; j < 5; ++j)
-                        {
-                          re.segment<3>(3 * i) +=
-                            (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
-                          if (force_scale)
-                            internal_t.segment<3>(3 * e.vertices[i]) +=
+                        a[j] = q.A[j] + d[j];
+                      // strains and their derivatives in the 15 surface derivatives
+                      const StrainJet                 jet(d, q, settings.linear_kinematics);
+                      std::array<Material::Number, 6> m;
+                      for (int i = 0; i < 6; ++i)
+                        m[i] = Material::Number::variable(i, jet.value[i]);
+                      const Material::Number W = material->energy(m, h) * q.modulus;
+                      // chain rule: dW/da = S^T g, d2W/da2 = S^T H S + sum_i g_i d2s_i/da2
+                      const Eigen::Matrix<double, 6, 15> &S    = jet.S;
+                      const Eigen::Matrix<double, 15, 1>  grad = S.transpose() * W.g;
+                      for (unsigned int i = 0; i < n; ++i)
+                        for (int j = 0; j < 5; ++j)
+                          {
+                            re.segment<3>(3 * i) +=
                               (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
-                        }
+                            if (force_scale)
+                              internal_t.segment<3>(3 * e.vertices[i]) +=
+                                (q.jxw * q.shape[i][j + 1]) * grad.segment<3>(3 * j);
+                          }
 
-                    // follower pressure p a3 da = p (a1 x a2) dxi
-                    const Eigen::Vector3d n12 = a[0].cross(a[1]);
-                    if (settings.pressure != 0.)
-                      for (unsigned int i = 0; i < n; ++i)
-                        {
-                          const Eigen::Vector3d f =
-                            (q.weight * settings.pressure * q.shape[i][0]) * n12;
-                          re.segment<3>(3 * i) -= lambda * f;
-                          if (force_scale)
-                            loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
-                          if (want_lambda)
-                            Rl_t.segment<3>(3 * e.vertices[i]) -= f;
-                        }
-                    if (settings.body_force.squaredNorm() > 0.)
-                      for (unsigned int i = 0; i < n; ++i)
-                        {
-                          const Eigen::Vector3d f =
-                            (q.jxw * h * q.shape[i][0]) * settings.body_force;
-                          re.segment<3>(3 * i) -= lambda * f;
-                          if (force_scale)
-                            loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
-                          if (want_lambda)
-                            Rl_t.segment<3>(3 * e.vertices[i]) -= f;
-                        }
+                      // follower pressure p a3 da = p (a1 x a2) dxi
+                      const Eigen::Vector3d n12 = a[0].cross(a[1]);
+                      if (settings.pressure != 0.)
+                        for (unsigned int i = 0; i < n; ++i)
+                          {
+                            const Eigen::Vector3d f =
+                              (q.weight * settings.pressure * q.shape[i][0]) * n12;
+                            re.segment<3>(3 * i) -= lambda * f;
+                            if (force_scale)
+                              loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
+                            if (want_lambda)
+                              Rl_t.segment<3>(3 * e.vertices[i]) -= f;
+                          }
+                      if (settings.body_force.squaredNorm() > 0.)
+                        for (unsigned int i = 0; i < n; ++i)
+                          {
+                            const Eigen::Vector3d f =
+                              (q.jxw * h * q.shape[i][0]) * settings.body_force;
+                            re.segment<3>(3 * i) -= lambda * f;
+                            if (force_scale)
+                              loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
+                            if (want_lambda)
+                              Rl_t.segment<3>(3 * e.vertices[i]) -= f;
+                          }
 
-                    if (settings.surface_load)
-                      for (unsigned int i = 0; i < n; ++i)
-                        {
-                          const Eigen::Vector3d f = (q.jxw * q.shape[i][0]) * q.load;
-                          re.segment<3>(3 * i) -= lambda * f;
-                          if (force_scale)
-                            loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
-                          if (want_lambda)
-                            Rl_t.segment<3>(3 * e.vertices[i]) -= f;
-                        }
+                      if (settings.surface_load)
+                        for (unsigned int i = 0; i < n; ++i)
+                          {
+                            const Eigen::Vector3d f = (q.jxw * q.shape[i][0]) * q.load;
+                            re.segment<3>(3 * i) -= lambda * f;
+                            if (force_scale)
+                              loads_t.segment<3>(3 * e.vertices[i]) += lambda * f;
+                            if (want_lambda)
+                              Rl_t.segment<3>(3 * e.vertices[i]) -= f;
+                          }
 
-                    if (!K)
-                      continue;
-                    Eigen::Matrix<double, 15, 15> H =
-                      S.transpose() * W.h * S + jet.weighted_hessian(W.g);
-                    H *= q.jxw;
-                    // M_J = sum_t D_Jt H(:, 3t..3t+2)
-                    std::vector<Eigen::Matrix<double, 15, 3>> M(n);
-                    for (unsigned int J = 0; J < n; ++J)
-                      {
-                        M[J].setZero();
-                        for (int t = 0; t < 5; ++t)
-                          M[J] += q.shape[J][t + 1] * H.block<15, 3>(0, 3 * t);
-                      }
-                    for (unsigned int I = 0; I < n; ++I)
+                      if (!K)
+                        continue;
+                      Eigen::Matrix<double, 15, 15> H =
+                        S.transpose() * W.h * S + jet.weighted_hessian(W.g);
+                      H *= q.jxw;
+                      // M_J = sum_t D_Jt H(:, 3t..3t+2)
+                      std::vector<Eigen::Matrix<double, 15, 3>> M(n);
                       for (unsigned int J = 0; J < n; ++J)
                         {
-                          Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+                          M[J].setZero();
                           for (int t = 0; t < 5; ++t)
-                            k += q.shape[I][t + 1] * M[J].block<3, 3>(3 * t, 0);
-                          ke.block<3, 3>(3 * I, 3 * J) += k;
+                            M[J] += q.shape[J][t + 1] * H.block<15, 3>(0, 3 * t);
                         }
-                    if (settings.pressure != 0.)
-                      {
-                        // d(a1 x a2) = da1 x a2 + a1 x da2; [v]_x w = v x w
-                        auto skew = [](const Eigen::Vector3d &v) {
-                          Eigen::Matrix3d m;
-                          m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
-                          return m;
-                        };
-                        const Eigen::Matrix3d S1 = -skew(a[1]); // da1 x a2 = -[a2]_x da1
-                        const Eigen::Matrix3d S2 = skew(a[0]);  // a1 x da2 = [a1]_x da2
-                        const double          c  = lambda * q.weight * settings.pressure;
-                        for (unsigned int I = 0; I < n; ++I)
-                          for (unsigned int J = 0; J < n; ++J)
-                            ke.block<3, 3>(3 * I, 3 * J) -=
-                              (c * q.shape[I][0]) * (q.shape[J][1] * S1 + q.shape[J][2] * S2);
-                      }
-                  }
-                for (unsigned int i = 0; i < n; ++i)
-                  R_t.segment<3>(3 * e.vertices[i]) += re.segment<3>(3 * i);
-                if (K)
-                  add_block_matrix(e.vertices, e.block_offset, ke, values_t.data());
-              }
-            catch (const std::exception &e)
-              {
-                // an exception must not leave the parallel region: keep the first, throw later
-#pragma omp             critical(valvefsi_shell_assembly_failure)
-                if (failure.empty())
-                  failure = e.what();
-              }
-          }
-                    // merge in thread order: the sums do not depend on timing
-                    const int n_threads = omp_get_num_threads();
-#pragma omp for ordered schedule(static, 1)
-        for (int t = 0; t < n_threads; ++t)
-#pragma omp ordered
-          {
-            R += R_t;
-            if (want_lambda)
-              *R_lambda += Rl_t;
-            if (force_scale)
-              {
-                internal += internal_t;
-                loads += loads_t;
-              }
-            for (std::size_t i = 0; i < values_t.size(); ++i)
-              values[i] += values_t[i];
-          }
-      }
+                      for (unsigned int I = 0; I < n; ++I)
+                        for (unsigned int J = 0; J < n; ++J)
+                          {
+                            Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+                            for (int t = 0; t < 5; ++t)
+                              k += q.shape[I][t + 1] * M[J].block<3, 3>(3 * t, 0);
+                            ke.block<3, 3>(3 * I, 3 * J) += k;
+                          }
+                      if (settings.pressure != 0.)
+                        {
+                          // d(a1 x a2) = da1 x a2 + a1 x da2; [v]_x w = v x w
+                          auto skew = [](const Eigen::Vector3d &v) {
+                            Eigen::Matrix3d m;
+                            m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
+                            return m;
+                          };
+                          const Eigen::Matrix3d S1 = -skew(a[1]); // da1 x a2 = -[a2]_x da1
+                          const Eigen::Matrix3d S2 = skew(a[0]);  // a1 x da2 = [a1]_x da2
+                          const double          c  = lambda * q.weight * settings.pressure;
+                          for (unsigned int I = 0; I < n; ++I)
+                            for (unsigned int J = 0; J < n; ++J)
+                              ke.block<3, 3>(3 * I, 3 * J) -=
+                                (c * q.shape[I][0]) * (q.shape[J][1] * S1 + q.shape[J][2] * S2);
+                        }
+                    }
+                  for (unsigned int i = 0; i < n; ++i)
+                    R_t.segment<3>(3 * e.vertices[i]) += re.segment<3>(3 * i);
+                  if (K)
+                    add_block_matrix(e.vertices, e.block_offset, ke, values_t.data());
+                }
+              catch (const std::exception &e)
+                {
+                  // an exception must not leave the parallel region: keep the first, throw later
+#pragma omp critical(valvefsi_shell_assembly_failure)
+                  if (failure.empty())
+                    failure = e.what();
+                }
+            }
+        }
+      // merge in lane order: the sums depend neither on timing nor on the thread count
+      for (const auto &lane : lanes)
+        {
+          R += lane.R;
+          if (want_lambda)
+            *R_lambda += lane.Rl;
+          if (force_scale)
+            {
+              internal += lane.internal;
+              loads += lane.loads;
+            }
+          for (std::size_t i = 0; i < lane.values.size(); ++i)
+            values[i] += lane.values[i];
+        }
 
       if (!failure.empty())
         throw SolverError(failure);
@@ -1002,8 +1015,9 @@ namespace valvefsi
               Eigen::MatrixXd kp = Eigen::MatrixXd::Zero(3 * n, 3 * n);
               for (unsigned int I = 0; I < n; ++I)
                 for (unsigned int J = 0; J < n; ++J)
-                  kp.block<3, 3>(3 * I, 3 * J).diagonal().setConstant(beta_point * p.weights[I] *
-                                                                      p.weights[J]);
+                  kp.block<3, 3>(3 * I, 3 * J)
+                    .diagonal()
+                    .setConstant(beta_point * p.weights[I] * p.weights[J]);
               add_block_matrix(p.vertices, p.block_offset, kp, values);
             }
         }

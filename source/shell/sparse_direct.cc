@@ -5,6 +5,8 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
 
+#include <dlfcn.h>
+
 namespace valvefsi
 {
   namespace shell
@@ -16,9 +18,36 @@ namespace valvefsi
       bool lu_analyzed = false, llt_analyzed = false, use_llt = false;
     };
 
+    namespace
+    {
+      /**
+       * CHOLMOD's supernodal factorisation calls BLAS; the threaded OpenBLAS splits its sums by
+       * the thread count, so a shell solved on 1 and on 2 threads differed in the last digits,
+       * which a chaotic motion (a buckling collapse with contact) amplifies into another
+       * state. The shell's matrices are small (supernodes of tens of columns), where BLAS
+       * threads gain little: run BLAS on one thread when OpenBLAS is the BLAS in use, so
+       * that results do not depend on the machine's core count. (The element assembly runs
+       * on OpenMP threads in fixed lanes, see ShellModel.)
+       */
+      void
+      serial_blas()
+      {
+        static const bool done = []() {
+          using SetThreads = void (*)(int);
+          if (auto f =
+                reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+            f(1);
+          return true;
+        }();
+        (void)done;
+      }
+    } // namespace
+
     SparseDirectSolver::SparseDirectSolver()
       : data(std::make_unique<Data>())
-    {}
+    {
+      serial_blas();
+    }
 
     SparseDirectSolver::~SparseDirectSolver() = default;
 
