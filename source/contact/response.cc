@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 
 namespace valvefsi
 {
@@ -754,10 +755,13 @@ namespace valvefsi
           }
       }
 
-      /// A node of a chosen pair that ended behind another watched triangle, deeper than
-      /// behind its own (by more than a small margin), takes that triangle for this step:
-      /// with one pair per node, a node that slides over an edge into a concave fold of the
-      /// other surface can pass behind the neighbouring triangle unopposed.
+      /// A node that ended behind another watched triangle, deeper (by more than a small
+      /// margin) than behind any of its pairs of the step, gets that triangle as one more pair
+      /// for this step: with one pair per node, a node that slides over an edge into a concave
+      /// fold of the other surface can pass behind the neighbouring triangle unopposed, and
+      /// where two nodes meet head on (the nearest point of each is the other, a vertex shared
+      /// by several triangles) replacing the pair instead of adding one switched back and forth
+      /// between the facets around that vertex while the node went through them.
       bool
       revise(const Eigen::VectorXd &u) override
       {
@@ -777,23 +781,28 @@ namespace valvefsi
             if (it == deepest.end() || -d > it->second.first)
               deepest[pairs[i].node] = {-d, i};
           }
-        bool changed = false;
-        for (auto &p : chosen)
+        // per node the deepest effective penetration of its pairs (tapered beside a triangle)
+        std::map<int, double>         own;
+        std::set<std::pair<int, int>> have;
+        for (const auto &p : chosen)
           {
-            const auto it = deepest.find(p.node);
-            if (it == deepest.end() || pairs[it->second.second].triangle == p.triangle)
-              continue;
             double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
             Eigen::Vector3d n;
             const bool      in_own = measure(p, b.surfaces.x, d, w, n);
-            const double    own    = !std::isfinite(d) ? 0.
+            const double    depth  = !std::isfinite(d) ? 0.
                                      : in_own          ? std::max(0., -d)
                                                        : std::max(0., -d) * edge_taper(p, d, n);
-            if (it->second.first > own + margin)
-              {
-                p       = pairs[it->second.second];
-                changed = true;
-              }
+            own[p.node]            = std::max(own[p.node], depth);
+            have.insert({p.node, p.triangle});
+          }
+        bool changed = false;
+        for (const auto &[node, dp] : deepest)
+          {
+            const Pair &q = pairs[dp.second];
+            if (have.count({node, q.triangle}) || dp.first <= own[node] + margin)
+              continue;
+            chosen.push_back(q);
+            changed = true;
           }
         return changed;
       }
