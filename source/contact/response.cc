@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 
 namespace valvefsi
 {
@@ -133,13 +134,15 @@ namespace valvefsi
     void
     ContactResponse::save(CheckpointWriter &out) const
     {
+      std::ostringstream own;
+      CheckpointWriter   ow(own);
+      save_state(ow);
       out << std::uint64_t(b.reference.size()) << std::uint64_t(b.surfaces.triangles.size())
-          << std::uint64_t(step_count) << last_side;
-      save_state(out);
+          << std::uint64_t(step_count) << last_side << own.str();
     }
 
     void
-    ContactResponse::load(CheckpointReader &in)
+    ContactResponse::load(CheckpointReader &in, const bool own_state, const bool version_1)
     {
       std::uint64_t nodes = 0, triangles = 0, steps = 0;
       in >> nodes >> triangles >> steps >> last_side;
@@ -149,7 +152,19 @@ namespace valvefsi
                          std::to_string(b.reference.size()) + " and " +
                          std::to_string(b.surfaces.triangles.size()));
       step_count = steps;
-      load_state(in);
+      if (version_1) // the response's own state followed directly
+        {
+          load_state(in);
+          return;
+        }
+      std::string own;
+      in >> own;
+      if (own_state)
+        {
+          std::istringstream oin(own);
+          CheckpointReader   oreader(oin, "contact response state");
+          load_state(oreader);
+        }
     }
 
     void

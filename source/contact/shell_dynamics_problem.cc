@@ -125,7 +125,8 @@ namespace valvefsi
                           "Continue from a checkpoint (relative to the parameter file) to 'end "
                           "time' instead of starting at t = 0. The scene must have the same "
                           "bodies and nets; time step, damping, contact and solver settings may "
-                          "differ (to study a late phase without repeating the early one). The "
+                          "differ (to study a late phase without repeating the early one; another "
+                          "contact response takes only the sides of the watched pairs). The "
                           "restarted run writes its own monitor.csv and .pvd series from the "
                           "restart time on (frame numbers continue) and its checks cover only "
                           "the restarted part.");
@@ -211,7 +212,10 @@ namespace valvefsi
       }
 
       // first and last item of a checkpoint file (a file cut short lacks the last)
-      const std::string checkpoint_tag     = "valvefsi shell dynamics checkpoint 1";
+      const std::string checkpoint_tag = "valvefsi shell dynamics checkpoint 2";
+      // version 1 (session 9, first form): the response's part not length-prefixed, so a
+      // restart had to use the same response; still read
+      const std::string checkpoint_tag_1   = "valvefsi shell dynamics checkpoint 1";
       const std::string checkpoint_end_tag = "end of checkpoint";
 
       const bool dynamics_parameters_registered =
@@ -398,7 +402,7 @@ namespace valvefsi
             std::string                tag;
             std::vector<std::uint64_t> sizes, here;
             r >> tag;
-            if (tag != checkpoint_tag)
+            if (tag != checkpoint_tag && tag != checkpoint_tag_1)
               throw InputError(what + "is not a shell dynamics checkpoint of this version");
             r >> sizes;
             for (const auto &m : models)
@@ -848,9 +852,15 @@ namespace valvefsi
             << std::uint64_t(stats.predicted) << stats.area << stats.area_current
             << stats.max_penetration << stats.max_penetration_after << stats.energy_change
             << stats.body_area;
+          // the response's part as one block, so that a restart with another response can
+          // take the watched sides and skip the rest
+          std::ostringstream part;
           if (response)
-            response->save(w);
-          w << checkpoint_end_tag;
+            {
+              CheckpointWriter pw(part);
+              response->save(pw);
+            }
+          w << part.str() << checkpoint_end_tag;
           if (!f)
             throw std::runtime_error("cannot write the checkpoint " + file + ".part");
         }
@@ -871,16 +881,37 @@ namespace valvefsi
             name >> n_candidates >> n_active >> n_corrected >> n_predicted >> stats.area >>
             stats.area_current >> stats.max_penetration >> stats.max_penetration_after >>
             stats.energy_change >> stats.body_area;
-          stats.candidates = n_candidates;
-          stats.active     = n_active;
-          stats.corrected  = n_corrected;
-          stats.predicted  = n_predicted;
-          if (name != response_name)
-            throw InputError("time integration/restart file: '" + restart_file +
-                             "' was written with contact response '" + name +
-                             "', this scene has '" + response_name + "'");
-          if (response)
-            response->load(r);
+          stats.candidates         = n_candidates;
+          stats.active             = n_active;
+          stats.corrected          = n_corrected;
+          stats.predicted          = n_predicted;
+          const bool same_response = name == response_name;
+          if (tag == checkpoint_tag_1)
+            {
+              if (!same_response)
+                throw InputError("time integration/restart file: '" + restart_file +
+                                 "' (an old checkpoint) was written with contact response '" +
+                                 name + "', this scene has '" + response_name + "'");
+              if (response)
+                response->load(r, true, true);
+            }
+          else
+            {
+              std::string part;
+              r >> part;
+              if (response && !part.empty())
+                {
+                  std::istringstream pin(part);
+                  CheckpointReader   pr(pin, restart_file);
+                  response->load(pr, same_response);
+                }
+            }
+          if (!same_response)
+            out << "  note: the checkpoint was written with contact response '" << name
+                << "'; continuing with '" << response_name
+                << "' (the sides of watched pairs are kept, the rest of the response's state "
+                   "starts afresh)"
+                << std::endl;
           r >> tag;
           if (tag != checkpoint_end_tag)
             throw InputError("time integration/restart file: '" + restart_file +

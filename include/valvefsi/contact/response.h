@@ -183,11 +183,13 @@ namespace valvefsi
       }
 
       /// Checkpoint of what carries from step to step (the sides of watched pairs, the step
-      /// count and the response's own state); load() expects the same bodies.
+      /// count and the response's own state); load() expects the same bodies, and takes the
+      /// response's own state only if @p own_state (the checkpoint is of this response);
+      /// @p version_1: the first checkpoint layout (the own state not in a block).
       void
       save(CheckpointWriter &out) const;
       void
-      load(CheckpointReader &in);
+      load(CheckpointReader &in, bool own_state, bool version_1 = false);
 
     protected:
       /// The response's own part of a checkpoint (default: none).
