@@ -128,8 +128,9 @@ namespace valvefsi
                           "differ (to study a late phase without repeating the early one; another "
                           "contact response takes only the sides of the watched pairs). The "
                           "restarted run writes its own monitor.csv and .pvd series from the "
-                          "restart time on (frame numbers continue) and its checks cover only "
-                          "the restarted part.");
+                          "restart time on (frame numbers continue); the penetration and energy "
+                          "checks include the maxima carried in the checkpoint, the exact "
+                          "displacement check covers the restarted part only.");
         prm.enter_subsection("checks");
         prm.declare_entry("exact displacement",
                           "",
