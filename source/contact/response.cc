@@ -193,13 +193,15 @@ namespace valvefsi
           if (last != last_side.end() && keeps_sides())
             {
               side = last->second; // a watched pair keeps its side (penalty: d < 0 at rest)
-              // unless the node is beside the triangle and behind its plane by more than the
-              // touch distance (a penalty contact at rest penetrates by F / k, far less): it
-              // went round an edge, not through the facet, and is on the other side now
+              // unless the node is beside the triangle and behind its plane by more than 0.2 %
+              // of the search distance (a penalty contact at rest penetrates by F / k, far
+              // less): it went round an edge, not through the facet, and is on the other side
+              // now (with the touch distance, 2 % of the mean edge, as the bound a node 1.85 mm
+              // round a fold's edge kept its stale side and was pushed back through the facet)
               double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
               Eigen::Vector3d n;
               if (!measure({c.node, c.triangle, side}, s.x, d, w, n) &&
-                  d < -settings.touch_distance)
+                  d < -2e-3 * settings.search_distance)
                 side = -side;
             }
           else if (c.distance > eps)
