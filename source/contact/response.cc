@@ -142,7 +142,7 @@ namespace valvefsi
     }
 
     void
-    ContactResponse::load(CheckpointReader &in, const bool own_state, const bool version_1)
+    ContactResponse::load(CheckpointReader &in, const bool own_state)
     {
       std::uint64_t nodes = 0, triangles = 0, steps = 0;
       in >> nodes >> triangles >> steps >> last_side;
@@ -152,11 +152,6 @@ namespace valvefsi
                          std::to_string(b.reference.size()) + " and " +
                          std::to_string(b.surfaces.triangles.size()));
       step_count = steps;
-      if (version_1) // the response's own state followed directly
-        {
-          load_state(in);
-          return;
-        }
       std::string own;
       in >> own;
       if (own_state)
@@ -200,8 +195,7 @@ namespace valvefsi
               // round a fold's edge kept its stale side and was pushed back through the facet)
               double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
               Eigen::Vector3d n;
-              if (!measure({c.node, c.triangle, side}, s.x, d, w, n) &&
-                  d < -2e-3 * settings.search_distance)
+              if (!measure({c.node, c.triangle, side}, s.x, d, w, n) && d < -depth_margin())
                 side = -side;
             }
           else if (c.distance > eps)
@@ -785,7 +779,7 @@ namespace valvefsi
         if (step_count != chosen_step)
           choose_pairs();
         b.update(u);
-        const double                                  margin = 2e-3 * settings.search_distance;
+        const double                                  margin = depth_margin();
         std::map<int, std::pair<double, std::size_t>> deepest; // node: (depth, pair index)
         for (std::size_t i = 0; i < pairs.size(); ++i)
           {

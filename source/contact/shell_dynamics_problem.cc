@@ -213,10 +213,7 @@ namespace valvefsi
       }
 
       // first and last item of a checkpoint file (a file cut short lacks the last)
-      const std::string checkpoint_tag = "valvefsi shell dynamics checkpoint 2";
-      // version 1 (session 9, first form): the response's part not length-prefixed, so a
-      // restart had to use the same response; still read
-      const std::string checkpoint_tag_1   = "valvefsi shell dynamics checkpoint 1";
+      const std::string checkpoint_tag     = "valvefsi shell dynamics checkpoint 2";
       const std::string checkpoint_end_tag = "end of checkpoint";
 
       const bool dynamics_parameters_registered =
@@ -401,13 +398,12 @@ namespace valvefsi
             std::istringstream         in(restart_data);
             CheckpointReader           r(in, restart_file);
             std::string                tag;
-            std::vector<std::uint64_t> sizes, here;
+            std::vector<std::uint64_t> sizes;
             r >> tag;
-            if (tag != checkpoint_tag && tag != checkpoint_tag_1)
+            if (tag != checkpoint_tag)
               throw InputError(what + "is not a shell dynamics checkpoint of this version");
             r >> sizes;
-            for (const auto &m : models)
-              here.push_back(m->n_dofs());
+            const std::vector<std::uint64_t> here = body_sizes();
             if (sizes != here)
               throw InputError(what + "holds other bodies or nets than this scene (" +
                                std::to_string(sizes.size()) + " bodies with " +
@@ -415,6 +411,11 @@ namespace valvefsi
                                " unknowns; here " + std::to_string(here.size()) + " with " +
                                std::to_string(std::accumulate(here.begin(), here.end(), 0ul)) +
                                ")");
+            double time = 0.;
+            r >> time;
+            if (!(end_time > time + 0.5 * dt))
+              throw InputError(what + "ends at t = " + std::to_string(time) +
+                               ", not before the end time " + std::to_string(end_time));
           }
       }
 
@@ -422,6 +423,16 @@ namespace valvefsi
       run(const RunContext &context) override;
 
     private:
+      /// Unknowns per body (the checkpoint's fingerprint of the nets).
+      std::vector<std::uint64_t>
+      body_sizes() const
+      {
+        std::vector<std::uint64_t> n;
+        for (const auto &m : models)
+          n.push_back(m->n_dofs());
+        return n;
+      }
+
       struct Monitor
       {
         unsigned int body;
@@ -839,12 +850,9 @@ namespace valvefsi
       auto save_checkpoint = [&]() {
         const std::string file = context.output_directory + "/checkpoint.bin";
         {
-          std::ofstream              f(file + ".part", std::ios::binary);
-          CheckpointWriter           w(f);
-          std::vector<std::uint64_t> sizes;
-          for (const auto &m : models)
-            sizes.push_back(m->n_dofs());
-          w << checkpoint_tag << sizes << t << std::uint64_t(step) << std::uint64_t(frame)
+          std::ofstream    f(file + ".part", std::ios::binary);
+          CheckpointWriter w(f);
+          w << checkpoint_tag << body_sizes() << t << std::uint64_t(step) << std::uint64_t(frame)
             << next_output << s.u << s.v << s.a << F_ext << W_ext << W_damp << W_contact << E0
             << E_ref << max_drift << max_kinetic << max_pen_before << max_pen_after
             << std::uint64_t(total_newton) << std::uint64_t(cuts) << std::uint64_t(travel_cuts)
@@ -882,30 +890,18 @@ namespace valvefsi
             name >> n_candidates >> n_active >> n_corrected >> n_predicted >> stats.area >>
             stats.area_current >> stats.max_penetration >> stats.max_penetration_after >>
             stats.energy_change >> stats.body_area;
-          stats.candidates         = n_candidates;
-          stats.active             = n_active;
-          stats.corrected          = n_corrected;
-          stats.predicted          = n_predicted;
-          const bool same_response = name == response_name;
-          if (tag == checkpoint_tag_1)
+          stats.candidates          = n_candidates;
+          stats.active              = n_active;
+          stats.corrected           = n_corrected;
+          stats.predicted           = n_predicted;
+          const bool  same_response = name == response_name;
+          std::string part;
+          r >> part;
+          if (response && !part.empty())
             {
-              if (!same_response)
-                throw InputError("time integration/restart file: '" + restart_file +
-                                 "' (an old checkpoint) was written with contact response '" +
-                                 name + "', this scene has '" + response_name + "'");
-              if (response)
-                response->load(r, true, true);
-            }
-          else
-            {
-              std::string part;
-              r >> part;
-              if (response && !part.empty())
-                {
-                  std::istringstream pin(part);
-                  CheckpointReader   pr(pin, restart_file);
-                  response->load(pr, same_response);
-                }
+              std::istringstream pin(part);
+              CheckpointReader   pr(pin, restart_file);
+              response->load(pr, same_response);
             }
           if (!same_response)
             out << "  note: the checkpoint was written with contact response '" << name
@@ -1119,9 +1115,6 @@ namespace valvefsi
           t += h;
         };
 
-      if (!(end_time > restart_time + 0.5 * dt))
-        throw InputError("time integration: the restart time " + std::to_string(restart_time) +
-                         " is not before the end time " + std::to_string(end_time));
       const unsigned int n_steps =
         restart_step + std::max(1., std::round((end_time - restart_time) / dt));
       if (std::abs(restart_time + (n_steps - restart_step) * dt - end_time) > 1e-9 * end_time)

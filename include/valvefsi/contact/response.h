@@ -184,12 +184,11 @@ namespace valvefsi
 
       /// Checkpoint of what carries from step to step (the sides of watched pairs, the step
       /// count and the response's own state); load() expects the same bodies, and takes the
-      /// response's own state only if @p own_state (the checkpoint is of this response);
-      /// @p version_1: the first checkpoint layout (the own state not in a block).
+      /// response's own state only if @p own_state (the checkpoint is of this response).
       void
       save(CheckpointWriter &out) const;
       void
-      load(CheckpointReader &in, bool own_state, bool version_1 = false);
+      load(CheckpointReader &in, bool own_state);
 
     protected:
       /// The response's own part of a checkpoint (default: none).
@@ -217,6 +216,14 @@ namespace valvefsi
               double                             &d,
               double                              w[3],
               Eigen::Vector3d                    &n) const;
+      /// Depth behind a plane that counts (0.2 % of the search distance; a penalty contact at
+      /// rest sits F / k deep, far less): a deeper pair revises the node's pairs, and a node
+      /// this far behind the plane of a watched triangle it is beside takes the other side.
+      double
+      depth_margin() const
+      {
+        return 2e-3 * settings.search_distance;
+      }
       /// Is this (node, triangle) candidate admissible (self-contact filters)?
       bool
       admissible(const Candidate &c) const;
