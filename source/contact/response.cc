@@ -690,52 +690,11 @@ namespace valvefsi
         energy = 0.;
         for (const auto &p : chosen)
           {
-            double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
+            double          F, dF, E, w[3];
             Eigen::Vector3d n;
-            // the gap to the plane of the chosen triangle, the force spread with the
-            // barycentric weights of the projection clamped to the triangle: smooth in u
-            // (a node that crosses a triangle edge within a step does not switch triangles)
-            const bool inside = measure(p, b.surfaces.x, d, w, n); // d stays NaN: degenerate
-            if (!std::isfinite(d) || -d >= settings.search_distance)
+            if (!evaluate(p, b.surfaces.x, F, dF, E, w, n))
               continue;
-            double taper = 1.;
-            if (!inside)
-              {
-                taper = edge_taper(p, d, n);
-                if (!(taper > 0.))
-                  continue;
-                double sum = 0.;
-                for (double &wk : w)
-                  sum += (wk = std::max(0., wk));
-                if (!(sum > 0.))
-                  continue;
-                for (double &wk : w)
-                  wk /= sum;
-              }
-            const double F0 = nodal_external[p.node];
-            double       F, dF, E; // force, its derivative in d, stored energy
-            if (d > 0.)
-              {
-                // beyond 30 decay lengths F0 / k the force is below 1e-13 F0: such a pair
-                // adds nothing but a dense block of zeros (up to 40 x 40 dofs on the limit
-                // surfaces) to the tangent
-                if (!(F0 > 0.) || k * d > 30. * F0)
-                  continue;
-                const double decay = std::exp(-k * d / F0);
-                F                  = F0 * decay;
-                dF                 = -k * decay;
-                E                  = F0 * F0 / k * decay;
-              }
-            else
-              {
-                F  = F0 - k * d;
-                dF = -k;
-                E  = (F0 > 0. ? F0 * F0 / k : 0.) - F0 * d + 0.5 * k * d * d;
-              }
-            // (the derivative of the taper is left out of the tangent)
-            F *= taper;
-            dF *= taper;
-            energy += taper * E;
+            energy += E;
             // the force F n on the node and -F w_k n on the triangle's vertices, spread over
             // the control vertices of each (one each on the control net); the same
             // coefficients give the tangent
@@ -802,7 +761,7 @@ namespace valvefsi
             const bool      in_own = measure(p, b.surfaces.x, d, w, n);
             const double    depth  = !std::isfinite(d) ? 0.
                                      : in_own          ? std::max(0., -d)
-                                                       : std::max(0., -d) * edge_taper(p, d, n);
+                                              : std::max(0., -d) * edge_taper(p, b.surfaces.x, d, n);
             own[p.node]            = std::max(own[p.node], depth);
             have.insert({p.node, p.triangle});
           }
@@ -813,6 +772,7 @@ namespace valvefsi
             if (have.count({node, q.triangle}) || dp.first <= own[node] + margin)
               continue;
             chosen.push_back(q);
+            jump += pair_energy(q, x_old); // it acts from the start of the step
             changed = true;
           }
         return changed;
@@ -822,6 +782,14 @@ namespace valvefsi
       stored_energy() const override
       {
         return energy;
+      }
+
+      double
+      take_energy_jump() override
+      {
+        const double j = jump;
+        jump           = 0.;
+        return j;
       }
 
       /// A penalty contact at rest penetrates by about F / k: the side of a watched pair must
@@ -842,9 +810,88 @@ namespace valvefsi
       load_state(CheckpointReader &in) override
       {
         in >> energy;
+        accepted_energy = energy;
+      }
+
+      /// No change of the state; the stored energy of the accepted step is kept for the next
+      /// step's jump.
+      bool
+      correct(Eigen::VectorXd &, Eigen::VectorXd &, Eigen::VectorXd &, ContactStatistics &) override
+      {
+        accepted_energy = energy;
+        return false;
       }
 
     private:
+      /**
+       * Force F along n, its derivative dF in the gap and the stored energy E of pair p at
+       * positions x (all with the edge taper); false if the pair exerts no force. The gap is
+       * measured to the plane of the pair's triangle and the force spread with the barycentric
+       * weights w of the projection clamped to the triangle: smooth in the positions (a node
+       * that crosses a triangle edge within a step does not switch triangles).
+       */
+      bool
+      evaluate(const Pair                         &p,
+               const std::vector<Eigen::Vector3d> &x,
+               double                             &F,
+               double                             &dF,
+               double                             &E,
+               double                              w[3],
+               Eigen::Vector3d                    &n) const
+      {
+        double     d      = std::numeric_limits<double>::quiet_NaN();
+        const bool inside = measure(p, x, d, w, n); // d stays NaN: degenerate
+        if (!std::isfinite(d) || -d >= settings.search_distance)
+          return false;
+        double taper = 1.;
+        if (!inside)
+          {
+            taper = edge_taper(p, x, d, n);
+            if (!(taper > 0.))
+              return false;
+            double sum = 0.;
+            for (int i = 0; i < 3; ++i)
+              sum += (w[i] = std::max(0., w[i]));
+            if (!(sum > 0.))
+              return false;
+            for (int i = 0; i < 3; ++i)
+              w[i] /= sum;
+          }
+        const double F0 = nodal_external[p.node];
+        if (d > 0.)
+          {
+            // beyond 30 decay lengths F0 / k the force is below 1e-13 F0: such a pair adds
+            // nothing but a dense block of zeros (up to 40 x 40 dofs on the limit surfaces)
+            // to the tangent
+            if (!(F0 > 0.) || k * d > 30. * F0)
+              return false;
+            const double decay = std::exp(-k * d / F0);
+            F                  = F0 * decay;
+            dF                 = -k * decay;
+            E                  = F0 * F0 / k * decay;
+          }
+        else
+          {
+            F  = F0 - k * d;
+            dF = -k;
+            E  = (F0 > 0. ? F0 * F0 / k : 0.) - F0 * d + 0.5 * k * d * d;
+          }
+        // (the derivative of the taper is left out of the tangent)
+        F *= taper;
+        dF *= taper;
+        E *= taper;
+        return true;
+      }
+
+      /// Stored energy of pair p at positions x (0 if it exerts no force).
+      double
+      pair_energy(const Pair &p, const std::vector<Eigen::Vector3d> &x) const
+      {
+        double          F, dF, E, w[3];
+        Eigen::Vector3d n;
+        return evaluate(p, x, F, dF, E, w, n) ? E : 0.;
+      }
+
       /**
        * Factor on the force of a node whose projection onto the plane of its triangle lies
        * outside the triangle, at in-plane distance s from it: (1 - (s / l)^2)^2, zero beyond
@@ -853,10 +900,12 @@ namespace valvefsi
        * behind the surface (the neighbouring facet it does penetrate is taken by revise()).
        */
       double
-      edge_taper(const Pair &p, const double d, const Eigen::Vector3d &n) const
+      edge_taper(const Pair                         &p,
+                 const std::vector<Eigen::Vector3d> &x,
+                 const double                        d,
+                 const Eigen::Vector3d              &n) const
       {
         const auto           &t = b.surfaces.triangles[p.triangle];
-        const auto           &x = b.surfaces.x;
         const Eigen::Vector3d q = x[p.node] - d * n; // projection onto the plane
         double                xi, eta;
         const double          s =
@@ -894,10 +943,17 @@ namespace valvefsi
           }
         for (const auto &[node, dp] : nearest)
           chosen.push_back(dp.second);
+        // the energy stored at the start of the step with its pairs and F0 against that at
+        // the end of the last accepted step, at the same positions
+        jump = -accepted_energy;
+        for (const auto &p : chosen)
+          jump += pair_energy(p, x_old);
       }
 
       double                              k;
-      double                              energy = 0.;
+      double                              energy          = 0.;
+      double                              accepted_energy = 0.; // at the last accepted step
+      double                              jump            = 0.; // see take_energy_jump()
       std::vector<std::pair<int, double>> coefficient;
       std::vector<Pair>                   chosen;
       unsigned int                        chosen_step = 0;

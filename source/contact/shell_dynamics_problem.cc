@@ -476,8 +476,12 @@ namespace valvefsi
       region_strains(const shell::NewmarkSolver &solver, const Eigen::VectorXd &u) const;
 
       /// Gap of every free-edge node to the nearest triangle of another connected part of the
-      /// same or another body: fraction within @p touch, median and maximum.
-      std::array<double, 3>
+      /// same or another body: fraction within @p touch, median and maximum; then the median
+      /// and maximum opening, per node the smaller of its gap and that of the nearest
+      /// free-edge node of another part. Where two free edges meet at different heights, the
+      /// higher one's gap is the height difference although the lower one rests on the other
+      /// leaflet; the valve leaks only where neither does, so the opening is the through-gap.
+      std::array<double, 5>
       free_edge_gaps(const shell::NewmarkSolver &solver,
                      const Eigen::VectorXd      &u,
                      double                      touch) const;
@@ -512,7 +516,7 @@ namespace valvefsi
       return r;
     }
 
-    std::array<double, 3>
+    std::array<double, 5>
     ShellDynamicsProblem::free_edge_gaps(const shell::NewmarkSolver &solver,
                                          const Eigen::VectorXd      &u,
                                          const double                touch) const
@@ -582,12 +586,31 @@ namespace valvefsi
           gaps.push_back(best);
         }
       if (gaps.empty())
-        return {{0., 0., 0.}};
+        return {{0., 0., 0., 0., 0.}};
+      std::vector<double> openings(gaps.size());
+      for (unsigned int i = 0; i < nodes.size(); ++i)
+        {
+          double       nearest = std::numeric_limits<double>::max();
+          unsigned int other   = i;
+          for (unsigned int j = 0; j < nodes.size(); ++j)
+            if (nodes[j].second != nodes[i].second &&
+                (nodes[j].first - nodes[i].first).squaredNorm() < nearest)
+              {
+                nearest = (nodes[j].first - nodes[i].first).squaredNorm();
+                other   = j;
+              }
+          openings[i] = std::min(gaps[i], gaps[other]);
+        }
       std::sort(gaps.begin(), gaps.end());
+      std::sort(openings.begin(), openings.end());
       const double within =
         std::count_if(gaps.begin(), gaps.end(), [&](double g) { return g <= touch; }) /
         double(gaps.size());
-      return {{within, gaps[gaps.size() / 2], gaps.back()}};
+      return {{within,
+               gaps[gaps.size() / 2],
+               gaps.back(),
+               openings[openings.size() / 2],
+               openings.back()}};
     }
 
     ContactBodies
@@ -821,15 +844,19 @@ namespace valvefsi
                               "coaptation_area",
                               "contact_area_current",
                               "max_penetration",
-                              "max_penetration_after"})
+                              "max_penetration_after",
+                              "contact_work"})
           columns.push_back(c);
       if (free_edge_id >= 0)
-        for (const char *c :
-             {"free_edge_touching_fraction", "free_edge_median_gap", "free_edge_max_gap"})
+        for (const char *c : {"free_edge_touching_fraction",
+                              "free_edge_median_gap",
+                              "free_edge_max_gap",
+                              "free_edge_median_opening",
+                              "free_edge_max_opening"})
           columns.push_back(c);
       CsvMonitor            csv(context.output_directory + "/monitor.csv", columns);
       const double          touch     = response ? contact_settings.touch_distance : 0.;
-      std::array<double, 3> last_gaps = {{0., 0., 0.}};
+      std::array<double, 5> last_gaps = {{0., 0., 0., 0., 0.}};
 
       Eigen::VectorXd F_ext;
       {
@@ -955,7 +982,8 @@ namespace valvefsi
                       stats.area,
                       stats.area_current,
                       stats.max_penetration,
-                      stats.max_penetration_after});
+                      stats.max_penetration_after,
+                      W_contact});
         if (free_edge_id >= 0)
           {
             last_gaps = free_edge_gaps(solver, s.u, touch);
@@ -1074,6 +1102,7 @@ namespace valvefsi
               const double          ke0      = solver.kinetic_energy(s.v);
               const Eigen::VectorXd u_before = s.u;
               response->end_step(s.u, s.v, s.a, stats);
+              W_contact += response->take_energy_jump();
               moved = s.u != u_before;
               if (moved)
                 {
@@ -1242,7 +1271,8 @@ namespace valvefsi
           std::ostringstream l;
           l << "free edges: " << std::setprecision(3) << 100. * last_gaps[0]
             << " % of the nodes within the touch distance, median gap " << last_gaps[1]
-            << ", max gap " << last_gaps[2];
+            << ", max gap " << last_gaps[2] << "; opening (through-gap) median " << last_gaps[3]
+            << ", max " << last_gaps[4];
           report(l.str(), true);
         }
       if (area_expected >= 0.)

@@ -174,6 +174,16 @@ namespace valvefsi
         return 0.;
       }
 
+      /// Energy the model has put into the contact forces since the last call without work of
+      /// any force (penalty: F0 = |F_ext| is taken anew at each step start, pairs are chosen
+      /// anew, and revised pairs act from the start of their step; the stored energy at the
+      /// same positions changes by this much). Called once per accepted step.
+      virtual double
+      take_energy_jump()
+      {
+        return 0.;
+      }
+
       /// Does a pair watched at the last step keep its side (rather than take the sign of
       /// its distance at the start of this step)?
       virtual bool
