@@ -188,14 +188,18 @@ namespace valvefsi
           if (last != last_side.end() && keeps_sides())
             {
               side = last->second; // a watched pair keeps its side (penalty: d < 0 at rest)
-              // unless the node is beside the triangle and behind its plane by more than 0.2 %
-              // of the search distance (a penalty contact at rest penetrates by F / k, far
-              // less): it went round an edge, not through the facet, and is on the other side
-              // now (with the touch distance, 2 % of the mean edge, as the bound a node 1.85 mm
-              // round a fold's edge kept its stale side and was pushed back through the facet)
+              // unless the node is beside the triangle and behind its plane by more than half
+              // the touch distance: it went round an edge, not through the facet, and is on
+              // the other side now. A penalty contact at rest penetrates by about F / k, far
+              // less (1-2 um on the closed valve, where half the touch distance is 13 um);
+              // with 0.2 % of the search distance (1.3 um there) resting nodes of one leaflet
+              // beside the free edge of the other flipped and were pushed through, and the
+              // closed valve collapsed at 80 mmHg. With the whole touch distance (2 mm) a node
+              // 1.85 mm round a fold's edge on the fine hemisphere kept its stale side.
               double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
               Eigen::Vector3d n;
-              if (!measure({c.node, c.triangle, side}, s.x, d, w, n) && d < -depth_margin())
+              if (!measure({c.node, c.triangle, side}, s.x, d, w, n) &&
+                  d < -0.5 * settings.touch_distance)
                 side = -side;
             }
           else if (c.distance > eps)

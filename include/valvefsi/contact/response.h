@@ -226,9 +226,8 @@ namespace valvefsi
               double                             &d,
               double                              w[3],
               Eigen::Vector3d                    &n) const;
-      /// Depth behind a plane that counts (0.2 % of the search distance; a penalty contact at
-      /// rest sits F / k deep, far less): a deeper pair revises the node's pairs, and a node
-      /// this far behind the plane of a watched triangle it is beside takes the other side.
+      /// Depth behind a plane that counts for the revision of the penalty pairs (0.2 % of the
+      /// search distance): a pair deeper by more than this than the node's own is added.
       double
       depth_margin() const
       {
