@@ -190,12 +190,9 @@ namespace valvefsi
               side = last->second; // a watched pair keeps its side (penalty: d < 0 at rest)
               // unless the node is beside the triangle and behind its plane by more than half
               // the touch distance: it went round an edge, not through the facet, and is on
-              // the other side now. A penalty contact at rest penetrates by about F / k, far
-              // less (1-2 um on the closed valve, where half the touch distance is 13 um);
-              // with 0.2 % of the search distance (1.3 um there) resting nodes of one leaflet
-              // beside the free edge of the other flipped and were pushed through, and the
-              // closed valve collapsed at 80 mmHg. With the whole touch distance (2 mm) a node
-              // 1.85 mm round a fold's edge on the fine hemisphere kept its stale side.
+              // the other side now. A resting penalty contact sits about F / k deep, far less
+              // (1-2 um on the closed valve, where the bound is 13 um); the bound's history is
+              // in doc/theory/dynamics-contact.md.
               double          d = std::numeric_limits<double>::quiet_NaN(), w[3];
               Eigen::Vector3d n;
               if (!measure({c.node, c.triangle, side}, s.x, d, w, n) &&
@@ -788,11 +785,14 @@ namespace valvefsi
         return energy;
       }
 
+      /// Called after each accepted step: its stored energy is the reference for the next
+      /// step's jump.
       double
       take_energy_jump() override
       {
-        const double j = jump;
-        jump           = 0.;
+        const double j  = jump;
+        jump            = 0.;
+        accepted_energy = energy;
         return j;
       }
 
@@ -815,15 +815,6 @@ namespace valvefsi
       {
         in >> energy;
         accepted_energy = energy;
-      }
-
-      /// No change of the state; the stored energy of the accepted step is kept for the next
-      /// step's jump.
-      bool
-      correct(Eigen::VectorXd &, Eigen::VectorXd &, Eigen::VectorXd &, ContactStatistics &) override
-      {
-        accepted_energy = energy;
-        return false;
       }
 
     private:
