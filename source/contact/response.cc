@@ -658,10 +658,12 @@ namespace valvefsi
      * |F_ext|) for d > 0 and F = |F_ext| - k d for d <= 0, |F_ext| the external force on the
      * node at the start of the step (F = -k d, d <= 0, where there is none); the reaction goes
      * to the triangle's vertices with the barycentric weights of the projection. Forces and
-     * their tangent enter the Newton iterations of the step. Each node has one pair per step,
-     * the triangle nearest to it at the start of the step; d is the distance to that
-     * triangle's plane and the weights are clamped to the triangle, so that the force is
-     * smooth in the displacements within a step. A watched pair keeps its side from step to
+     * their tangent enter the Newton iterations of the step. A node's pairs are fixed at the
+     * start of the step: the triangle nearest to it then, and the pairs of the last accepted
+     * step that still exert a force (so that no pair's stored energy is released or created
+     * by a change of the nearest triangle); d is the distance to a triangle's plane and the
+     * weights are clamped to the triangle, so that the force is smooth in the displacements
+     * within a step. A watched pair keeps its side from step to
      * step: at rest a penalty contact penetrates by about F / k, and taking the side from the
      * sign of d again would push the node on through the surface.
      */
@@ -793,6 +795,9 @@ namespace valvefsi
         const double j  = jump;
         jump            = 0.;
         accepted_energy = energy;
+        accepted_pairs.clear();
+        for (const auto &p : chosen)
+          accepted_pairs.insert({p.node, p.triangle});
         return j;
       }
 
@@ -808,13 +813,23 @@ namespace valvefsi
       void
       save_state(CheckpointWriter &out) const override
       {
-        out << energy;
+        out << energy << std::uint64_t(accepted_pairs.size());
+        for (const auto &[node, triangle] : accepted_pairs)
+          out << node << triangle;
       }
       void
       load_state(CheckpointReader &in) override
       {
-        in >> energy;
+        std::uint64_t n = 0;
+        in >> energy >> n;
         accepted_energy = energy;
+        accepted_pairs.clear();
+        for (std::uint64_t i = 0; i < n; ++i)
+          {
+            int node, triangle;
+            in >> node >> triangle;
+            accepted_pairs.insert({node, triangle});
+          }
       }
 
     private:
@@ -938,6 +953,16 @@ namespace valvefsi
           }
         for (const auto &[node, dp] : nearest)
           chosen.push_back(dp.second);
+        // a pair that acted in the last accepted step (the nearest then, or a revised one)
+        // stays while it still exerts a force at the start of this step: dropping it would
+        // release, and taking it back later would create, its stored energy. Measured on the
+        // closed valve: nodes at a crease between two facets alternated between their planes,
+        // and a node squeezed between two leaflets at the centre lost and regained (by
+        // revise) a pair 16 um deep every four steps; together 2e-3 J/s of contact work.
+        for (const auto &p : pairs)
+          if (accepted_pairs.count({p.node, p.triangle}) &&
+              nearest.at(p.node).second.triangle != p.triangle && pair_energy(p, x_old) > 0.)
+            chosen.push_back(p);
         // the energy stored at the start of the step with its pairs and F0 against that at
         // the end of the last accepted step, at the same positions
         jump = -accepted_energy;
@@ -952,6 +977,7 @@ namespace valvefsi
       std::vector<std::pair<int, double>> coefficient;
       std::vector<Pair>                   chosen;
       unsigned int                        chosen_step = 0;
+      std::set<std::pair<int, int>>       accepted_pairs; // (node, triangle) acting in the last accepted step
     };
 
     VALVEFSI_REGISTER_CONTACT_RESPONSE(NoResponse,

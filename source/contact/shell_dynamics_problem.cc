@@ -213,7 +213,7 @@ namespace valvefsi
       }
 
       // first and last item of a checkpoint file (a file cut short lacks the last)
-      const std::string checkpoint_tag     = "valvefsi shell dynamics checkpoint 2";
+      const std::string checkpoint_tag     = "valvefsi shell dynamics checkpoint 3";
       const std::string checkpoint_end_tag = "end of checkpoint";
 
       const bool dynamics_parameters_registered =
