@@ -977,7 +977,8 @@ namespace valvefsi
       std::vector<std::pair<int, double>> coefficient;
       std::vector<Pair>                   chosen;
       unsigned int                        chosen_step = 0;
-      std::set<std::pair<int, int>>       accepted_pairs; // (node, triangle) acting in the last accepted step
+      /// (node, triangle) of the pairs that acted in the last accepted step
+      std::set<std::pair<int, int>> accepted_pairs;
     };
 
     VALVEFSI_REGISTER_CONTACT_RESPONSE(NoResponse,
