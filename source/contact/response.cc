@@ -663,9 +663,9 @@ namespace valvefsi
      * step that still exert a force (so that no pair's stored energy is released or created
      * by a change of the nearest triangle); d is the distance to a triangle's plane and the
      * weights are clamped to the triangle, so that the force is smooth in the displacements
-     * within a step. A watched pair keeps its side from step to
-     * step: at rest a penalty contact penetrates by about F / k, and taking the side from the
-     * sign of d again would push the node on through the surface.
+     * within a step. A watched pair keeps its side from step to step: at rest a penalty
+     * contact penetrates by about F / k, and taking the side from the sign of d again would
+     * push the node on through the surface.
      */
     class PenaltyResponse : public ContactResponse
     {
@@ -951,8 +951,14 @@ namespace valvefsi
                 (dist <= it->second.first + tie && p.triangle < it->second.second.triangle))
               nearest[p.node] = {dist, p};
           }
+        // the energy stored at the start of the step with its pairs and F0 against that at
+        // the end of the last accepted step, at the same positions
+        jump = -accepted_energy;
         for (const auto &[node, dp] : nearest)
-          chosen.push_back(dp.second);
+          {
+            chosen.push_back(dp.second);
+            jump += pair_energy(dp.second, x_old);
+          }
         // a pair that acted in the last accepted step (the nearest then, or a revised one)
         // stays while it still exerts a force at the start of this step: dropping it would
         // release, and taking it back later would create, its stored energy. Measured on the
@@ -961,13 +967,12 @@ namespace valvefsi
         // revise) a pair 16 um deep every four steps; together 2e-3 J/s of contact work.
         for (const auto &p : pairs)
           if (accepted_pairs.count({p.node, p.triangle}) &&
-              nearest.at(p.node).second.triangle != p.triangle && pair_energy(p, x_old) > 0.)
-            chosen.push_back(p);
-        // the energy stored at the start of the step with its pairs and F0 against that at
-        // the end of the last accepted step, at the same positions
-        jump = -accepted_energy;
-        for (const auto &p : chosen)
-          jump += pair_energy(p, x_old);
+              nearest.at(p.node).second.triangle != p.triangle)
+            if (const double E = pair_energy(p, x_old); E > 0.)
+              {
+                chosen.push_back(p);
+                jump += E;
+              }
       }
 
       double                              k;
