@@ -381,6 +381,18 @@ namespace valvefsi
                           "dt^2 a_n / 2 < 0), so that most impacts need no projection (which "
                           "changes the strain energy). Penetrations that remain are projected "
                           "either way.");
+        prm.declare_entry("resting contact",
+                          "none",
+                          dealii::Patterns::Selection("none|constraint"),
+                          "none: contact acts only through impacts and projections (thesis "
+                          "2.3); a pressed contact (the closed valve) then penetrates in every "
+                          "step and is projected back. constraint: a pair that met in a step "
+                          "(projected, or held) is held at zero gap in the next step's Newton "
+                          "solve by a Lagrange multiplier (the normal contact force) while that "
+                          "force pushes; it is released when it would pull, a node that ends "
+                          "the step behind another triangle is added and the step solved again "
+                          "(a few times at most; what is left is projected), and the momentum "
+                          "exchange with e acts on the held pairs at the end of the step.");
       }
       explicit RestitutionResponse(dealii::ParameterHandler &prm)
         : e(prm.get_double("coefficient of restitution"))
@@ -391,7 +403,108 @@ namespace valvefsi
         , acceleration(prm.get("acceleration after projection"))
         , shared(prm.get("projection") == "shared")
         , carry_debt(prm.get("unpaid projection energy") == "carry" && compensate)
+        , resting_mode(prm.get("resting contact") == "constraint")
       {}
+
+      bool
+      has_constraints() const override
+      {
+        return resting_mode;
+      }
+
+      /// A held pair sits at zero gap: its side must not be taken from the sign of a
+      /// rounding-sized distance at the next step.
+      bool
+      keeps_sides() const override
+      {
+        return resting_mode;
+      }
+
+      void
+      constraints(const Eigen::VectorXd &u, std::vector<shell::StepConstraint> &rows) override
+      {
+        gather_held();
+        b.update(u);
+        rows.resize(held.size());
+        for (std::size_t j = 0; j < held.size(); ++j)
+          {
+            const Pair     &p = held[j];
+            double          d = 0., w[3];
+            Eigen::Vector3d n;
+            plane_gap(p, b.surfaces.x, d, w, n);
+            auto &row = rows[j];
+            row.value = d;
+            row.gradient.clear();
+            // d = n . (x_A - sum w_k x_k), each position a weighted sum of control vertices
+            const auto  &t        = b.surfaces.triangles[p.triangle];
+            const int    nodes[4] = {p.node, t[0], t[1], t[2]};
+            const double g[4]     = {1., -w[0], -w[1], -w[2]};
+            coefficient.clear();
+            for (int i = 0; i < 4; ++i)
+              for (const auto &sw : b.stencil[nodes[i]])
+                {
+                  bool merged = false;
+                  for (auto &[dof, c] : coefficient)
+                    if (dof == sw.dof)
+                      {
+                        c += g[i] * sw.w;
+                        merged = true;
+                        break;
+                      }
+                  if (!merged)
+                    coefficient.emplace_back(sw.dof, g[i] * sw.w);
+                }
+            for (const auto &[dof, c] : coefficient)
+              for (int r = 0; r < 3; ++r)
+                row.gradient.emplace_back(dof + r, c * n[r]);
+          }
+      }
+
+      void
+      take_multipliers(const std::vector<double> &mu) override
+      {
+        if (mu.size() == held.size())
+          held_mu = mu;
+      }
+
+      /// Resting contacts: held pairs whose force would pull are released, and a node that
+      /// ended behind a triangle it is not held on (by more than 1 % of the touch distance) is
+      /// held on it; true if the set changed (the step is then solved again).
+      bool
+      revise(const Eigen::VectorXd &u) override
+      {
+        if (!resting_mode)
+          return false;
+        gather_held();
+        b.update(u);
+        const auto        released = pulling(b.surfaces.x);
+        bool              changed  = false;
+        std::vector<Pair> keep;
+        for (std::size_t j = 0; j < held.size(); ++j)
+          if (released[j])
+            changed = true;
+          else
+            keep.push_back(held[j]);
+        const double          tolerance = 1e-2 * settings.touch_distance;
+        std::map<int, Hit>    hits      = penetrations(b.surfaces.x, tolerance);
+        std::set<std::pair<int, int>> have;
+        for (const auto &p : keep)
+          have.insert({p.node, p.triangle});
+        for (const auto &[node, hit] : hits)
+          if (!have.count({node, hit.p.triangle}))
+            {
+              if (admissible_hold(hit.p, keep))
+                keep.push_back(hit.p);
+              else if (const int j = coplanar_hold(hit.p, keep); j >= 0)
+                keep[j] = hit.p; // slid onto the next facet of a flat patch: held on that one
+              else
+                continue;
+              changed = true;
+            }
+        held = keep;
+        held_mu.assign(held.size(), 0.);
+        return changed;
+      }
 
       bool
       needs_consistent_acceleration() const override
@@ -524,24 +637,10 @@ namespace valvefsi
           {
             const unsigned int corrected_before = stats.corrected;
             // per node the penetrated triangle closest to the surface
-            struct Hit
-            {
-              Pair   p;
-              double d;
-            };
-            std::map<int, Hit> hits;
-            for (const auto &p : pairs)
-              {
-                double          d, w[3];
-                Eigen::Vector3d n;
-                if (!measure(p, b.surfaces.x, d, w, n) || !(d < 0.) ||
-                    -d >= settings.search_distance)
-                  continue;
-                auto it = hits.find(p.node);
-                if (it == hits.end() || d > it->second.d)
-                  hits[p.node] = {p, d};
-              }
-            auto      &x     = b.surfaces.x;
+            // (held pairs end within the solver's tolerance of zero gap: not projected)
+            std::map<int, Hit> hits =
+              penetrations(b.surfaces.x, resting_mode ? 1e-3 * settings.touch_distance : 0.);
+            auto              &x     = b.surfaces.x;
             const bool exact = exact_energy && b.strain_energy;
             for (const auto &[node, hit] : hits)
               {
@@ -609,6 +708,7 @@ namespace valvefsi
                 if (exact)
                   Ep += patch_energy() - E_before;
                 ++stats.corrected;
+                projected.push_back(hit.p);
                 exchange(node, tri, n, v, stats.energy_change, Ep);
                 // the contact force cancels the normal acceleration of A into the triangle
                 double mB = 0., aB = 0.;
@@ -628,27 +728,239 @@ namespace valvefsi
             if (stats.corrected == corrected_before)
               break;
           }
-        return stats.corrected > 0 || stats.predicted > 0;
+        bool held_exchange = false;
+        if (resting_mode)
+          {
+            // the held pairs meet as an impact with e (relative normal velocity 0 for e = 0),
+            // and stay held at the next step with those put on a triangle now
+            gather_held();
+            if (stats.corrected > 0)
+              b.update(u);
+            std::vector<Pair> next;
+            const auto        pull = pulling(b.surfaces.x);
+            for (std::size_t j = 0; j < held.size(); ++j)
+              if (!pull[j])
+                {
+                  double          d = 0., w[3];
+                  Eigen::Vector3d n;
+                  plane_gap(held[j], b.surfaces.x, d, w, n);
+                  const auto &tri = b.surfaces.triangles[held[j].triangle];
+                  held_exchange |= exchange(held[j].node, tri, n, v, stats.energy_change);
+                  // and a common normal acceleration (momentum kept): with the gap held at
+                  // zero, a relative one left in a_n would make the Newmark update of the next
+                  // step overshoot and its contact force alternate in sign
+                  const double mA = b.mass[held[j].node];
+                  double       mB = 0., aB = 0.;
+                  for (const int k : tri)
+                    {
+                      mB += b.mass[k];
+                      aB += b.mass[k] * b.value(a, k).dot(n);
+                    }
+                  if (mA > 0. && mB > 0.)
+                    {
+                      aB /= mB;
+                      const double aA     = b.value(a, held[j].node).dot(n);
+                      const double common = (mA * aA + mB * aB) / (mA + mB);
+                      b.shift(a, held[j].node, (common - aA) * n);
+                      for (const int k : tri)
+                        b.shift(a, k, (common - aB) * n);
+                    }
+                  next.push_back(held[j]);
+                }
+            for (const auto &p : projected)
+              if (admissible_hold(p, next))
+                next.push_back(p);
+            resting.clear();
+            for (const auto &p : next)
+              resting.insert({p.node, p.triangle});
+            stats.held = next.size();
+          }
+        projected.clear();
+        return stats.corrected > 0 || stats.predicted > 0 || held_exchange;
       }
 
     private:
       double       e;
       bool         equal, predicted, compensate, exact_energy;
       std::string  acceleration;
-      bool         shared, carry_debt;
+      bool         shared, carry_debt, resting_mode;
       double       energy_debt = 0.; // projection energy no impact could take yet (J)
       unsigned int n_predicted = 0;
       double       step_energy = 0.;
+
+      struct Hit
+      {
+        Pair   p;
+        double d;
+      };
+      /// Per node the triangle it is behind (deeper than @p tolerance, projection inside the
+      /// triangle) that is closest to the surface.
+      std::map<int, Hit>
+      penetrations(const std::vector<Eigen::Vector3d> &x, const double tolerance) const
+      {
+        std::map<int, Hit> hits;
+        for (const auto &p : pairs)
+          {
+            double          d, w[3];
+            Eigen::Vector3d n;
+            if (!measure(p, x, d, w, n) || !(d < -tolerance) || -d >= settings.search_distance)
+              continue;
+            auto it = hits.find(p.node);
+            if (it == hits.end() || d > it->second.d)
+              hits[p.node] = {p, d};
+          }
+        return hits;
+      }
+
+      /// Gap of pair p to its triangle's plane with the projection's weights clamped to the
+      /// triangle (a held node that slides past an edge stays on that plane until the
+      /// neighbouring facet is added); false for a degenerate triangle.
+      bool
+      plane_gap(const Pair                         &p,
+                const std::vector<Eigen::Vector3d> &x,
+                double                             &d,
+                double                              w[3],
+                Eigen::Vector3d                    &n) const
+      {
+        d = std::numeric_limits<double>::quiet_NaN();
+        if (!measure(p, x, d, w, n))
+          {
+            if (!std::isfinite(d))
+              {
+                d = 0.;
+                w[0] = w[1] = w[2] = 1. / 3.;
+                n.setZero();
+                return false;
+              }
+            double sum = 0.;
+            for (int i = 0; i < 3; ++i)
+              sum += (w[i] = std::max(0., w[i]));
+            for (int i = 0; i < 3; ++i)
+              w[i] = sum > 0. ? w[i] / sum : 1. / 3.;
+          }
+        return true;
+      }
+
+      /// Can pair p be held besides the held pairs @p others? Its node must move (not
+      /// strongly prescribed), and its triangle's plane must differ from those of the node's
+      /// other held pairs by more than 0.8 degree (equal planes give dependent constraints).
+      bool
+      admissible_hold(const Pair &p, const std::vector<Pair> &others) const
+      {
+        if (!(b.weight_norm[p.node] > 0.))
+          return false;
+        const auto &x = b.surfaces.x;
+        auto normal = [&](const Pair &q) {
+          const auto &t = b.surfaces.triangles[q.triangle];
+          return (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).normalized();
+        };
+        const Eigen::Vector3d n = normal(p);
+        for (const auto &q : others)
+          if (q.node == p.node &&
+              (q.triangle == p.triangle || std::abs(normal(q).dot(n)) > 0.9999))
+            return false;
+        return true;
+      }
+
+      /// Index in @p others of a held pair of p's node whose plane is within 0.8 degree of
+      /// p's (-1 if none).
+      int
+      coplanar_hold(const Pair &p, const std::vector<Pair> &others) const
+      {
+        const auto &x      = b.surfaces.x;
+        auto        normal = [&](const Pair &q) {
+          const auto &t = b.surfaces.triangles[q.triangle];
+          return (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).normalized();
+        };
+        const Eigen::Vector3d n = normal(p);
+        for (std::size_t j = 0; j < others.size(); ++j)
+          if (others[j].node == p.node && others[j].triangle != p.triangle &&
+              std::abs(normal(others[j]).dot(n)) > 0.9999)
+            return j;
+        return -1;
+      }
+
+      /// Per held pair: is it to be released? The normal contact force each node takes from
+      /// all held pairs, as the held node and as a vertex of a held triangle (weighted), is
+      /// summed (> 0 pushing). Where two surfaces are pressed together and held both ways
+      /// (each node on the other's facets) the multipliers alternate in sign from node to
+      /// node while these sums are compressive; releasing every pair with a pulling
+      /// multiplier took and released the same pairs every few steps (the coarse band
+      /// valve: 634 releases in 300 steps). A pair goes only if its own multiplier and its
+      /// node's sum both pull.
+      std::vector<char>
+      pulling(const std::vector<Eigen::Vector3d> &x) const
+      {
+        std::map<int, double> net;
+        for (std::size_t j = 0; j < held.size(); ++j)
+          {
+            double          d, w[3];
+            Eigen::Vector3d n;
+            plane_gap(held[j], x, d, w, n);
+            net[held[j].node] += held_mu[j];
+            for (int k = 0; k < 3; ++k)
+              net[b.surfaces.triangles[held[j].triangle][k]] += w[k] * held_mu[j];
+          }
+        std::vector<char> release(held.size(), 0);
+        for (std::size_t j = 0; j < held.size(); ++j)
+          release[j] = held_mu[j] < 0. && net[held[j].node] < 0.;
+        return release;
+      }
+
+      /// The held pairs of this step: the pairs of the resting set that the detection still
+      /// sees (once per step).
+      void
+      gather_held()
+      {
+        if (held_step == step_count)
+          return;
+        held_step = step_count;
+        held.clear();
+        for (const auto &p : pairs)
+          if (resting.count({p.node, p.triangle}))
+            {
+              double          d, w[3];
+              Eigen::Vector3d n;
+              if (plane_gap(p, x_old, d, w, n) && admissible_hold(p, held))
+                held.push_back(p);
+            }
+        held_mu.assign(held.size(), 0.);
+      }
+
+      std::set<std::pair<int, int>>       resting; // (node, triangle) held after the last step
+      std::vector<Pair>                   held;    // held in this step
+      std::vector<double>                 held_mu; // their multipliers (N) at the last solve
+      unsigned int                        held_step = 0;
+      std::vector<Pair>                   projected; // put on a triangle in this step
+      std::vector<std::pair<int, double>> coefficient;
 
       void
       save_state(CheckpointWriter &out) const override
       {
         out << energy_debt;
+        if (resting_mode)
+          {
+            out << std::uint64_t(resting.size());
+            for (const auto &[node, triangle] : resting)
+              out << node << triangle;
+          }
       }
       void
       load_state(CheckpointReader &in) override
       {
         in >> energy_debt;
+        resting.clear();
+        if (resting_mode)
+          {
+            std::uint64_t n = 0;
+            in >> n;
+            for (std::uint64_t i = 0; i < n; ++i)
+              {
+                int node, triangle;
+                in >> node >> triangle;
+                resting.insert({node, triangle});
+              }
+          }
       }
     };
 

@@ -759,6 +759,16 @@ namespace valvefsi
           if (contact_settings.touch_distance == 0.)
             contact_settings.touch_distance = 0.02 * mean_edge;
           response->initialize(cb, contact_settings);
+          if (response->has_constraints())
+            {
+              // resting contacts: gaps held at zero to 0.1 % of the touch distance
+              auto *r = response.get();
+              solver.set_step_constraints(
+                [r](const Eigen::VectorXd &u, std::vector<shell::StepConstraint> &rows) {
+                  r->constraints(u, rows);
+                },
+                1e-3 * contact_settings.touch_distance);
+            }
           out << "  contact: " << response_name << ", "
               << (contact_settings.self_contact ? "with" : "without") << " self-contact, "
               << (contact_settings.two_sided ? "two-sided" : "outer side")
@@ -1050,8 +1060,11 @@ namespace valvefsi
                                verbose ? &out : nullptr,
                                &F_ext,
                                load_curve(t));
+              if (ok && response)
+                response->take_multipliers(report.multipliers);
               // the response may choose other pairs for the converged state (penalty: a node
-              // that ended behind a triangle other than its own); then solve the step again
+              // that ended behind a triangle other than its own; restitution: resting contacts
+              // that pull or new penetrations); then solve the step again
               if (!ok || !response || revision >= max_revisions || !response->revise(s.u))
                 break;
               iterations += report.iterations;

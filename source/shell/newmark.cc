@@ -174,6 +174,10 @@ namespace valvefsi
         return true;
       };
       std::vector<Eigen::Triplet<double>> triplets, coupling_triplets;
+      // constraints of the step (resting contacts) and their multipliers
+      std::vector<StepConstraint> rows;
+      Eigen::VectorXd             mu;
+      report.multipliers.clear();
       for (unsigned int it = 0; it <= settings.max_iterations; ++it)
         {
           a = c0 * (u - s.u) + a_star;
@@ -226,6 +230,20 @@ namespace valvefsi
           if (alpha)
             for (auto &t : coupling_triplets)
               t = Eigen::Triplet<double>(t.row(), t.col(), kf * t.value());
+          // the multipliers' forces mu dg/du (a contact force pushes the gap open)
+          double violation = 0.;
+          if (step_constraints)
+            {
+              step_constraints(u, rows);
+              if (mu.size() != Eigen::Index(rows.size()))
+                mu = Eigen::VectorXd::Zero(rows.size());
+              for (std::size_t j = 0; j < rows.size(); ++j)
+                {
+                  for (const auto &[dof, c] : rows[j].gradient)
+                    R[dof] -= c * mu[j];
+                  violation = std::max(violation, std::abs(rows[j].value));
+                }
+            }
           for (const auto &c : constraints)
             R[c.first] = 0.;
           if (has_linear)
@@ -255,10 +273,11 @@ namespace valvefsi
           history.push_back(r);
           backtracks = 0;
           const bool floor = it >= 2 && r > 0.3 * history[it - 1] && r < 1e-6 * scale;
-          if (r <= settings.tolerance * scale || floor)
+          if ((r <= settings.tolerance * scale || floor) && violation <= constraint_tolerance)
             {
               report.iterations = it;
               report.residual   = r / scale;
+              report.multipliers.assign(mu.data(), mu.data() + mu.size());
               s.u               = u;
               s.v               = v;
               s.a               = a;
@@ -295,20 +314,73 @@ namespace valvefsi
               });
               K += unit_rows;
             }
+          const Eigen::Index m = rows.size();
+          if (m > 0)
+            {
+              // saddle point [K -G^T; G 0]: G's columns in the solved numbering (G T), none
+              // at prescribed dofs
+              std::vector<Eigen::Triplet<double>> g;
+              for (Eigen::Index j = 0; j < m; ++j)
+                for (const auto &[dof, c] : rows[j].gradient)
+                  g.emplace_back(j, dof, c);
+              Eigen::SparseMatrix<double> G(m, total_dofs);
+              G.setFromTriplets(g.begin(), g.end());
+              if (has_linear)
+                G = G * T;
+              G.prune([&](const Eigen::Index, const Eigen::Index j, const double) {
+                return !fixed[j];
+              });
+              g.clear();
+              double diagonal = 0.;
+              for (int col = 0; col < K.outerSize(); ++col)
+                for (Eigen::SparseMatrix<double>::InnerIterator e(K, col); e; ++e)
+                  {
+                    g.emplace_back(e.row(), e.col(), e.value());
+                    if (e.row() == e.col())
+                      diagonal = std::max(diagonal, std::abs(e.value()));
+                  }
+              // G du + eps dmu = -g: a compliance far below G K^-1 G^T (about 1 / K_ii) that
+              // keeps dependent rows (two nodes held on each other's facets) solvable; it
+              // vanishes with dmu at convergence, where g = 0
+              const double eps = diagonal > 0. ? 1e-6 / diagonal : 0.;
+              for (Eigen::Index j = 0; j < m; ++j)
+                g.emplace_back(total_dofs + j, total_dofs + j, eps);
+              for (int col = 0; col < G.outerSize(); ++col)
+                for (Eigen::SparseMatrix<double>::InnerIterator e(G, col); e; ++e)
+                  {
+                    g.emplace_back(total_dofs + e.row(), e.col(), e.value());
+                    g.emplace_back(e.col(), total_dofs + e.row(), -e.value());
+                  }
+              K.resize(total_dofs + m, total_dofs + m);
+              K.setFromTriplets(g.begin(), g.end());
+            }
           // contact terms change the pattern from step to step
-          const bool has_coupling = !coupling_triplets.empty();
+          const bool has_coupling = !coupling_triplets.empty() || m > 0;
           if (has_coupling || pattern_has_coupling)
             solver.reanalyse();
           pattern_has_coupling = has_coupling;
           try
             {
-              solver.factorize(K, symmetric, "Newmark: the effective stiffness is singular");
+              solver.factorize(K,
+                               symmetric && m == 0,
+                               "Newmark: the effective stiffness is singular");
             }
           catch (const SolverError &)
             {
               return false;
             }
-          du = solver.solve(-R);
+          if (m > 0)
+            {
+              Eigen::VectorXd rhs(total_dofs + m);
+              rhs.head(total_dofs) = -R;
+              for (Eigen::Index j = 0; j < m; ++j)
+                rhs[total_dofs + j] = -rows[j].value;
+              const Eigen::VectorXd x_mu = solver.solve(rhs);
+              du                         = x_mu.head(total_dofs);
+              mu += x_mu.tail(m);
+            }
+          else
+            du = solver.solve(-R);
           if (has_linear)
             du = T * du;
           if (!du.allFinite())

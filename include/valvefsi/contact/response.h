@@ -8,6 +8,8 @@
 
 #include <valvefsi/contact/detection.h>
 
+#include <valvefsi/shell/step_constraint.h>
+
 #include <Eigen/Sparse>
 
 #include <functional>
@@ -105,6 +107,7 @@ namespace valvefsi
       double              area_current    = 0.; // the same with the deformed (current) areas
       double              max_penetration = 0.; // deepest penetration before the response (>= 0)
       double              max_penetration_after = 0.; // after it
+      unsigned int        held = 0; // resting contacts held for the next step (restitution)
       double              energy_change         = 0.; // kinetic energy change by the response
       unsigned int        predicted             = 0;  // impacts exchanged before the step
       std::vector<double> body_area;                  // touching area per body
@@ -144,6 +147,26 @@ namespace valvefsi
       {
         return false;
       }
+
+      /// Does the response hold contacts with constraints in the Newton solve (restitution
+      /// with resting contacts)? Then the solver calls constraints() and take_multipliers().
+      virtual bool
+      has_constraints() const
+      {
+        return false;
+      }
+
+      /// The equality constraints of the step at displacements u (gaps held at zero).
+      virtual void
+      constraints(const Eigen::VectorXd &, std::vector<shell::StepConstraint> &rows)
+      {
+        rows.clear();
+      }
+
+      /// Multipliers (contact forces, N) of the constraints at the converged Newton solve.
+      virtual void
+      take_multipliers(const std::vector<double> &)
+      {}
 
       /// Penalty forces and tangent (default: none).
       virtual void

@@ -4,6 +4,7 @@
 
 #include <valvefsi/shell/shell_model.h>
 #include <valvefsi/shell/sparse_direct.h>
+#include <valvefsi/shell/step_constraint.h>
 
 #include <functional>
 #include <limits>
@@ -111,7 +112,22 @@ namespace valvefsi
         unsigned int iterations = 0;
         double       residual   = 0.;
         unsigned int backtracks = 0; ///< halved updates (see NewmarkSettings)
+        /// Lagrange multipliers of the step's constraints at the converged state (N).
+        std::vector<double> multipliers;
       };
+
+      /**
+       * Equality constraints for the following steps (resting contacts of the restitution
+       * model): step() then solves the saddle-point system [K -G^T; G 0] [du; dmu] = [-R +
+       * G^T mu; -g] in each Newton iteration and converges when also max |g| <= @p tolerance.
+       * An empty function removes them.
+       */
+      void
+      set_step_constraints(StepConstraints constraints, double tolerance)
+      {
+        step_constraints     = std::move(constraints);
+        constraint_tolerance = tolerance;
+      }
 
       /**
        * Advance @p s by @p dt to load factor @p lambda (prescribed displacements take
@@ -164,6 +180,8 @@ namespace valvefsi
       bool                                symmetric = true;
       SparseDirectSolver                  solver;
       bool                                pattern_has_coupling = false;
+      StepConstraints                     step_constraints;
+      double                              constraint_tolerance = 0.;
       /// u = T u for the linear constraints (identity without them; constrained dofs have empty
       /// columns); the Newton system is T^T K T du = -T^T R with unit rows for them.
       Eigen::SparseMatrix<double> T, T_transpose;
