@@ -431,7 +431,12 @@ namespace valvefsi
             const Pair     &p = held[j];
             double          d = 0., w[3];
             Eigen::Vector3d n;
-            plane_gap(p, b.surfaces.x, d, w, n);
+            // the distance to the triangle's plane, with the foot point's barycentric weights
+            // not clamped: d is smooth in the positions and -w_k n is its exact derivative by
+            // vertex k (clamping the weights of a node held head-on at a vertex of the other
+            // leaflet gave a kink there, and Newton stalled at 1e-3 of the force scale in the
+            // closed valve at t = 0.328 s, down to dt = 4e-7)
+            measure(p, b.surfaces.x, d, w, n);
             auto &row = rows[j];
             row.value = d;
             row.gradient.clear();
@@ -483,8 +488,22 @@ namespace valvefsi
         for (std::size_t j = 0; j < held.size(); ++j)
           if (released[j])
             changed = true;
+          else if (const int q = handover(held[j]); q >= 0)
+            {
+              keep.push_back(pairs[q]);
+              changed = true;
+            }
           else
             keep.push_back(held[j]);
+        {
+          // a pair handed over can be one the node holds already
+          std::set<std::pair<int, int>> seen;
+          std::vector<Pair>             unique;
+          for (const auto &p : keep)
+            if (seen.insert({p.node, p.triangle}).second)
+              unique.push_back(p);
+          keep.swap(unique);
+        }
         const double          tolerance = 1e-2 * settings.touch_distance;
         std::map<int, Hit>    hits      = penetrations(b.surfaces.x, tolerance);
         std::set<std::pair<int, int>> have;
@@ -813,8 +832,8 @@ namespace valvefsi
       }
 
       /// Gap of pair p to its triangle's plane with the projection's weights clamped to the
-      /// triangle (a held node that slides past an edge stays on that plane until the
-      /// neighbouring facet is added); false for a degenerate triangle.
+      /// triangle (for spreading impulses and forces over its vertices); false for a
+      /// degenerate triangle.
       bool
       plane_gap(const Pair                         &p,
                 const std::vector<Eigen::Vector3d> &x,
@@ -860,6 +879,34 @@ namespace valvefsi
               (q.triangle == p.triangle || std::abs(normal(q).dot(n)) > 0.9999))
             return false;
         return true;
+      }
+
+      /// A held node whose foot point left its triangle by more than 5 % of the weights is
+      /// handed over to the triangle of the step it is now over (the plane of the old one
+      /// extends beyond its edges): index in pairs of that pair (nearest plane, within the
+      /// touch distance), or -1 if it stays.
+      int
+      handover(const Pair &p) const
+      {
+        double          d, w[3];
+        Eigen::Vector3d n;
+        measure(p, b.surfaces.x, d, w, n);
+        if (std::min({w[0], w[1], w[2]}) >= -0.05)
+          return -1;
+        int    best = -1;
+        double best_d = settings.touch_distance;
+        for (std::size_t i = 0; i < pairs.size(); ++i)
+          if (pairs[i].node == p.node && pairs[i].triangle != p.triangle)
+            {
+              double          di, wi[3];
+              Eigen::Vector3d ni;
+              if (measure(pairs[i], b.surfaces.x, di, wi, ni) && std::abs(di) < best_d)
+                {
+                  best   = i;
+                  best_d = std::abs(di);
+                }
+            }
+        return best;
       }
 
       /// Index in @p others of a held pair of p's node whose plane is within 0.8 degree of
