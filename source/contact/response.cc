@@ -462,6 +462,35 @@ namespace valvefsi
             for (const auto &[dof, c] : coefficient)
               for (int r = 0; r < 3; ++r)
                 row.gradient.emplace_back(dof + r, c * n[r]);
+            // curvature d^2 g / dx^2 of the 4 points (12 x 12, central differences of the exact
+            // gradient), spread over the control vertices: without it Newton's tangent misses
+            // the turn of a held facet under a large contact force (the asymmetric cycle
+            // stalled at 2e-3 .. 4e-6 of the force scale at 0.7414 s)
+            row.curvature.clear();
+            Eigen::Vector3d X[4];
+            for (int i = 0; i < 4; ++i)
+              X[i] = b.surfaces.x[nodes[i]];
+            const double h = 1e-6 * (X[2] - X[1]).norm();
+            Eigen::Matrix<double, 12, 12> H;
+            for (int c = 0; c < 12; ++c)
+              {
+                Eigen::Matrix<double, 12, 1> gp, gm;
+                X[c / 3][c % 3] += h;
+                plane_gap_gradient(X, p.side, gp);
+                X[c / 3][c % 3] -= 2. * h;
+                plane_gap_gradient(X, p.side, gm);
+                X[c / 3][c % 3] += h;
+                H.col(c) = (gp - gm) / (2. * h);
+              }
+            H = 0.5 * (H + H.transpose()).eval();
+            for (int i = 0; i < 4; ++i)
+              for (const auto &si : b.stencil[nodes[i]])
+                for (int k = 0; k < 4; ++k)
+                  for (const auto &sk : b.stencil[nodes[k]])
+                    for (int r = 0; r < 3; ++r)
+                      for (int q = 0; q < 3; ++q)
+                        if (const double v = si.w * sk.w * H(3 * i + r, 3 * k + q); v != 0.)
+                          row.curvature.emplace_back(si.dof + r, sk.dof + q, v);
           }
       }
 
@@ -907,6 +936,25 @@ namespace valvefsi
                 }
             }
         return best;
+      }
+
+      /// Gradient of the signed distance of X[0] to the plane of X[1..3] (normal times side)
+      /// with respect to the 12 coordinates: n, -w_1 n, -w_2 n, -w_3 n.
+      static void
+      plane_gap_gradient(const Eigen::Vector3d X[4], const double side, Eigen::Matrix<double, 12, 1> &g)
+      {
+        const Eigen::Vector3d e1 = X[2] - X[1], e2 = X[3] - X[1];
+        Eigen::Vector3d       n  = e1.cross(e2);
+        n *= side / n.norm();
+        const Eigen::Vector3d r  = X[0] - X[1];
+        const Eigen::Vector3d q  = r - r.dot(n) * n;
+        const double          a = e1.dot(e1), bb = e1.dot(e2), c = e2.dot(e2);
+        const double          r1 = q.dot(e1), r2 = q.dot(e2), det = a * c - bb * bb;
+        const double          xi = (c * r1 - bb * r2) / det, eta = (a * r2 - bb * r1) / det;
+        g.segment<3>(0)          = n;
+        g.segment<3>(3)          = -(1. - xi - eta) * n;
+        g.segment<3>(6)          = -xi * n;
+        g.segment<3>(9)          = -eta * n;
       }
 
       /// Index in @p others of a held pair of p's node whose plane is within 0.8 degree of

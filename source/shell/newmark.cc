@@ -296,6 +296,10 @@ namespace valvefsi
           for (unsigned int i = 0; i < total_dofs; ++i)
             triplets.emplace_back(i, i, (1. - am) * c0 * M[i] + kf * c1 * C[i]);
           triplets.insert(triplets.end(), coupling_triplets.begin(), coupling_triplets.end());
+          // the curvature of the constraints: R - G^T mu has the tangent K - mu d^2g/du^2
+          for (std::size_t j = 0; j < rows.size(); ++j)
+            for (const auto &[i, k, h] : rows[j].curvature)
+              triplets.emplace_back(i, k, -mu[j] * h);
           for (auto &t : triplets)
             if (fixed[t.row()] || fixed[t.col()])
               t = Eigen::Triplet<double>(t.row(), t.col(), 0.);

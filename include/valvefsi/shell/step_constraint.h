@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include <functional>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -21,6 +22,9 @@ namespace valvefsi
     {
       std::vector<std::pair<int, double>> gradient;
       double                              value = 0.;
+      /// Second derivatives d^2 g / du_i du_j (global dofs; may be empty): with the multiplier
+      /// mu they add -mu d^2 g / du^2 to the tangent.
+      std::vector<std::tuple<int, int, double>> curvature;
     };
 
     /// The constraints of a step at displacements u (the same set, in the same order, at
