@@ -132,6 +132,28 @@ namespace valvefsi
     }
 
     void
+    ContactResponse::gap_coefficients(const int                            nodes[4],
+                                      const double                         g[4],
+                                      std::vector<std::pair<int, double>> &coefficient) const
+    {
+      coefficient.clear();
+      for (int i = 0; i < 4; ++i)
+        for (const auto &sw : b.stencil[nodes[i]])
+          {
+            bool merged = false;
+            for (auto &[dof, c] : coefficient)
+              if (dof == sw.dof)
+                {
+                  c += g[i] * sw.w;
+                  merged = true;
+                  break;
+                }
+            if (!merged)
+              coefficient.emplace_back(sw.dof, g[i] * sw.w);
+          }
+    }
+
+    void
     ContactResponse::save(CheckpointWriter &out) const
     {
       std::ostringstream own;
@@ -444,21 +466,7 @@ namespace valvefsi
             const auto  &t        = b.surfaces.triangles[p.triangle];
             const int    nodes[4] = {p.node, t[0], t[1], t[2]};
             const double g[4]     = {1., -w[0], -w[1], -w[2]};
-            coefficient.clear();
-            for (int i = 0; i < 4; ++i)
-              for (const auto &sw : b.stencil[nodes[i]])
-                {
-                  bool merged = false;
-                  for (auto &[dof, c] : coefficient)
-                    if (dof == sw.dof)
-                      {
-                        c += g[i] * sw.w;
-                        merged = true;
-                        break;
-                      }
-                  if (!merged)
-                    coefficient.emplace_back(sw.dof, g[i] * sw.w);
-                }
+            gap_coefficients(nodes, g, coefficient);
             for (const auto &[dof, c] : coefficient)
               for (int r = 0; r < 3; ++r)
                 row.gradient.emplace_back(dof + r, c * n[r]);
@@ -897,17 +905,10 @@ namespace valvefsi
       {
         if (!(b.weight_norm[p.node] > 0.))
           return false;
-        const auto &x = b.surfaces.x;
-        auto normal = [&](const Pair &q) {
-          const auto &t = b.surfaces.triangles[q.triangle];
-          return (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).normalized();
-        };
-        const Eigen::Vector3d n = normal(p);
         for (const auto &q : others)
-          if (q.node == p.node &&
-              (q.triangle == p.triangle || std::abs(normal(q).dot(n)) > 0.9999))
+          if (q.node == p.node && q.triangle == p.triangle)
             return false;
-        return true;
+        return coplanar_hold(p, others) < 0;
       }
 
       /// A held node whose foot point left its triangle by more than 5 % of the weights is
@@ -1111,19 +1112,7 @@ namespace valvefsi
             const auto  &t        = b.surfaces.triangles[p.triangle];
             const int    nodes[4] = {p.node, t[0], t[1], t[2]};
             const double g[4]     = {1., -w[0], -w[1], -w[2]};
-            coefficient.clear(); // (global dof, weight in the gap), in order of appearance
-            auto add = [&](const int dof, const double c) {
-              for (auto &[d0, c0] : coefficient)
-                if (d0 == dof)
-                  {
-                    c0 += c;
-                    return;
-                  }
-              coefficient.emplace_back(dof, c);
-            };
-            for (int i = 0; i < 4; ++i)
-              for (const auto &sw : b.stencil[nodes[i]])
-                add(sw.dof, g[i] * sw.w);
+            gap_coefficients(nodes, g, coefficient);
             for (const auto &[dof, c] : coefficient)
               R.segment<3>(dof) -= (F * c) * n;
             if (triplets)

@@ -249,6 +249,13 @@ namespace valvefsi
               double                             &d,
               double                              w[3],
               Eigen::Vector3d                    &n) const;
+      /// Per global dof of the control vertices of nodes[0..3] (a node and its triangle's
+      /// vertices) the weight of that dof in sum_i g_i x_i (g = 1, -w_1, -w_2, -w_3 for the
+      /// gap), in order of appearance: the coefficients of a pair's force and tangent.
+      void
+      gap_coefficients(const int                            nodes[4],
+                       const double                         g[4],
+                       std::vector<std::pair<int, double>> &coefficient) const;
       /// Depth behind a plane that counts for the revision of the penalty pairs (0.2 % of the
       /// search distance): a pair deeper by more than this than the node's own is added.
       double
