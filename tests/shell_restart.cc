@@ -5,6 +5,7 @@
 // penalty contact (watched pairs keep their sides from step to step; the checkpoint falls while
 // 4 nodes are in contact) and the sphere-sphere impact with restitution e = 1 (the unpaid
 // projection energy carried to later impacts).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -140,6 +141,60 @@ namespace
                    name << ": the restarted run differs in " << differing << " rows");
     VALVEFSI_CHECK(at_stop > 0 && at_end > 0,
                    name << ": no contact at the stop or the end, the test would not test it");
+
+    // the same restart into the stopped run's own directory continues its files: monitor.csv
+    // and the .pvd series must then be those of the run without a stop, from t = 0
+    std::string resume = rest;
+    replace(resume,
+            "set output directory = " + name + "_restart",
+            "set output directory = " + name + "_half");
+    const int s_resume = run(name + "_half", resume);
+    VALVEFSI_CHECK(s_resume == s_full, name << ": exit status " << s_resume << " resumed");
+    const auto whole = read(name + "_full/monitor.csv"), resumed = read(name + "_half/monitor.csv");
+    // the time stamps of a .pvd series; a file it lists that does not exist or is listed twice
+    // counts as -1
+    const auto series = [](const std::string &pvd) {
+      const std::string        text = read(pvd), dir = pvd.substr(0, pvd.rfind('/') + 1);
+      std::vector<double>      stamps;
+      std::vector<std::string> files;
+      for (auto p = text.find("timestep=\""); p != std::string::npos;
+           p      = text.find("timestep=\"", p + 1))
+        {
+               const auto        f    = text.find("file=\"", p) + 6;
+               const std::string file = text.substr(f, text.find('"', f) - f);
+               const bool        ok   = std::filesystem::exists(dir + file) &&
+                               std::find(files.begin(), files.end(), file) == files.end();
+               files.push_back(file);
+               stamps.push_back(ok ? std::stod(text.substr(p + 10)) : -1.);
+        }
+      return stamps;
+    };
+    std::string pvd_name;
+    for (const auto &e : std::filesystem::directory_iterator(name + "_full"))
+      if (e.path().extension() == ".pvd")
+        pvd_name = e.path().filename().string();
+    const std::vector<double> frames_whole   = series(name + "_full/" + pvd_name);
+    std::vector<double>       frames_resumed = series(name + "_half/" + pvd_name);
+    // the stopped run wrote its last state as a frame; the run without a stop may not have
+    const auto stop_frame       = std::find_if(frames_resumed.begin(),
+                                         frames_resumed.end(),
+                                         [&](double x) { return std::abs(x - t1) < 1e-12; });
+    const bool extra_stop_frame = stop_frame != frames_resumed.end() &&
+                                  std::none_of(frames_whole.begin(),
+                                               frames_whole.end(),
+                                               [&](double x) { return std::abs(x - t1) < 1e-12; });
+    if (extra_stop_frame)
+      frames_resumed.erase(stop_frame);
+    const auto n_rows = std::count(whole.begin(), whole.end(), '\n') - 1;
+    dealii::deallog << name << ": resumed in the stopped run's directory: monitor.csv "
+                    << (resumed == whole ? "equals" : "differs from") << " the run without a stop ("
+                    << n_rows << " rows); .pvd series "
+                    << (frames_resumed == frames_whole ? "equal" : "differ") << " ("
+                    << frames_whole.size() << " frames"
+                    << (extra_stop_frame ? ", and the stopped run's last state" : "") << ")"
+                    << std::endl;
+    VALVEFSI_CHECK(resumed == whole && frames_resumed == frames_whole && n_rows > 2,
+                   name << ": the resumed series differ from the run without a stop");
   }
 } // namespace
 

@@ -15,6 +15,8 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -127,8 +129,11 @@ namespace valvefsi
                           "bodies and nets; time step, damping, contact and solver settings may "
                           "differ (to study a late phase without repeating the early one; another "
                           "contact response takes only the sides of the watched pairs). The "
-                          "restarted run writes its own monitor.csv and .pvd series from the "
-                          "restart time on (frame numbers continue); the penetration and energy "
+                          "restarted run continues monitor.csv, regions.csv and the .pvd series "
+                          "of its output directory: rows and frames from before the restart time "
+                          "are kept (all of them in a new directory start afresh; a monitor.csv "
+                          "with other columns is moved to monitor.csv.before-restart), frame "
+                          "numbers continue, later ones are replaced; the penetration and energy "
                           "checks include the maxima carried in the checkpoint, the exact "
                           "displacement check covers the restarted part only.");
         prm.enter_subsection("checks");
@@ -413,6 +418,7 @@ namespace valvefsi
                                ")");
             double time = 0.;
             r >> time;
+            checkpoint_time = time;
             if (!(end_time > time + 0.5 * dt))
               throw InputError(what + "ends at t = " + std::to_string(time) +
                                ", not before the end time " + std::to_string(end_time));
@@ -459,6 +465,7 @@ namespace valvefsi
       bool                                            verbose             = false;
       double                                          checkpoint_interval = 0.;
       std::string                                     restart_file, restart_data;
+      double                                          checkpoint_time = 0.;
       std::function<double(double)>                   load_curve;
       std::string                                     load_curve_text;
       double      energy_tolerance = 0., penetration_tolerance = 0., rest_tolerance = 0.;
@@ -795,7 +802,9 @@ namespace valvefsi
       double t = 0.;
       solver.consistent_acceleration(s, load_curve(0.));
 
-      // outputs
+      // outputs; a restart into the directory of the run it continues keeps what that run
+      // wrote up to the restart time
+      const double keep_until = restart_file.empty() ? -1e300 : checkpoint_time + 1e-6 * dt;
       std::vector<std::unique_ptr<shell::ShellOutput>> writers;
       std::vector<std::unique_ptr<PvdSeries>>          pvds;
       std::vector<std::string>                         file_base;
@@ -806,8 +815,8 @@ namespace valvefsi
           file_base.push_back(base);
           writers.push_back(
             std::make_unique<shell::ShellOutput>(*models[b], scenes[b].output_subdivisions));
-          pvds.push_back(
-            std::make_unique<PvdSeries>(context.output_directory + "/" + base + ".pvd"));
+          pvds.push_back(std::make_unique<PvdSeries>(context.output_directory + "/" + base + ".pvd",
+                                                     keep_until));
         }
       unsigned int n_written = 0, frame = 0;
       // region strains of tagged meshes (the valve) at every surface output
@@ -821,7 +830,8 @@ namespace valvefsi
                                                                              "region",
                                                                              "major_strain",
                                                                              "minor_strain",
-                                                                             "area"});
+                                                                             "area"},
+                                                    keep_until);
       auto write_surfaces = [&](const double time) {
         if (region_csv)
           for (const auto &[key, x] : region_strains(solver, s.u))
@@ -864,7 +874,17 @@ namespace valvefsi
                               "free_edge_median_opening",
                               "free_edge_max_opening"})
           columns.push_back(c);
-      CsvMonitor            csv(context.output_directory + "/monitor.csv", columns);
+      CsvMonitor csv(context.output_directory + "/monitor.csv", columns, keep_until);
+      if (!restart_file.empty())
+        {
+          if (csv.n_kept() > 0 || (!pvds.empty() && pvds[0]->n_kept() > 0))
+            out << "  kept " << csv.n_kept() << " rows of monitor.csv and "
+                << (pvds.empty() ? 0 : pvds[0]->n_kept())
+                << " frames of the .pvd series up to t = " << checkpoint_time << std::endl;
+          if (!csv.moved_to().empty())
+            out << "  note: monitor.csv had other columns; moved to " << csv.moved_to()
+                << std::endl;
+        }
       const double          touch     = response ? contact_settings.touch_distance : 0.;
       std::array<double, 5> last_gaps = {{0., 0., 0., 0., 0.}};
 
@@ -961,12 +981,22 @@ namespace valvefsi
           solver.accept(s.u);
           out << "  restart from " << restart_file << " at t = " << t << " (step " << step << ")"
               << std::endl;
+          // frame numbers after those of the kept frames (the stopped run may have written
+          // its last state after the checkpoint), so that no listed file is overwritten
+          for (const auto &p : pvds)
+            for (const std::string &f : p->kept_files())
+              {
+                const auto dash = f.rfind('-'), dot = f.rfind(".vtu");
+                if (dash != std::string::npos && dot != std::string::npos && dot > dash + 1 &&
+                    std::all_of(f.begin() + dash + 1, f.begin() + dot, ::isdigit))
+                  frame = std::max<unsigned int>(frame, std::stoul(f.substr(dash + 1)) + 1);
+              }
         }
       const double       restart_time    = t;
       const unsigned int restart_step    = step;
       double             next_checkpoint = t + checkpoint_interval;
 
-      auto monitor_row = [&](const unsigned int iterations) {
+      auto monitor_row = [&](const unsigned int iterations, const bool write = true) {
         std::vector<double> row = {t, double(step), double(iterations), load_curve(t)};
         for (const auto &m : monitors)
           {
@@ -999,7 +1029,8 @@ namespace valvefsi
             last_gaps = free_edge_gaps(solver, s.u, touch);
             row.insert(row.end(), last_gaps.begin(), last_gaps.end());
           }
-        csv.add_row(row);
+        if (write)
+          csv.add_row(row);
         return row;
       };
       // exact-solution checks sample every step
@@ -1021,9 +1052,13 @@ namespace valvefsi
           }
       };
 
-      monitor_row(0);
+      // the state at the start; a resumed series has it already (the row and frame that the
+      // stopped run wrote at the restart time)
+      const auto resumed = [&](const double last) { return std::abs(last - t) <= 1e-6 * dt; };
+      monitor_row(0, !resumed(csv.last_kept_value()));
       sample_exact();
-      write_surfaces(t);
+      if (pvds.empty() || !resumed(pvds[0]->last_kept_time()))
+        write_surfaces(t);
 
       // one step of size h from the current state, halved on failure
       std::function<void(double, unsigned int, unsigned int &)> advance =

@@ -2,6 +2,7 @@
 #include <valvefsi/core/output.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -73,9 +74,69 @@ namespace valvefsi
     write_file_atomically(path, s.str());
   }
 
-  PvdSeries::PvdSeries(std::string pvd_path)
-    : pvd_path(std::move(pvd_path))
-  {}
+  namespace
+  {
+    /// The whole of a file, or nothing if it cannot be read.
+    bool
+    read_whole_file(const std::string &path, std::string &content)
+    {
+      std::ifstream in(path, std::ios::binary);
+      if (!in)
+        return false;
+      std::ostringstream s;
+      s << in.rdbuf();
+      content = s.str();
+      return true;
+    }
+
+    /// The value of attribute @p name in one XML element, or false.
+    bool
+    attribute(const std::string &element, const std::string &name, std::string &value)
+    {
+      const std::string key = name + "=\"";
+      const auto        pos = element.find(key);
+      if (pos == std::string::npos)
+        return false;
+      const auto end = element.find('"', pos + key.size());
+      if (end == std::string::npos)
+        return false;
+      value = element.substr(pos + key.size(), end - pos - key.size());
+      return true;
+    }
+  } // namespace
+
+  PvdSeries::PvdSeries(std::string pvd_path_in, const double keep_until)
+    : pvd_path(std::move(pvd_path_in))
+  {
+    std::string text;
+    if (keep_until <= -1e300 || !read_whole_file(pvd_path, text))
+      return;
+    const std::filesystem::path dir = std::filesystem::path(pvd_path).parent_path();
+    for (std::size_t pos = text.find("<DataSet"); pos != std::string::npos;
+         pos             = text.find("<DataSet", pos + 1))
+      {
+                    const std::string element = text.substr(pos, text.find('>', pos) - pos);
+                    std::string       stamp, file;
+                    if (!attribute(element, "timestep", stamp) || !attribute(element, "file", file))
+          break;
+        char        *end  = nullptr;
+                    const double time = std::strtod(stamp.c_str(), &end);
+                    if (end == stamp.c_str() || !(time <= keep_until))
+          break;
+        if (std::filesystem::is_regular_file(dir / file))
+          entries.emplace_back(time, file);
+      }
+    kept = entries.size();
+  }
+
+  std::vector<std::string>
+  PvdSeries::kept_files() const
+  {
+    std::vector<std::string> files;
+    for (std::size_t i = 0; i < kept; ++i)
+      files.push_back(entries[i].second);
+    return files;
+  }
 
   void
   PvdSeries::add(const double time, const std::string &file)
@@ -91,15 +152,58 @@ namespace valvefsi
     write_file_atomically(pvd_path, s.str());
   }
 
-  CsvMonitor::CsvMonitor(const std::string &path, const std::vector<std::string> &columns)
-    : file(path)
-    , n_columns(columns.size())
+  CsvMonitor::CsvMonitor(const std::string              &path,
+                         const std::vector<std::string> &columns,
+                         const double                    keep_until)
+    : n_columns(columns.size())
   {
+    std::string header;
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      header += (i ? "," : "") + columns[i];
+    // rows of the run a restart continues: read them before the file is truncated
+    std::string old, rows;
+    if (keep_until > -1e300 && read_whole_file(path, old))
+      {
+        std::istringstream in(old);
+        std::string        line;
+        std::getline(in, line);
+        if (line == header)
+          while (std::getline(in, line) && !in.eof())
+            {
+              // a complete row: n_columns numbers, ended by a newline, first up to keep_until
+              std::size_t fields = 0;
+              const char *c      = line.c_str();
+              double      first  = 0.;
+              bool        ok     = true;
+              while (ok)
+                {
+                  char        *end = nullptr;
+                  const double x   = std::strtod(c, &end);
+                  ok               = end != c;
+                  if (fields == 0)
+                    first = x;
+                  ++fields;
+                  c = end;
+                  if (*c != ',')
+                    break;
+                  ++c;
+                }
+              if (!ok || *c != '\0' || fields != n_columns || !(first <= keep_until))
+                break;
+              rows += line + '\n';
+              last_kept = first;
+              ++kept;
+            }
+        else if (!old.empty())
+          {
+            moved = path + ".before-restart";
+            std::filesystem::rename(path, moved);
+          }
+      }
+    file.open(path);
     if (!file)
       throw InputError("cannot write the monitor file '" + path + "'");
-    for (std::size_t i = 0; i < columns.size(); ++i)
-      file << (i ? "," : "") << columns[i];
-    file << '\n' << std::setprecision(12);
+    file << header << '\n' << rows << std::setprecision(12);
     file.flush();
   }
 

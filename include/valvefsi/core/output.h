@@ -38,13 +38,32 @@ namespace valvefsi
   class PvdSeries
   {
   public:
-    explicit PvdSeries(std::string pvd_path);
+    /// With @p keep_until (a restart into the directory of the run it continues), the
+    /// entries of an existing @p pvd_path stamped up to that time whose files still exist are
+    /// kept and the series goes on after them; otherwise the file starts empty.
+    explicit PvdSeries(std::string pvd_path, double keep_until = -1e300);
     void
     add(double time, const std::string &relative_file_name);
+    /// Entries taken over from an existing file.
+    std::size_t
+    n_kept() const
+    {
+      return kept;
+    }
+    /// The files of the entries taken over.
+    std::vector<std::string>
+    kept_files() const;
+    /// Time of the last entry taken over (-1e300 if none).
+    double
+    last_kept_time() const
+    {
+      return kept ? entries[kept - 1].first : -1e300;
+    }
 
   private:
     std::string                                 pvd_path;
     std::vector<std::pair<double, std::string>> entries;
+    std::size_t                                 kept = 0;
   };
 
   /// A CSV file with a header row; the first column is time or load factor. Rows are flushed
@@ -52,13 +71,40 @@ namespace valvefsi
   class CsvMonitor
   {
   public:
-    CsvMonitor(const std::string &path, const std::vector<std::string> &columns);
+    /// With @p keep_until (a restart), the rows of an existing file with the same header
+    /// whose first column is at most that value are kept (up to the first row that is not
+    /// complete, e.g. cut off by a crash); an existing file with another header is moved to
+    /// `<path>.before-restart` instead of being overwritten.
+    CsvMonitor(const std::string              &path,
+               const std::vector<std::string> &columns,
+               double                          keep_until = -1e300);
     void
     add_row(const std::vector<double> &values);
+    /// Rows taken over from an existing file.
+    std::size_t
+    n_kept() const
+    {
+      return kept;
+    }
+    /// First column of the last row taken over (-1e300 if none).
+    double
+    last_kept_value() const
+    {
+      return last_kept;
+    }
+    /// Where an existing file with another header was moved (empty if none was).
+    const std::string &
+    moved_to() const
+    {
+      return moved;
+    }
 
   private:
     std::ofstream file;
     std::size_t   n_columns;
+    std::size_t   kept      = 0;
+    double        last_kept = -1e300;
+    std::string   moved;
   };
 } // namespace valvefsi
 
