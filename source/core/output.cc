@@ -112,19 +112,20 @@ namespace valvefsi
     if (keep_until <= -1e300 || !read_whole_file(pvd_path, text))
       return;
     const std::filesystem::path dir = std::filesystem::path(pvd_path).parent_path();
-    for (std::size_t pos = text.find("<DataSet"); pos != std::string::npos;
-         pos             = text.find("<DataSet", pos + 1))
+    std::size_t                 pos = text.find("<DataSet");
+    while (pos != std::string::npos)
       {
-                    const std::string element = text.substr(pos, text.find('>', pos) - pos);
-                    std::string       stamp, file;
-                    if (!attribute(element, "timestep", stamp) || !attribute(element, "file", file))
+        const std::string element = text.substr(pos, text.find('>', pos) - pos);
+        std::string       stamp, file;
+        if (!attribute(element, "timestep", stamp) || !attribute(element, "file", file))
           break;
         char        *end  = nullptr;
-                    const double time = std::strtod(stamp.c_str(), &end);
-                    if (end == stamp.c_str() || !(time <= keep_until))
+        const double time = std::strtod(stamp.c_str(), &end);
+        if (end == stamp.c_str() || !(time <= keep_until))
           break;
         if (std::filesystem::is_regular_file(dir / file))
           entries.emplace_back(time, file);
+        pos = text.find("<DataSet", pos + 1);
       }
     kept = entries.size();
   }
