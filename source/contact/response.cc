@@ -478,7 +478,7 @@ namespace valvefsi
             Eigen::Vector3d X[4];
             for (int i = 0; i < 4; ++i)
               X[i] = b.surfaces.x[nodes[i]];
-            const double h = 1e-6 * (X[2] - X[1]).norm();
+            const double                  h = 1e-6 * (X[2] - X[1]).norm();
             Eigen::Matrix<double, 12, 12> H;
             for (int c = 0; c < 12; ++c)
               {
@@ -499,6 +499,20 @@ namespace valvefsi
                       for (int q = 0; q < 3; ++q)
                         if (const double v = si.w * sk.w * H(3 * i + r, 3 * k + q); v != 0.)
                           row.curvature.emplace_back(si.dof + r, sk.dof + q, v);
+          }
+      }
+
+      void
+      constraint_values(const Eigen::VectorXd &u, std::vector<double> &values) override
+      {
+        gather_held();
+        b.update(u);
+        values.resize(held.size());
+        for (std::size_t j = 0; j < held.size(); ++j)
+          {
+            double          w[3];
+            Eigen::Vector3d n;
+            measure(held[j], b.surfaces.x, values[j], w, n); // as constraints() does
           }
       }
 
@@ -541,8 +555,8 @@ namespace valvefsi
               unique.push_back(p);
           keep.swap(unique);
         }
-        const double          tolerance = 1e-2 * settings.touch_distance;
-        std::map<int, Hit>    hits      = penetrations(b.surfaces.x, tolerance);
+        const double                  tolerance = 1e-2 * settings.touch_distance;
+        std::map<int, Hit>            hits      = penetrations(b.surfaces.x, tolerance);
         std::set<std::pair<int, int>> have;
         for (const auto &p : keep)
           have.insert({p.node, p.triangle});
@@ -696,7 +710,7 @@ namespace valvefsi
             // (held pairs end within the solver's tolerance of zero gap: not projected)
             std::map<int, Hit> hits =
               penetrations(b.surfaces.x, resting_mode ? 1e-3 * settings.touch_distance : 0.);
-            auto              &x     = b.surfaces.x;
+            auto      &x     = b.surfaces.x;
             const bool exact = exact_energy && b.strain_energy;
             for (const auto &[node, hit] : hits)
               {
@@ -883,7 +897,7 @@ namespace valvefsi
           {
             if (!std::isfinite(d))
               {
-                d = 0.;
+                d    = 0.;
                 w[0] = w[1] = w[2] = 1. / 3.;
                 n.setZero();
                 return false;
@@ -923,7 +937,7 @@ namespace valvefsi
         measure(p, b.surfaces.x, d, w, n);
         if (std::min({w[0], w[1], w[2]}) >= -0.05)
           return -1;
-        int    best = -1;
+        int    best   = -1;
         double best_d = settings.touch_distance;
         for (std::size_t i = 0; i < pairs.size(); ++i)
           if (pairs[i].node == p.node && pairs[i].triangle != p.triangle)
@@ -942,20 +956,22 @@ namespace valvefsi
       /// Gradient of the signed distance of X[0] to the plane of X[1..3] (normal times side)
       /// with respect to the 12 coordinates: n, -w_1 n, -w_2 n, -w_3 n.
       static void
-      plane_gap_gradient(const Eigen::Vector3d X[4], const double side, Eigen::Matrix<double, 12, 1> &g)
+      plane_gap_gradient(const Eigen::Vector3d         X[4],
+                         const double                  side,
+                         Eigen::Matrix<double, 12, 1> &g)
       {
         const Eigen::Vector3d e1 = X[2] - X[1], e2 = X[3] - X[1];
-        Eigen::Vector3d       n  = e1.cross(e2);
+        Eigen::Vector3d       n = e1.cross(e2);
         n *= side / n.norm();
-        const Eigen::Vector3d r  = X[0] - X[1];
-        const Eigen::Vector3d q  = r - r.dot(n) * n;
+        const Eigen::Vector3d r = X[0] - X[1];
+        const Eigen::Vector3d q = r - r.dot(n) * n;
         const double          a = e1.dot(e1), bb = e1.dot(e2), c = e2.dot(e2);
         const double          r1 = q.dot(e1), r2 = q.dot(e2), det = a * c - bb * bb;
         const double          xi = (c * r1 - bb * r2) / det, eta = (a * r2 - bb * r1) / det;
-        g.segment<3>(0)          = n;
-        g.segment<3>(3)          = -(1. - xi - eta) * n;
-        g.segment<3>(6)          = -xi * n;
-        g.segment<3>(9)          = -eta * n;
+        g.segment<3>(0) = n;
+        g.segment<3>(3) = -(1. - xi - eta) * n;
+        g.segment<3>(6) = -xi * n;
+        g.segment<3>(9) = -eta * n;
       }
 
       /// Index in @p others of a held pair of p's node whose plane is within 0.8 degree of

@@ -1112,12 +1112,12 @@ namespace valvefsi
               // work of the held gaps' forces over the step, mu (g_end - g_start): zero for a
               // pair held at zero gap throughout, mu d for one added within the step from a
               // depth d behind its triangle (the response's own energy changes come below)
-              std::vector<shell::StepConstraint> at_start, at_end;
-              response->constraints(start.u, at_start);
-              response->constraints(s.u, at_end); // the response's surfaces back at s.u
+              std::vector<double> at_start, at_end;
+              response->constraint_values(start.u, at_start);
+              response->constraint_values(s.u, at_end); // the response's surfaces back at s.u
               if (at_start.size() == report.multipliers.size() && at_end.size() == at_start.size())
                 for (std::size_t j = 0; j < at_start.size(); ++j)
-                  W_contact += report.multipliers[j] * (at_end[j].value - at_start[j].value);
+                  W_contact += report.multipliers[j] * (at_end[j] - at_start[j]);
             }
           // back to the start of the step, then two half steps
           auto in_halves = [&]() {

@@ -7,7 +7,6 @@
 #include <valvefsi/core/registry.h>
 
 #include <valvefsi/contact/detection.h>
-
 #include <valvefsi/shell/step_constraint.h>
 
 #include <Eigen/Sparse>
@@ -108,9 +107,9 @@ namespace valvefsi
       double              max_penetration = 0.; // deepest penetration before the response (>= 0)
       double              max_penetration_after = 0.; // after it
       unsigned int        held = 0; // resting contacts held for the next step (restitution)
-      double              energy_change         = 0.; // kinetic energy change by the response
-      unsigned int        predicted             = 0;  // impacts exchanged before the step
-      std::vector<double> body_area;                  // touching area per body
+      double              energy_change = 0.; // kinetic energy change by the response
+      unsigned int        predicted     = 0;  // impacts exchanged before the step
+      std::vector<double> body_area;          // touching area per body
     };
 
     /**
@@ -161,6 +160,13 @@ namespace valvefsi
       constraints(const Eigen::VectorXd &, std::vector<shell::StepConstraint> &rows)
       {
         rows.clear();
+      }
+
+      /// The values alone of constraints() at u (no gradients, no curvature).
+      virtual void
+      constraint_values(const Eigen::VectorXd &, std::vector<double> &values)
+      {
+        values.clear();
       }
 
       /// Multipliers (contact forces, N) of the constraints at the converged Newton solve.
