@@ -4,7 +4,7 @@
 // lower..upper; every cell inside the region of interest has the same size in each direction
 // (to 1e-10; cells straddling the region's edge are excluded); the spacing grows smoothly towards
 // the walls (bounded ratio of neighbouring cell widths, which falls as cells are added).
-#include <valvefsi/fluid/functions.h>
+#include <valvefsi/fluid/grids.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/tria.h>

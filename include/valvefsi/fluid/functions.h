@@ -1,4 +1,4 @@
-// Scene-defined functions of the fluid (muParser expressions, CSV waveforms) and the grids.
+// Scene-defined functions of the fluid: muParser expressions, CSV waveforms, Womersley flow.
 #ifndef valvefsi_fluid_functions_h
 #define valvefsi_fluid_functions_h
 
@@ -7,7 +7,6 @@
 #include <valvefsi/fluid/fluid_parameters.h>
 
 #include <deal.II/base/function.h>
-#include <deal.II/grid/tria.h>
 
 #include <map>
 #include <memory>
@@ -36,12 +35,6 @@ namespace valvefsi
     std::unique_ptr<dealii::Function<dim>>
     make_boundary_velocity(const VelocityBoundary &b);
 
-    /// Builds the coarse mesh with manifolds and boundary ids (no refinement: periodicity must be
-    /// set on the coarse mesh first); returns a
-    /// one-line description. Throws InputError for unreadable files.
-    template <int dim>
-    std::string
-    make_fluid_grid(const MeshParameters &m, dealii::Triangulation<dim> &tria);
   } // namespace fluid
 } // namespace valvefsi
 

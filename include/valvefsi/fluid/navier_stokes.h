@@ -4,6 +4,7 @@
 #define valvefsi_fluid_navier_stokes_h
 
 #include <valvefsi/fluid/fluid_parameters.h>
+#include <valvefsi/fluid/forcing.h>
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
@@ -18,6 +19,8 @@
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/mapping_q_cache.h>
+
+#include <deal.II/grid/grid_tools_cache.h>
 
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -56,9 +59,32 @@ namespace valvefsi
     };
 
     template <int dim>
+    class PointEvaluation;
+
+    /**
+     * The incompressible Navier-Stokes solver. A time step is opened for coupling in the style
+     * of ExaDG's partitioned solvers:
+     *
+     *     prepare_step();                 // Dirichlet data and forcing time of t^{n+1}
+     *     solve_step();  solve_step(); .. // momentum + projection; repeatable, commits nothing
+     *     accept_step();                  // shifts the time levels, t^n <- t^{n+1}
+     *
+     * advance() is the three in a row. Forcing terms (immersed boundaries, extra volume forces)
+     * are attached by add_forcing_term() and add to the momentum system of every solve_step().
+     */
+    template <int dim>
     class NavierStokes
     {
     public:
+      /// The time levels and scalars that define the state between steps (for a coupling
+      /// iteration that must roll a step back, or for comparisons); valid on the same mesh only.
+      struct State
+      {
+        dealii::TrilinosWrappers::MPI::Vector u_n, u_nm1, u_nm2, p_n, phi_n, phi_nm1;
+        double       time = 0, psi_factor_n = 0, psi_factor_nm1 = 0, relative_change = 0;
+        unsigned int step = 0, steps_since_preconditioner = 0;
+      };
+
       NavierStokes(const FluidParameters &parameters, MPI_Comm communicator);
       ~NavierStokes();
 
@@ -68,9 +94,61 @@ namespace valvefsi
       /// Distributes DoFs, builds constraints and matrices; sets the initial state at t = 0.
       void
       setup_and_initialize();
-      /// One time step t^n -> t^{n+1}. Throws SolverError on a failed solve or NaN.
+      /// One time step t^n -> t^{n+1}: prepare_step(), solve_step(), accept_step().
+      /// Throws SolverError on a failed solve or NaN.
       StepStatistics
       advance();
+
+      /// Opens the step t^n -> t^{n+1}: the Dirichlet constraints and the body force at t^{n+1}.
+      void
+      prepare_step();
+      /// Assembles the momentum system with the forcing terms, solves it and the projection into
+      /// the trial level (velocity(), pressure() stay those of t^n). May be called again, e.g.
+      /// with forcing terms that changed; from the same state and forcing it gives the same
+      /// trial level bit for bit. Throws SolverError on a failed solve or a non-finite result.
+      StepStatistics
+      solve_step();
+      /// Commits the trial level of the last solve_step(): shifts the time levels, t += dt.
+      void
+      accept_step();
+      /// The trial velocity (end-of-step u~^{n+1}) and pressure of the last solve_step().
+      const dealii::TrilinosWrappers::MPI::Vector &
+      trial_velocity() const
+      {
+        return u_trial;
+      }
+      const dealii::TrilinosWrappers::MPI::Vector &
+      trial_pressure() const
+      {
+        return p_trial;
+      }
+
+      /// Attaches a forcing term (not owned; it must outlive the solver's use of it).
+      void
+      add_forcing_term(ForcingTerm<dim> &term);
+      void
+      clear_forcing_terms();
+
+      /// Copies of the time levels (same mesh only) and their restoration.
+      State
+      save_state() const;
+      void
+      restore_state(const State &state);
+
+      /// Writes a checkpoint: the distributed mesh (p4est) with all velocity and pressure time
+      /// levels (files @p prefix, @p prefix_fixed.data, @p prefix.info) and the scalars of the
+      /// state (@p prefix.state). Collective.
+      void
+      save_checkpoint(const std::string &prefix) const;
+      /// Continues from a checkpoint of the same scene (same coarse mesh, boundary conditions
+      /// and elements): call instead of make_grid() + setup_and_initialize(). The momentum
+      /// preconditioner is rebuilt at the first step, so the continued run is bitwise that of the
+      /// run without a stop when the checkpoint falls on a step that rebuilds it (jacobi always;
+      /// ilu/amg every 'preconditioner rebuild interval' steps), and within the solver tolerances
+      /// otherwise. Throws InputError for a missing or mismatched checkpoint.
+      void
+      load_checkpoint(const std::string &prefix);
+
       /// Adapt the mesh by the chosen indicator, transferring every time level.
       void
       adapt_mesh();
@@ -78,12 +156,71 @@ namespace valvefsi
       FlowQuantities<dim>
       compute_quantities() const;
       /// Values at points (NaN where a point is outside the mesh); pressure in physical units.
+      /// The point search (Utilities::MPI::RemotePointEvaluation) is kept per point set and
+      /// redone only after the mesh changed.
       std::vector<dealii::Vector<double>>
       point_values(const std::vector<dealii::Point<dim>> &points) const;
+      /// The same through a caller-held search structure (set up by PointEvaluation::reinit).
+      std::vector<dealii::Vector<double>>
+      point_values(const PointEvaluation<dim> &points) const;
       /// Writes the fields (velocity, pressure, vorticity, Q criterion, subdomain) as .pvtu with
       /// one .vtu per rank; returns the name of the .pvtu file (relative to @p directory).
       std::string
       write_output(const std::string &directory, const std::string &base, unsigned int index) const;
+
+      // read-only access for postprocessors and coupling objects
+      const dealii::DoFHandler<dim> &
+      velocity_dof_handler() const
+      {
+        return dof_u;
+      }
+      const dealii::DoFHandler<dim> &
+      pressure_dof_handler() const
+      {
+        return dof_p;
+      }
+      const dealii::Mapping<dim> &
+      get_mapping() const
+      {
+        return mapping;
+      }
+      const dealii::parallel::distributed::Triangulation<dim> &
+      get_triangulation() const
+      {
+        return triangulation;
+      }
+      /// Vertex-to-cell maps, bounding boxes and trees of the mesh; updated on mesh changes.
+      const dealii::GridTools::Cache<dim> &
+      grid_cache() const
+      {
+        return *cache;
+      }
+      /// u~^n (ghosted; the stored end-of-step velocity) and p^n (kinematic, ghosted).
+      const dealii::TrilinosWrappers::MPI::Vector &
+      velocity() const
+      {
+        return u_n;
+      }
+      const dealii::TrilinosWrappers::MPI::Vector &
+      pressure() const
+      {
+        return p_n;
+      }
+      const dealii::AffineConstraints<double> &
+      velocity_constraints() const
+      {
+        return constraints_u;
+      }
+      const FluidParameters &
+      get_parameters() const
+      {
+        return parameters;
+      }
+      MPI_Comm
+      get_communicator() const
+      {
+        return communicator;
+      }
 
       double
       time() const
@@ -131,6 +268,9 @@ namespace valvefsi
       }
 
     private:
+      /// The coarse mesh with manifolds, checked boundary ids and periodicity (no refinement).
+      void
+      make_coarse_grid();
       void
       setup_dofs();
       void
@@ -138,11 +278,14 @@ namespace valvefsi
       void
       assemble_pressure_matrices();
       void
-      assemble_and_solve_momentum(StepStatistics &stats, double dt, bool bdf2);
+      assemble_and_solve_momentum(StepStatistics &stats);
       void
-      project_and_update_pressure(StepStatistics &stats, double dt, bool bdf2);
+      project_and_update_pressure(StepStatistics &stats);
       void
-      check_finite() const;
+      check_finite(const dealii::TrilinosWrappers::MPI::Vector &u,
+                   const dealii::TrilinosWrappers::MPI::Vector &p,
+                   unsigned int                                 at_step,
+                   double                                       at_time) const;
       /// The cell of @p other (velocity or pressure DoFs) on the same mesh cell as @p cell.
       typename dealii::DoFHandler<dim>::active_cell_iterator
       same_cell(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
@@ -178,6 +321,16 @@ namespace valvefsi
 
       std::unique_ptr<dealii::Function<dim>> body_force, exact_velocity, exact_pressure;
       std::vector<std::unique_ptr<dealii::Function<dim>>> boundary_velocity;
+
+      // the open step (prepare_step .. accept_step): trial level of t^{n+1}
+      StepContext                   step_context;
+      bool                          step_prepared = false, step_solved = false;
+      dealii::TrilinosWrappers::MPI::Vector u_trial, p_trial, phi_trial;
+      double                        trial_relative_change = 0;
+      std::vector<ForcingTerm<dim> *> forcing_terms;
+      std::unique_ptr<dealii::GridTools::Cache<dim>> cache;
+      // point searches of point_values(points), per point set; cleared when the mesh changes
+      mutable std::vector<std::unique_ptr<PointEvaluation<dim>>> point_searches;
 
       double       current_time = 0;
       unsigned int step         = 0;

@@ -1,0 +1,276 @@
+// The fluid grids: generated boxes, channels, tanks with tanh stretching, pipes, and files.
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/parameters.h>
+#include <valvefsi/fluid/grids.h>
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace valvefsi
+{
+  namespace fluid
+  {
+    namespace
+    {
+      /// One coordinate of the tank map: uniform (slope 1) on the region of interest, tanh
+      /// stretched outside with matching slope, so that spacing varies smoothly.
+      struct StretchedAxis
+      {
+        double a, b;        // region of interest in physical space
+        double lo, hi;      // domain ends
+        double beta;        // stretching strength
+        double e_lo, e_hi;  // extents of the stretched zones in the computational coordinate
+
+        StretchedAxis(double lo, double a, double b, double hi, double beta)
+          : a(a)
+          , b(b)
+          , lo(lo)
+          , hi(hi)
+          , beta(beta)
+        {
+          const double g = beta / (std::cosh(beta) * std::cosh(beta) * std::tanh(beta));
+          e_lo           = (a - lo) * g;
+          e_hi           = (hi - b) * g;
+        }
+        // computational coordinate xi in [a - e_lo, b + e_hi]
+        double
+        forward(const double xi) const
+        {
+          if (xi > b && e_hi > 0)
+            {
+              const double eta = std::min((xi - b) / e_hi, 1.0);
+              return b + (hi - b) * (1 - std::tanh(beta * (1 - eta)) / std::tanh(beta));
+            }
+          if (xi < a && e_lo > 0)
+            {
+              const double eta = std::min((a - xi) / e_lo, 1.0);
+              return a - (a - lo) * (1 - std::tanh(beta * (1 - eta)) / std::tanh(beta));
+            }
+          return xi;
+        }
+        double
+        backward(const double x) const
+        {
+          if (x > b && hi > b)
+            {
+              const double r = std::clamp(1 - (x - b) / (hi - b), 0.0, 1.0);
+              return b + e_hi * (1 - std::atanh(r * std::tanh(beta)) / beta);
+            }
+          if (x < a && a > lo)
+            {
+              const double r = std::clamp(1 - (a - x) / (a - lo), 0.0, 1.0);
+              return a - e_lo * (1 - std::atanh(r * std::tanh(beta)) / beta);
+            }
+          return x;
+        }
+      };
+
+      template <int dim>
+      class TankManifold : public dealii::ChartManifold<dim, dim, dim>
+      {
+      public:
+        explicit TankManifold(std::vector<StretchedAxis> axes)
+          : axes(std::move(axes))
+        {}
+        dealii::Point<dim>
+        pull_back(const dealii::Point<dim> &x) const override
+        {
+          dealii::Point<dim> xi;
+          for (unsigned int d = 0; d < dim; ++d)
+            xi[d] = axes[d].backward(x[d]);
+          return xi;
+        }
+        dealii::Point<dim>
+        push_forward(const dealii::Point<dim> &xi) const override
+        {
+          dealii::Point<dim> x;
+          for (unsigned int d = 0; d < dim; ++d)
+            x[d] = axes[d].forward(xi[d]);
+          return x;
+        }
+        std::unique_ptr<dealii::Manifold<dim, dim>>
+        clone() const override
+        {
+          return std::make_unique<TankManifold<dim>>(axes);
+        }
+
+      private:
+        std::vector<StretchedAxis> axes;
+      };
+
+      template <int dim>
+      void
+      read_grid_file(const std::string &file, dealii::Triangulation<dim> &tria)
+      {
+        dealii::GridIn<dim> in(tria);
+        const std::string   ext = std::filesystem::path(file).extension().string();
+        std::ifstream       stream(file);
+        if (!stream)
+          throw InputError(file + ": cannot open the mesh file");
+        try
+          {
+            if (ext == ".msh")
+              in.read_msh(stream);
+            else if (ext == ".inp" || ext == ".ucd")
+              in.read_ucd(stream);
+            else if (ext == ".vtk")
+              in.read_vtk(stream);
+            else
+              throw InputError(file + ": unknown mesh format '" + ext +
+                               "' (use .msh, .inp/.ucd or .vtk)");
+          }
+        catch (const InputError &)
+          {
+            throw;
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError(file + ": cannot read the mesh: " + exception_message(e));
+          }
+        if (tria.n_active_cells() == 0)
+          throw InputError(file + ": the mesh has no cells");
+      }
+    } // namespace
+
+    template <int dim>
+    std::string
+    make_fluid_grid(const MeshParameters &m, dealii::Triangulation<dim> &tria)
+    {
+      std::ostringstream description;
+      dealii::Point<dim> lower, upper;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          lower[d] = m.lower[d];
+          upper[d] = m.upper[d];
+        }
+      if (m.type == "hyper rectangle" || m.type == "cavity")
+        {
+          if (m.type == "cavity")
+            {
+              lower = dealii::Point<dim>();
+              for (unsigned int d = 0; d < dim; ++d)
+                upper[d] = 1;
+            }
+          std::vector<unsigned int> subdivisions(m.subdivisions.begin(),
+                                                 m.subdivisions.begin() + dim);
+          if (m.type == "cavity")
+            std::fill(subdivisions.begin(), subdivisions.end(), 1u);
+          dealii::GridGenerator::subdivided_hyper_rectangle(tria, subdivisions, lower, upper, true);
+          description << m.type;
+        }
+      else if (m.type == "tank")
+        {
+          std::vector<StretchedAxis> axes;
+          dealii::Point<dim>         xi_lower, xi_upper;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              axes.emplace_back(m.lower[d], m.roi_lower[d], m.roi_upper[d], m.upper[d],
+                                m.stretching);
+              xi_lower[d] = m.roi_lower[d] - axes[d].e_lo;
+              xi_upper[d] = m.roi_upper[d] + axes[d].e_hi;
+            }
+          std::vector<unsigned int> subdivisions(m.subdivisions.begin(),
+                                                 m.subdivisions.begin() + dim);
+          // the spacing grows by cosh^2(stretching) across each stretched zone: with fewer than
+          // three cells there the mesh jumps from fine to coarse, which the user should hear of
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              const double h = (xi_upper[d] - xi_lower[d]) /
+                               (subdivisions[d] << m.initial_refinement);
+              for (const double e : {axes[d].e_lo, axes[d].e_hi})
+                if (e > 0 && e / h < 3)
+                  throw InputError(
+                    "fluid/mesh (tank): direction " + std::to_string(d) + " has only " +
+                    std::to_string(e / h).substr(0, 4) +
+                    " cells in a stretched zone between the region of interest and the wall "
+                    "(at least 3 needed); increase 'subdivisions' or 'initial refinement', or "
+                    "lower 'stretching'");
+            }
+          dealii::GridGenerator::subdivided_hyper_rectangle(tria, subdivisions, xi_lower, xi_upper,
+                                                            true);
+          TankManifold<dim> manifold(axes);
+          dealii::GridTools::transform([&](const dealii::Point<dim> &xi) {
+            return manifold.push_forward(xi);
+          },
+                                       tria);
+          tria.set_all_manifold_ids(0);
+          tria.set_manifold(0, manifold);
+          description << "tank (tanh stretching " << m.stretching << ")";
+        }
+      else if (m.type == "channel with cylinder")
+        {
+          dealii::GridGenerator::channel_with_cylinder(tria, m.shell_region_width, m.n_shells,
+                                                       m.skewness, true);
+          description << "channel with cylinder (DFG)";
+          if (std::abs(m.cylinder_x - 0.2) > 1e-12)
+            {
+              // move the cylinder downstream: stretch x < 0.1 (no vertex of the shells around
+              // the cylinder lies there) and shift the rest
+              const double shift = m.cylinder_x - 0.2, x0 = 0.1;
+              dealii::GridTools::transform(
+                [&](const dealii::Point<dim> &p) {
+                  dealii::Point<dim> q = p;
+                  q[0] = p[0] < x0 ? p[0] * (x0 + shift) / x0 : p[0] + shift;
+                  return q;
+                },
+                tria);
+              dealii::Point<dim> centre;
+              centre[0] = m.cylinder_x;
+              centre[1] = 0.2;
+              if constexpr (dim == 2)
+                tria.set_manifold(0, dealii::PolarManifold<2>(centre));
+              else
+                tria.set_manifold(0, dealii::CylindricalManifold<3>(
+                                       dealii::Tensor<1, 3>({0., 0., 1.}), centre));
+              dealii::TransfiniteInterpolationManifold<dim> transfinite;
+              transfinite.initialize(tria);
+              tria.set_manifold(1, transfinite);
+              description << ", cylinder at x = " << m.cylinder_x;
+            }
+        }
+      else if (m.type == "pipe")
+        {
+          if constexpr (dim == 3)
+            {
+              dealii::GridGenerator::subdivided_cylinder(tria, m.axial_cells, m.radius,
+                                                         0.5 * m.length);
+              dealii::Tensor<1, dim> shift;
+              shift[0] = 0.5 * m.length;
+              dealii::GridTools::shift(shift, tria);
+              tria.set_all_manifold_ids(1);
+              for (const auto &cell : tria.active_cell_iterators())
+                for (const auto &face : cell->face_iterators())
+                  if (face->at_boundary() && face->boundary_id() == 0)
+                    face->set_all_manifold_ids(0);
+              tria.set_manifold(0, dealii::CylindricalManifold<dim>(0));
+              dealii::TransfiniteInterpolationManifold<dim> transfinite;
+              transfinite.initialize(tria);
+              tria.set_manifold(1, transfinite);
+              description << "pipe (radius " << m.radius << ", length " << m.length << ")";
+            }
+        }
+      else if (m.type == "file")
+        {
+          read_grid_file(m.file, tria);
+          description << "file " << std::filesystem::path(m.file).filename().string();
+        }
+      else
+        throw InputError("fluid/mesh/type: unknown type '" + m.type + "'");
+      description << ", " << m.initial_refinement << " global refinements";
+      return description.str();
+    }
+
+    template std::string
+    make_fluid_grid<2>(const MeshParameters &, dealii::Triangulation<2> &);
+    template std::string
+    make_fluid_grid<3>(const MeshParameters &, dealii::Triangulation<3> &);
+  } // namespace fluid
+} // namespace valvefsi

@@ -1,0 +1,443 @@
+// The time step of the pressure-correction scheme, opened for coupling: prepare_step() sets
+// the Dirichlet data of t^{n+1}, solve_step() assembles (with the attached forcing terms) and
+// solves momentum and projection into a trial level without touching the time levels, and
+// accept_step() shifts them. The formulas are those of navier_stokes.cc's header.
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/fluid/navier_stokes.h>
+
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_values.h>
+
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <deal.II/numerics/vector_tools.h>
+
+#include <cmath>
+
+namespace valvefsi
+{
+  namespace fluid
+  {
+    using namespace dealii;
+
+    template <int dim>
+    void
+    NavierStokes<dim>::prepare_step()
+    {
+      const double dt           = parameters.time.time_step;
+      step_context              = StepContext();
+      step_context.time_step    = dt;
+      step_context.time         = current_time + dt;
+      step_context.bdf2         = parameters.time.scheme == "bdf2" && step > 0;
+      step_context.bdf_coefficient = step_context.bdf2 ? 1.5 : 1.0;
+      step_context.step         = step + 1;
+      step_context.solve_index  = 0;
+      {
+        TimerOutput::Scope scope(timer_output, "velocity constraints");
+        make_velocity_constraints(step_context.time, constraints_u);
+      }
+      body_force->set_time(step_context.time);
+      step_prepared = true;
+      step_solved   = false;
+    }
+
+    template <int dim>
+    StepStatistics
+    NavierStokes<dim>::solve_step()
+    {
+      AssertThrow(step_prepared,
+                  ExcMessage("NavierStokes::solve_step() needs prepare_step() first"));
+      if (step_solved)
+        ++step_context.solve_index;
+      StepStatistics stats;
+      assemble_and_solve_momentum(stats);
+      project_and_update_pressure(stats);
+      check_finite(u_trial, p_trial, step + 1, step_context.time);
+      step_solved = true;
+      return stats;
+    }
+
+    template <int dim>
+    void
+    NavierStokes<dim>::accept_step()
+    {
+      AssertThrow(step_solved, ExcMessage("NavierStokes::accept_step() needs solve_step() first"));
+      u_nm2                = u_nm1;
+      u_nm1                = u_n;
+      u_n                  = u_trial;
+      p_n                  = p_trial;
+      phi_nm1              = phi_n;
+      phi_n                = phi_trial;
+      psi_factor_nm1       = psi_factor_n;
+      psi_factor_n         = 1.0 / (step_context.bdf_coefficient / step_context.time_step);
+      last_relative_change = trial_relative_change;
+      ++steps_since_amg;
+      current_time += step_context.time_step;
+      ++step;
+      step_prepared = step_solved = false;
+    }
+
+    template <int dim>
+    StepStatistics
+    NavierStokes<dim>::advance()
+    {
+      prepare_step();
+      const StepStatistics stats = solve_step();
+      accept_step();
+      return stats;
+    }
+
+    template <int dim>
+    void
+    NavierStokes<dim>::assemble_and_solve_momentum(StepStatistics &stats)
+    {
+      const double dt    = step_context.time_step;
+      const bool   bdf2  = step_context.bdf2;
+      const double t_new = step_context.time;
+      TimerOutput::Scope assembly_scope(timer_output, "momentum assembly");
+      body_force->set_time(t_new);
+
+      momentum_matrix = 0;
+      TrilinosWrappers::MPI::Vector rhs(owned_u, communicator);
+
+      const QGauss<dim>  quadrature(parameters.velocity_degree + 1);
+      FEValues<dim>      fe(mapping, fe_u, quadrature,
+                       update_values | update_gradients | update_JxW_values |
+                         update_quadrature_points);
+      FEValues<dim>      fe_pressure(mapping, fe_p, quadrature, update_values);
+      const unsigned int n  = fe_u.n_dofs_per_cell();
+      const unsigned int nq = quadrature.size();
+      const double       nu = parameters.viscosity;
+      const FEValuesExtractors::Vector velocity(0);
+
+      // BDF coefficients: du/dt ~ (a0 u + a1 u^n + a2 u^{n-1}) / dt
+      const double a0 = bdf2 ? 1.5 : 1.0, a1 = bdf2 ? -2.0 : -1.0, a2 = bdf2 ? 0.5 : 0.0;
+      // pressure predictor p# = p^n + (b1 phi^n + b2 phi^{n-1})
+      const double b1 = bdf2 ? 2.0 * psi_factor_n / dt : psi_factor_n / dt;
+      const double b2 = bdf2 ? -0.5 * psi_factor_nm1 / dt : 0.0;
+
+      FullMatrix<double>                   cell_matrix(n, n);
+      Vector<double>                       cell_rhs(n);
+      std::vector<types::global_dof_index> dofs(n);
+      std::vector<Tensor<1, dim>>          un(nq), unm1(nq);
+      std::vector<double>                  div_n(nq), div_nm1(nq), pn(nq), phin(nq), phinm1(nq);
+      std::vector<Vector<double>>          force(nq, Vector<double>(dim));
+      std::vector<double>                  value_c(n);
+      std::vector<Tensor<1, dim>>          grad_c(n);
+      std::vector<double>                  conv_c(n);
+      std::vector<unsigned int>            component(n);
+      std::vector<std::vector<unsigned int>> same_component(dim);
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          component[k] = fe_u.system_to_component_index(k).first;
+          same_component[component[k]].push_back(k);
+        }
+
+      for (const auto &cell : dof_u.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe.reinit(cell);
+            const auto pcell = same_cell(cell, dof_p);
+            fe_pressure.reinit(pcell);
+            fe[velocity].get_function_values(u_n, un);
+            fe[velocity].get_function_values(u_nm1, unm1);
+            fe[velocity].get_function_divergences(u_n, div_n);
+            fe[velocity].get_function_divergences(u_nm1, div_nm1);
+            fe_pressure.get_function_values(p_n, pn);
+            fe_pressure.get_function_values(phi_n, phin);
+            fe_pressure.get_function_values(phi_nm1, phinm1);
+            body_force->vector_value_list(fe.get_quadrature_points(), force);
+
+            cell_matrix = 0;
+            cell_rhs    = 0;
+            for (unsigned int q = 0; q < nq; ++q)
+              {
+                const Tensor<1, dim> u_star   = bdf2 ? 2.0 * un[q] - unm1[q] : un[q];
+                const double         div_star = bdf2 ? 2.0 * div_n[q] - div_nm1[q] : div_n[q];
+                const double         p_sharp  = pn[q] + b1 * phin[q] + b2 * phinm1[q];
+                Tensor<1, dim>       f;
+                for (unsigned int d = 0; d < dim; ++d)
+                  f[d] = force[q][d];
+                const Tensor<1, dim> history = (-a1 * un[q] - a2 * unm1[q]) / dt;
+                const double         JxW     = fe.JxW(q);
+                // FE_Q^dim is primitive: shape function k lives in component[k] only
+                for (unsigned int k = 0; k < n; ++k)
+                  {
+                    value_c[k] = fe.shape_value(k, q);
+                    grad_c[k]  = fe.shape_grad(k, q);
+                    conv_c[k]  = u_star * grad_c[k];
+                  }
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    // component-wise coupling only (vector Laplacian, convection)
+                    for (const unsigned int j : same_component[component[i]])
+                        cell_matrix(i, j) +=
+                          (value_c[i] * ((a0 / dt + 0.5 * div_star) * value_c[j] + conv_c[j]) +
+                           nu * (grad_c[i] * grad_c[j])) *
+                          JxW;
+                    cell_rhs(i) += ((f[component[i]] + history[component[i]]) * value_c[i] +
+                                    p_sharp * grad_c[i][component[i]]) *
+                                   JxW;
+                  }
+              }
+            cell->get_dof_indices(dofs);
+            constraints_u.distribute_local_to_global(cell_matrix, cell_rhs, dofs, momentum_matrix, rhs);
+          }
+      for (auto *term : forcing_terms)
+        term->add_to_momentum(*this, step_context, momentum_matrix, rhs);
+      momentum_matrix.compress(VectorOperation::add);
+      rhs.compress(VectorOperation::add);
+
+      assembly_scope.stop();
+      TimerOutput::Scope preconditioner_scope(timer_output, "momentum preconditioner");
+      // preconditioner: ILU/Jacobi every step (cheap); AMG rebuilt every few steps
+      const std::string &kind = parameters.solver.momentum_preconditioner;
+      if (kind == "jacobi")
+        {
+          auto jacobi = std::make_unique<TrilinosWrappers::PreconditionJacobi>();
+          jacobi->initialize(momentum_matrix);
+          momentum_preconditioner = std::move(jacobi);
+        }
+      else if (!momentum_preconditioner ||
+               steps_since_amg >= parameters.solver.preconditioner_rebuild_interval)
+        {
+          // ILU and AMG are built from the matrix of this step and reused for the next few
+          // steps, whose matrices differ only by the change of the convecting velocity
+          if (kind == "amg")
+            {
+              auto amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+              TrilinosWrappers::PreconditionAMG::AdditionalData data;
+              data.elliptic              = false;
+              data.higher_order_elements = true;
+              data.smoother_type         = "Chebyshev";
+              data.smoother_sweeps       = 2;
+              data.aggregation_threshold = 0.02;
+              std::vector<std::vector<bool>> modes;
+              DoFTools::extract_constant_modes(dof_u, ComponentMask(), modes);
+              data.constant_modes = modes;
+              amg->initialize(momentum_matrix, data);
+              momentum_preconditioner = std::move(amg);
+            }
+          else
+            {
+              auto ilu = std::make_unique<TrilinosWrappers::PreconditionILU>();
+              ilu->initialize(momentum_matrix);
+              momentum_preconditioner = std::move(ilu);
+            }
+          steps_since_amg   = 0;
+          stats.amg_rebuilt = true;
+        }
+      preconditioner_scope.stop();
+      TimerOutput::Scope solve_scope(timer_output, "momentum solve");
+      // initial guess: the extrapolated velocity
+      TrilinosWrappers::MPI::Vector u(owned_u, communicator);
+      if (bdf2)
+        {
+          u = u_n;
+          u *= 2.0;
+          TrilinosWrappers::MPI::Vector old(owned_u, communicator);
+          old = u_nm1;
+          u -= old;
+        }
+      else
+        u = u_n;
+      constraints_u.set_zero(u);
+      const double  rhs_norm = rhs.l2_norm();
+      if (rhs_norm == 0)
+        {
+          // only the zero velocity solves a system with a zero right-hand side
+          u = 0;
+          constraints_u.distribute(u);
+          u_trial               = u;
+          trial_relative_change = 0;
+          return;
+        }
+      SolverControl control(parameters.solver.max_iterations,
+                            std::max(parameters.solver.momentum_tolerance * rhs_norm, 1e-300),
+                            false,
+                            false);
+      try
+        {
+          TrilinosWrappers::SolverGMRES::AdditionalData gmres_data(false, 50);
+          TrilinosWrappers::SolverGMRES                 gmres(control, gmres_data);
+          gmres.solve(momentum_matrix, u, rhs, *momentum_preconditioner);
+        }
+      catch (const std::exception &e)
+        {
+          throw SolverError("momentum step " + std::to_string(step + 1) + " (t = " +
+                            std::to_string(t_new) + "): GMRES did not converge in " +
+                            std::to_string(control.last_step()) +
+                            " iterations (residual " + std::to_string(control.last_value()) +
+                            "); reduce the time step or try another preconditioner");
+        }
+      stats.momentum_iterations = control.last_step();
+      stats.momentum_residual   = control.last_value();
+      constraints_u.distribute(u);
+
+      // change for steady-state detection
+      {
+        TrilinosWrappers::MPI::Vector change(owned_u, communicator);
+        change = u_n;
+        change -= u;
+        const double umax = u.linfty_norm();
+        trial_relative_change = umax > 0 ? change.linfty_norm() / (dt * umax) : 0;
+      }
+      u_trial = u;
+    }
+
+    template <int dim>
+    void
+    NavierStokes<dim>::project_and_update_pressure(StepStatistics &stats)
+    {
+      const double dt   = step_context.time_step;
+      const bool   bdf2 = step_context.bdf2;
+      TimerOutput::Scope assembly_scope(timer_output, "projection assembly");
+      // rhs_phi = -(c div u, q), rhs_div = (div u, q)
+      TrilinosWrappers::MPI::Vector rhs_phi(owned_p, communicator), rhs_div(owned_p, communicator);
+      const QGauss<dim>  quadrature(parameters.velocity_degree + 1);
+      FEValues<dim>      fe(mapping, fe_p, quadrature, update_values | update_JxW_values);
+      FEValues<dim>      fe_velocity(mapping, fe_u, quadrature, update_gradients);
+      const unsigned int n  = fe_p.n_dofs_per_cell();
+      const unsigned int nq = quadrature.size();
+      const double       c  = bdf2 ? 1.5 / dt : 1.0 / dt;
+      const FEValuesExtractors::Vector     velocity(0);
+      std::vector<double>                  div(nq);
+      Vector<double>                       local_phi(n), local_div(n);
+      std::vector<types::global_dof_index> dofs(n);
+      for (const auto &cell : dof_p.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe.reinit(cell);
+            const auto ucell = same_cell(cell, dof_u);
+            fe_velocity.reinit(ucell);
+            fe_velocity[velocity].get_function_divergences(u_trial, div);
+            local_phi = 0;
+            local_div = 0;
+            for (unsigned int q = 0; q < nq; ++q)
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  const double v = div[q] * fe.shape_value(i, q) * fe.JxW(q);
+                  local_phi(i) -= c * v;
+                  local_div(i) += v;
+                }
+            cell->get_dof_indices(dofs);
+            constraints_phi.distribute_local_to_global(local_phi, dofs, rhs_phi);
+            constraints_p.distribute_local_to_global(local_div, dofs, rhs_div);
+          }
+      for (auto *term : forcing_terms)
+        term->add_to_projection(*this, step_context, rhs_phi);
+      rhs_phi.compress(VectorOperation::add);
+      rhs_div.compress(VectorOperation::add);
+
+      assembly_scope.stop();
+      TimerOutput::Scope solve_scope(timer_output, "projection solves");
+      TrilinosWrappers::MPI::Vector phi(owned_p, communicator), div_u(owned_p, communicator);
+      phi = phi_n;
+      constraints_phi.set_zero(phi);
+      if (rhs_phi.l2_norm() == 0)
+        phi = 0;
+      else
+      {
+        SolverControl control(parameters.solver.max_iterations,
+                              std::max(parameters.solver.pressure_tolerance * rhs_phi.l2_norm(),
+                                       1e-300),
+                              false,
+                              false);
+        try
+          {
+            TrilinosWrappers::SolverCG cg(control);
+            cg.solve(phi_laplace, phi, rhs_phi, phi_amg);
+          }
+        catch (const std::exception &)
+          {
+            throw SolverError("pressure Poisson at step " + std::to_string(step + 1) +
+                              ": CG did not converge in " + std::to_string(control.last_step()) +
+                              " iterations");
+          }
+        stats.pressure_iterations = control.last_step();
+        stats.pressure_residual   = control.last_value();
+      }
+      constraints_phi.distribute(phi);
+      if (rhs_div.l2_norm() == 0)
+        div_u = 0;
+      else
+      {
+        SolverControl control(parameters.solver.max_iterations,
+                              std::max(1e-12 * rhs_div.l2_norm(), 1e-300),
+                              false,
+                              false);
+        try
+          {
+            TrilinosWrappers::SolverCG cg(control);
+            cg.solve(p_mass, div_u, rhs_div, mass_jacobi);
+          }
+        catch (const std::exception &)
+          {
+            throw SolverError("divergence projection at step " + std::to_string(step + 1) +
+                              ": CG did not converge");
+          }
+        stats.projection_iterations = control.last_step();
+      }
+      constraints_p.distribute(div_u);
+
+      // p^{n+1} = p^n + phi - nu div u~
+      TrilinosWrappers::MPI::Vector p(owned_p, communicator);
+      p = p_n;
+      p += phi;
+      p.add(-parameters.viscosity, div_u);
+      if (pure_neumann_pressure)
+        {
+          // fix the free constant: zero mean pressure
+          const double mean = VectorTools::compute_mean_value(
+            mapping, dof_p, QGauss<dim>(parameters.velocity_degree + 1),
+            [&]() {
+              TrilinosWrappers::MPI::Vector g(owned_p, relevant_p, communicator);
+              g = p;
+              return g;
+            }(),
+            0);
+          p.add(-mean);
+          constraints_p.distribute(p);
+        }
+      p_trial   = p;
+      phi_trial = phi;
+    }
+
+    template <int dim>
+    void
+    NavierStokes<dim>::check_finite(const TrilinosWrappers::MPI::Vector &u_ghosted,
+                                    const TrilinosWrappers::MPI::Vector &p_ghosted,
+                                    const unsigned int                   at_step,
+                                    const double                         at_time) const
+    {
+      TrilinosWrappers::MPI::Vector u(owned_u, communicator), p(owned_p, communicator);
+      u              = u_ghosted;
+      p              = p_ghosted;
+      const double a = u.l2_norm(), b = p.l2_norm();
+      if (!std::isfinite(a) || !std::isfinite(b))
+        throw SolverError("the solution is not finite (NaN or Inf) after step " +
+                          std::to_string(at_step) + ", t = " + std::to_string(at_time) +
+                          "; the flow blew up: reduce the time step (CFL) or refine the mesh");
+    }
+
+    // the class is instantiated in navier_stokes.cc; the members defined here:
+#define VALVEFSI_INSTANTIATE(dim)                                                   \
+  template void           NavierStokes<dim>::prepare_step();                         \
+  template StepStatistics NavierStokes<dim>::solve_step();                           \
+  template void           NavierStokes<dim>::accept_step();                          \
+  template StepStatistics NavierStokes<dim>::advance();                              \
+  template void           NavierStokes<dim>::assemble_and_solve_momentum(StepStatistics &); \
+  template void           NavierStokes<dim>::project_and_update_pressure(StepStatistics &); \
+  template void           NavierStokes<dim>::check_finite(const TrilinosWrappers::MPI::Vector &, \
+                                                const TrilinosWrappers::MPI::Vector &, \
+                                                unsigned int,                          \
+                                                double) const;
+    VALVEFSI_INSTANTIATE(2)
+    VALVEFSI_INSTANTIATE(3)
+#undef VALVEFSI_INSTANTIATE
+  } // namespace fluid
+} // namespace valvefsi
