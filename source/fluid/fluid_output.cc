@@ -1,5 +1,5 @@
-// Field output of the fluid: velocity, pressure (physical units), vorticity, Q criterion and the
-// MPI subdomain, as .pvtu + one .vtu per rank, on curved (MappingQ) patches.
+// Field output of the fluid: velocity, the fields of the postprocessors, pressure (physical
+// units) and the MPI subdomain, as .pvtu + one .vtu per rank, on curved (MappingQ) patches.
 #include <valvefsi/fluid/navier_stokes.h>
 
 #include <deal.II/numerics/data_out.h>
@@ -11,66 +11,14 @@ namespace valvefsi
   {
     using namespace dealii;
 
-    namespace
-    {
-      /// Vorticity (scalar in 2D, vector in 3D) and Q = 1/2 (|W|^2 - |S|^2) from grad u.
-      template <int dim>
-      class VortexFields : public DataPostprocessor<dim>
-      {
-      public:
-        void
-        evaluate_vector_field(const DataPostprocessorInputs::Vector<dim> &in,
-                              std::vector<Vector<double>> &out) const override
-        {
-          for (unsigned int q = 0; q < in.solution_gradients.size(); ++q)
-            {
-              Tensor<2, dim> G;
-              for (unsigned int i = 0; i < dim; ++i)
-                G[i] = in.solution_gradients[q][i];
-              const Tensor<2, dim> S = 0.5 * (G + transpose(G));
-              const Tensor<2, dim> W = 0.5 * (G - transpose(G));
-              unsigned int         k = 0;
-              if (dim == 2)
-                out[q](k++) = G[1][0] - G[0][1];
-              else
-                {
-                  out[q](k++) = G[2][1] - G[1][2];
-                  out[q](k++) = G[0][2] - G[2][0];
-                  out[q](k++) = G[1][0] - G[0][1];
-                }
-              out[q](k) = 0.5 * (scalar_product(W, W) - scalar_product(S, S));
-            }
-        }
-        std::vector<std::string>
-        get_names() const override
-        {
-          std::vector<std::string> n(dim == 2 ? 1 : 3, "vorticity");
-          n.push_back("q_criterion");
-          return n;
-        }
-        std::vector<DataComponentInterpretation::DataComponentInterpretation>
-        get_data_component_interpretation() const override
-        {
-          std::vector<DataComponentInterpretation::DataComponentInterpretation> i(
-            dim == 2 ? 1 : 3,
-            dim == 2 ? DataComponentInterpretation::component_is_scalar :
-                       DataComponentInterpretation::component_is_part_of_vector);
-          i.push_back(DataComponentInterpretation::component_is_scalar);
-          return i;
-        }
-        UpdateFlags
-        get_needed_update_flags() const override
-        {
-          return update_gradients;
-        }
-      };
-    } // namespace
 
     template <int dim>
     std::string
     NavierStokes<dim>::write_output(const std::string &directory,
                                     const std::string &base,
-                                    const unsigned int index) const
+                                    const unsigned int index,
+                                    const std::vector<const DataPostprocessor<dim> *>
+                                      &velocity_fields) const
     {
       TimerOutput::Scope scope(timer_output, "output");
       DataOut<dim> out;
@@ -79,8 +27,8 @@ namespace valvefsi
       const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector_part(
         dim, DataComponentInterpretation::component_is_part_of_vector);
       out.add_data_vector(u_n, names, DataOut<dim>::type_dof_data, vector_part);
-      const VortexFields<dim> vortex;
-      out.add_data_vector(u_n, vortex);
+      for (const auto *field : velocity_fields)
+        out.add_data_vector(u_n, *field);
       TrilinosWrappers::MPI::Vector pressure(owned_p, relevant_p, communicator);
       {
         TrilinosWrappers::MPI::Vector p(owned_p, communicator);
@@ -106,8 +54,14 @@ namespace valvefsi
     }
 
     template std::string
-    NavierStokes<2>::write_output(const std::string &, const std::string &, unsigned int) const;
+    NavierStokes<2>::write_output(const std::string &,
+                                  const std::string &,
+                                  unsigned int,
+                                  const std::vector<const DataPostprocessor<2> *> &) const;
     template std::string
-    NavierStokes<3>::write_output(const std::string &, const std::string &, unsigned int) const;
+    NavierStokes<3>::write_output(const std::string &,
+                                  const std::string &,
+                                  unsigned int,
+                                  const std::vector<const DataPostprocessor<3> *> &) const;
   } // namespace fluid
 } // namespace valvefsi

@@ -2,6 +2,7 @@
 #include <valvefsi/core/parameters.h>
 #include <valvefsi/core/problem.h>
 #include <valvefsi/fluid/fluid_parameters.h>
+#include <valvefsi/fluid/postprocessor.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -155,6 +156,25 @@ namespace valvefsi
                             Double(0),
                             "If > 0, stop when max|u^{n+1}-u^n| / (dt max|u^{n+1}|) drops below "
                             "it (steady problems such as DFG 2D-1).");
+          prm.declare_entry("checkpoint interval",
+                            "0",
+                            Integer(0),
+                            "Write a checkpoint every N steps (0: none): the distributed mesh "
+                            "with all time levels of velocity and pressure, in the output "
+                            "directory as checkpoint, checkpoint_fixed.data, checkpoint.info and "
+                            "checkpoint.state (each replaced by the next; the previous set is "
+                            "kept as checkpoint-previous*). Also written when a step fails.");
+          prm.declare_entry("restart file",
+                            "",
+                            Anything(),
+                            "Continue from this checkpoint (the path of the file 'checkpoint' "
+                            "written by a run of the same scene, relative to the scene file): "
+                            "time levels, time and step are taken from it; monitor.csv, "
+                            "solver_log.csv and fluid.pvd of the output directory are continued "
+                            "(rows and frames up to the restart time kept). The momentum "
+                            "preconditioner is rebuilt at the first step: the continued run is "
+                            "bitwise that of the run without a stop when the checkpoint falls "
+                            "on a rebuild step, otherwise it agrees to the solver tolerances.");
           prm.leave_subsection();
 
           prm.enter_subsection("initial condition");
@@ -304,6 +324,17 @@ namespace valvefsi
                             "Patch subdivisions per cell (0: velocity degree).");
           prm.leave_subsection();
 
+          prm.enter_subsection("postprocessors");
+          prm.declare_entry("list",
+                            "automatic",
+                            Anything(),
+                            "Postprocessors, separated by commas, in the order of their "
+                            "columns; 'automatic': every postprocessor whose monitor settings "
+                            "are given (forces, point values, line samples, flow statistics, "
+                            "errors, vortex fields in this order). Available:" +
+                              PostprocessorRegistry<2>::instance().documentation());
+          prm.leave_subsection();
+
           prm.enter_subsection("checks");
           prm.declare_entry("values",
                             "",
@@ -420,6 +451,16 @@ namespace valvefsi
       t.end_time         = prm.get_double("end time");
       t.max_steps        = prm.get_integer("maximum steps");
       t.steady_tolerance = prm.get_double("steady state tolerance");
+      t.checkpoint_interval = prm.get_integer("checkpoint interval");
+      t.restart_file        = prm.get("restart file");
+      if (!t.restart_file.empty())
+        {
+          t.restart_file = scene_file(t.restart_file);
+          if (!std::filesystem::exists(t.restart_file + ".state"))
+            throw InputError("parameter 'fluid/time stepping/restart file': " + t.restart_file +
+                             ".state: no such file (give the path of the file 'checkpoint' of "
+                             "the run to continue)");
+        }
       if (!(t.time_step > 0))
         throw InputError("parameter 'fluid/time stepping/time step': must be > 0");
       prm.leave_subsection();
@@ -621,25 +662,20 @@ namespace valvefsi
       f.output.subdivisions  = prm.get_integer("subdivisions");
       prm.leave_subsection();
 
+      prm.enter_subsection("postprocessors");
+      f.postprocessors.clear();
+      for (const auto &name : split(prm.get("list"), ','))
+        f.postprocessors.push_back(name);
+      if (f.postprocessors.empty())
+        throw InputError("parameter 'fluid/postprocessors/list': give 'automatic' or names");
+      if (f.postprocessors.size() > 1 &&
+          std::find(f.postprocessors.begin(), f.postprocessors.end(), "automatic") !=
+            f.postprocessors.end())
+        throw InputError("parameter 'fluid/postprocessors/list': 'automatic' stands alone");
+      prm.leave_subsection();
+
       prm.enter_subsection("checks");
-      for (const auto &item : split(prm.get("values"), ';'))
-        {
-          const auto parts = split(item, ':');
-          if (parts.size() != 3)
-            throw InputError("parameter 'fluid/checks/values': entry '" + item +
-                             "' must read 'column : expected : tolerance'");
-          Check c;
-          c.column = parts[0];
-          for (const std::string r : {"max", "min", "strouhal"})
-            if (c.column.rfind(r + "(", 0) == 0 && c.column.back() == ')')
-              {
-                c.reduction = r;
-                c.column    = c.column.substr(r.size() + 1, c.column.size() - r.size() - 2);
-              }
-          c.expected  = parse_double(parts[1], "fluid/checks/values");
-          c.tolerance = parse_double(parts[2], "fluid/checks/values");
-          f.checks.push_back(c);
-        }
+      f.checks = parse_monitor_checks(prm.get("values"), "fluid/checks/values");
       f.check_start_time = prm.get_double("start time");
       prm.leave_subsection();
       prm.leave_subsection();

@@ -2,6 +2,8 @@
 #ifndef valvefsi_fluid_fluid_parameters_h
 #define valvefsi_fluid_fluid_parameters_h
 
+#include <valvefsi/core/checks.h>
+
 #include <array>
 #include <string>
 #include <utility>
@@ -75,6 +77,8 @@ namespace valvefsi
       double       end_time  = 1;
       unsigned int max_steps = 1000000000;
       double       steady_tolerance = 0; // stop when max|u^{n+1}-u^n|/(dt max|u|) falls below
+      unsigned int checkpoint_interval = 0; // steps; 0: no checkpoints
+      std::string  restart_file;            // checkpoint prefix to continue from ("": none)
     };
 
     struct SolverParameters
@@ -125,13 +129,7 @@ namespace valvefsi
       unsigned int subdivisions  = 0; // patches per cell, 0: velocity degree
     };
 
-    struct Check
-    {
-      std::string column;
-      std::string reduction = "final"; // final | max | min | strouhal
-      double      expected  = 0;
-      double      tolerance = 0; // relative; absolute if expected == 0
-    };
+    using Check = MonitorCheck;
 
     struct FluidParameters
     {
@@ -154,6 +152,7 @@ namespace valvefsi
       std::string exact_builtin = "none";
       double      womersley_radius = 1, womersley_amplitude = 1, womersley_omega = 1;
       Expression           body_force;
+      std::vector<std::string> postprocessors = {"automatic"}; // names, or "automatic"
       std::vector<Check>   checks;
       double               check_start_time = 0; // max/min/strouhal use rows with t >= this
     };

@@ -27,6 +27,8 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <deal.II/numerics/data_postprocessor.h>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -163,10 +165,15 @@ namespace valvefsi
       /// The same through a caller-held search structure (set up by PointEvaluation::reinit).
       std::vector<dealii::Vector<double>>
       point_values(const PointEvaluation<dim> &points) const;
-      /// Writes the fields (velocity, pressure, vorticity, Q criterion, subdomain) as .pvtu with
-      /// one .vtu per rank; returns the name of the .pvtu file (relative to @p directory).
+      /// Writes the fields (velocity, those computed by @p velocity_fields from the velocity,
+      /// pressure, subdomain) as .pvtu with one .vtu per rank; returns the name of the .pvtu
+      /// file (relative to @p directory).
       std::string
-      write_output(const std::string &directory, const std::string &base, unsigned int index) const;
+      write_output(const std::string                                        &directory,
+                   const std::string                                        &base,
+                   unsigned int                                              index,
+                   const std::vector<const dealii::DataPostprocessor<dim> *> &velocity_fields =
+                     {}) const;
 
       // read-only access for postprocessors and coupling objects
       const dealii::DoFHandler<dim> &
