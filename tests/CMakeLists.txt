@@ -8,3 +8,6 @@ include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 add_compile_definitions(VALVEFSI_EXECUTABLE="$<TARGET_FILE:valvefsi>"
                         VALVEFSI_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 deal_ii_pickup_tests()
+
+# every C++ file formatted by clang-format (.clang-format of the repository)
+add_test(NAME format_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)

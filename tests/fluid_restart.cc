@@ -83,8 +83,8 @@ end
     replace(text, "CHECKPOINT", checkpoint);
     std::ofstream(name + ".prm") << text;
     const std::string launcher = ranks > 1 ? "mpirun -np " + std::to_string(ranks) + " " : "";
-    const std::string command  = launcher + std::string(VALVEFSI_EXECUTABLE) + " " + name +
-                                ".prm > " + name + ".log 2>&1";
+    const std::string command =
+      launcher + std::string(VALVEFSI_EXECUTABLE) + " " + name + ".prm > " + name + ".log 2>&1";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
@@ -98,11 +98,10 @@ end
     for (auto p = text.find("timestep=\""); p != std::string::npos;
          p      = text.find("timestep=\"", p + 1))
       {
-        const auto        f    = text.find("file=\"", p) + 6;
-        const std::string file = text.substr(f, text.find('"', f) - f);
-        stamps.push_back(std::filesystem::exists(directory + "/" + file) ?
-                           std::stod(text.substr(p + 10)) :
-                           -1.);
+             const auto        f    = text.find("file=\"", p) + 6;
+             const std::string file = text.substr(f, text.find('"', f) - f);
+             stamps.push_back(
+          std::filesystem::exists(directory + "/" + file) ? std::stod(text.substr(p + 10)) : -1.);
       }
     return stamps;
   }
@@ -116,24 +115,22 @@ end
       std::filesystem::remove_all(d);
     const int s_full = run(full, full, "2", "", ranks);
     const int s_half = run(stop, stop, "1", "set checkpoint interval = 20", ranks);
-    VALVEFSI_CHECK(s_full == 0 && s_half == 0,
-                   "runs failed: exit " << s_full << " and " << s_half);
-    VALVEFSI_CHECK(std::filesystem::exists(stop + "/checkpoint.state"),
-                   "no checkpoint written");
+    VALVEFSI_CHECK(s_full == 0 && s_half == 0, "runs failed: exit " << s_full << " and " << s_half);
+    VALVEFSI_CHECK(std::filesystem::exists(stop + "/checkpoint.state"), "no checkpoint written");
     const int s_rest =
       run(stop + "_continued", stop, "2", "set restart file = " + stop + "/checkpoint", ranks);
     VALVEFSI_CHECK(s_rest == 0, "the continued run failed: exit " << s_rest);
 
     const auto monitor_full = read(full + "/monitor.csv"), monitor = read(stop + "/monitor.csv");
     const auto log_full = read(full + "/solver_log.csv"), log = read(stop + "/solver_log.csv");
-    const auto rows     = std::count(monitor_full.begin(), monitor_full.end(), '\n') - 1;
+    const auto rows   = std::count(monitor_full.begin(), monitor_full.end(), '\n') - 1;
     const auto f_full = frames(full), f = frames(stop);
     dealii::deallog << ranks << " rank(s): stopped at t = 1 (step 20), continued to t = 2: "
                     << "monitor.csv " << (monitor == monitor_full ? "equals" : "differs from")
                     << " the run without a stop (" << rows << " rows), solver_log.csv "
                     << (log == log_full ? "equal" : "differs") << ", .pvd series "
-                    << (f == f_full ? "equal" : "differ") << " (" << f_full.size()
-                    << " frames)" << std::endl;
+                    << (f == f_full ? "equal" : "differ") << " (" << f_full.size() << " frames)"
+                    << std::endl;
     VALVEFSI_CHECK(rows == 41 && monitor == monitor_full && log == log_full && f == f_full,
                    "the continued run differs from the run without a stop");
   }

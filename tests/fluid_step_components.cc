@@ -9,6 +9,7 @@
 //    cylinder (curved boundary, parabolic inflow, outflow), Re 20.
 // Runs serially and on two ranks with the same output.
 #include <valvefsi/core/problem.h>
+
 #include <valvefsi/fluid/forcing.h>
 #include <valvefsi/fluid/navier_stokes.h>
 
@@ -93,8 +94,9 @@ namespace
       }
     const auto [du, umax] = difference(a.velocity(), b.velocity());
     const auto [dp, pmax] = difference(a.pressure(), b.pressure());
-    dealii::deallog << "forcing term vs parsed body force, 25 steps: max|u| " << std::setprecision(4)
-                    << umax << ", max|p| " << pmax << "; relative differences "
+    dealii::deallog << "forcing term vs parsed body force, 25 steps: max|u| "
+                    << std::setprecision(4) << umax << ", max|p| " << pmax
+                    << "; relative differences "
                     << (du / umax < 1e-12 ? "below 1e-12" : "ABOVE 1e-12") << " (u), "
                     << (dp / pmax < 1e-12 ? "below 1e-12" : "ABOVE 1e-12") << " (p)" << std::endl;
     VALVEFSI_CHECK(umax > 0.1, "the volume force drives the flow");
@@ -106,7 +108,7 @@ namespace
   void
   repeated_solve_is_identical()
   {
-    auto parameters = parse(dfg);
+    auto                   parameters = parse(dfg);
     fluid::NavierStokes<2> s(parameters, MPI_COMM_WORLD);
     s.make_grid();
     s.setup_and_initialize();
@@ -115,10 +117,10 @@ namespace
     const auto before = s.save_state();
 
     s.prepare_step();
-    const auto first = s.solve_step();
-    const auto u1    = s.trial_velocity();
-    const auto p1    = s.trial_pressure();
-    const auto second = s.solve_step();
+    const auto first      = s.solve_step();
+    const auto u1         = s.trial_velocity();
+    const auto p1         = s.trial_pressure();
+    const auto second     = s.solve_step();
     const auto [du, umax] = difference(u1, s.trial_velocity());
     const auto [dp, pmax] = difference(p1, s.trial_pressure());
     dealii::deallog << "two solve_step() from one prepared state: max |du| = " << du
@@ -181,24 +183,24 @@ namespace
           resumed.push_back(row(s, stats.momentum_iterations));
         }
     }
-    double worst = 0;
+    double worst           = 0;
     bool   same_iterations = true;
     for (unsigned int i = 0; i < resumed.size(); ++i)
       {
         const Row &a = straight[stop + i], &b = resumed[i];
-        worst = std::max({worst,
-                          std::abs(a.drag - b.drag) / std::abs(a.drag),
-                          std::abs(a.lift - b.lift) / std::abs(a.drag),
-                          std::abs(a.energy - b.energy) / a.energy});
+        worst           = std::max({worst,
+                                    std::abs(a.drag - b.drag) / std::abs(a.drag),
+                                    std::abs(a.lift - b.lift) / std::abs(a.drag),
+                                    std::abs(a.energy - b.energy) / a.energy});
         same_iterations = same_iterations && a.iterations == b.iterations;
       }
-    dealii::deallog << "checkpoint at step " << stop << ", continued to step " << total
-                    << ": drag " << std::setprecision(8) << resumed.back().drag
-                    << " (run without a stop " << straight.back().drag << "); largest relative "
+    dealii::deallog << "checkpoint at step " << stop << ", continued to step " << total << ": drag "
+                    << std::setprecision(8) << resumed.back().drag << " (run without a stop "
+                    << straight.back().drag << "); largest relative "
                     << "difference of drag, lift, energy "
-                    << (worst == 0 ? std::string("0 (bitwise)") :
-                                     worst < 1e-7 ? std::string("below 1e-7") :
-                                                    std::string("ABOVE 1e-7"))
+                    << (worst == 0     ? std::string("0 (bitwise)")
+                        : worst < 1e-7 ? std::string("below 1e-7")
+                                       : std::string("ABOVE 1e-7"))
                     << (same_iterations ? ", same GMRES iterations" : "") << std::endl;
     if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
       std::cout << "restart at step " << stop << ": largest relative difference " << worst

@@ -53,7 +53,7 @@ check(const std::vector<unsigned int> &subdivisions,
 
       // widths of the cells along a line of cells in direction d
       std::vector<std::pair<double, double>> cells; // (centre, width)
-      std::vector<double> first(dim, 1e300);           // the first layer in the other directions
+      std::vector<double> first(dim, 1e300);        // the first layer in the other directions
       for (const auto &cell : tria.active_cell_iterators())
         for (unsigned int e = 0; e < dim; ++e)
           first[e] = std::min(first[e], cell->center()[e]);
@@ -97,8 +97,8 @@ check(const std::vector<unsigned int> &subdivisions,
         }
       const double growth = std::max(cells.front().second, cells.back().second) / roi_min;
       dealii::deallog << dim << "D, direction " << d << ": " << cells.size()
-                      << " cells, region of interest spacing " << std::setprecision(6)
-                      << roi_min << " (spread " << std::scientific << std::setprecision(1)
+                      << " cells, region of interest spacing " << std::setprecision(6) << roi_min
+                      << " (spread " << std::scientific << std::setprecision(1)
                       << (roi_max - roi_min) / roi_min << std::defaultfloat
                       << "), largest neighbour ratio " << std::setprecision(3) << worst_ratio
                       << ", wall cell / region cell " << growth << std::endl;
@@ -114,8 +114,8 @@ main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   initlog();
   // the spacing grows by cosh^2(stretching) = 14.2 over each stretched zone; with n cells there,
-  // neighbouring cells differ by about 14.2^(1/n): about 18 cells per zone give 1.16 on average, 1.24 at most (the growth
-  // is fastest near the walls)
+  // neighbouring cells differ by about 14.2^(1/n): about 18 cells per zone give 1.16 on
+  // average, 1.24 at most (the growth is fastest near the walls)
   check<2>({48, 80}, 1, 1.3);
   // coarse 3D tank without refinement: 3-9 cells per zone, ratios up to 2.3 (a usable tank
   // needs more cells; this checks the map in 3D)

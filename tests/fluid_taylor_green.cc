@@ -3,6 +3,7 @@
 // required, Q2 interpolation gives 3) and of BDF2 rotational pressure correction at three time
 // steps (order >= 1.9 required).
 #include <valvefsi/core/problem.h>
+
 #include <valvefsi/fluid/navier_stokes.h>
 
 #include <deal.II/base/mpi.h>
@@ -37,7 +38,7 @@ namespace
       << " set pressure = 0.25*(cos(2*x)+cos(2*y))*exp(-4*nu*t)\n set constants = nu = 0.1\n"
       << "end\nend\n";
     prm.parse_input_from_string(s.str());
-    const auto parameters = fluid::parse_fluid_parameters(prm, 2);
+    const auto             parameters = fluid::parse_fluid_parameters(prm, 2);
     fluid::NavierStokes<2> solver(parameters, MPI_COMM_WORLD);
     solver.make_grid();
     solver.setup_and_initialize();
@@ -78,7 +79,8 @@ main(int argc, char **argv)
   for (const double dt : {0.2, 0.1, 0.05})
     {
       const double e = run(5, dt, 1.0);
-      dealii::deallog << "  dt = " << std::setprecision(3) << dt << ": velocity L2 error " << std::setprecision(4) << e;
+      dealii::deallog << "  dt = " << std::setprecision(3) << dt << ": velocity L2 error "
+                      << std::setprecision(4) << e;
       if (previous > 0)
         {
           const double order = std::log2(previous / e);

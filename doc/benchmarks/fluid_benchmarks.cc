@@ -7,12 +7,11 @@
 //
 // Without 'all' the DFG 2D-1 table stops at 2 refinements (about 2 minutes in all).
 #include <valvefsi/core/problem.h>
+
 #include <valvefsi/fluid/navier_stokes.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
-
-#include "benchmark_tools.h"
 
 #include <chrono>
 #include <cmath>
@@ -20,6 +19,8 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+
+#include "benchmark_tools.h"
 
 using namespace valvefsi;
 
@@ -29,8 +30,8 @@ namespace
 
   struct Run
   {
-    dealii::types::global_dof_index dofs = 0;
-    unsigned int                    steps = 0;
+    dealii::types::global_dof_index dofs    = 0;
+    unsigned int                    steps   = 0;
     double                          seconds = 0;
     fluid::FlowQuantities<2>        q;
     bool                            failed = false;
@@ -131,7 +132,7 @@ main(int argc, char **argv)
     }
   const std::string  repo = argv[1];
   const bool         all  = argc > 3 && std::string(argv[3]) == "all";
-  Tee md(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0);
+  Tee                md(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0);
   const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   md << "MPI ranks: " << ranks << "\n\n";
 
@@ -191,18 +192,18 @@ main(int argc, char **argv)
     levels.push_back(3);
   for (const unsigned int r : levels)
     {
-      const std::string dt  = r == 1 ? "0.05" : "0.02";
-      const auto        res = run(repo + "/parameters/fluid/dfg_2d_1.prm",
+      const std::string dt    = r == 1 ? "0.05" : "0.02";
+      const auto        res   = run(repo + "/parameters/fluid/dfg_2d_1.prm",
                            {{{"fluid/mesh", "initial refinement", std::to_string(r)}},
-                            {{"fluid/time stepping", "time step", dt}}},
+                                     {{"fluid/time stepping", "time step", dt}}},
                            true);
-      const double scale = 2.0 / (0.2 * 0.2 * 0.1);
-      const double cd = scale * res.q.force[0], cl = scale * res.q.force[1];
+      const double      scale = 2.0 / (0.2 * 0.2 * 0.1);
+      const double      cd = scale * res.q.force[0], cl = scale * res.q.force[1];
       md << "| " << r << " | " << res.dofs << " | " << dt << " | " << res.steps << " | "
          << fix(res.seconds, 1) << " | " << fix(cd, 6) << " | "
          << sci(std::abs(cd - cd_ref) / cd_ref) << " | " << fix(cl, 7) << " | "
-         << sci(std::abs(cl - cl_ref) / cl_ref) << " | " << fix(res.dp[0], 6)
-         << " | " << sci(std::abs(res.dp[0] - dp_ref) / dp_ref) << " |\n";
+         << sci(std::abs(cl - cl_ref) / cl_ref) << " | " << fix(res.dp[0], 6) << " | "
+         << sci(std::abs(res.dp[0] - dp_ref) / dp_ref) << " |\n";
     }
 
   // ---------------------------------------------------------------- stability sweep
@@ -227,13 +228,12 @@ main(int argc, char **argv)
           if (reference < 0 && !res.failed)
             reference = res.q.velocity_error;
           const bool        bad    = res.failed || !std::isfinite(res.q.velocity_error);
-          const std::string status = bad ? "blow-up" :
-                                     res.q.velocity_error > 10 * reference ? "inaccurate" :
-                                                                             "stable";
+          const std::string status = bad                                     ? "blow-up"
+                                     : res.q.velocity_error > 10 * reference ? "inaccurate"
+                                                                             : "stable";
           md << "| " << scheme << " | " << dt << " | "
              << (bad ? std::string("-") : fix(res.q.max_cfl)) << " | "
-             << (bad ? std::string("-") : sci(res.q.velocity_error)) << " | " << status
-             << " |\n";
+             << (bad ? std::string("-") : sci(res.q.velocity_error)) << " | " << status << " |\n";
         }
     }
   if (root)

@@ -14,18 +14,16 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/quadrature.h>
-
 #include <deal.II/fe/fe_values.h>
-
 #include <deal.II/grid/grid_tools.h>
-
-#include "benchmark_tools.h"
 
 #include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <random>
+
+#include "benchmark_tools.h"
 
 using namespace valvefsi;
 using namespace dealii;
@@ -63,8 +61,10 @@ namespace
                 FEValues<dim>         fe(s.get_mapping(), dof_u.get_fe(), q, update_values);
                 FEValues<dim>         fp(s.get_mapping(), dof_p.get_fe(), q, update_values);
                 fe.reinit(owned->first);
-                const typename DoFHandler<dim>::active_cell_iterator pcell(
-                  &s.get_triangulation(), owned->first->level(), owned->first->index(), &dof_p);
+                const typename DoFHandler<dim>::active_cell_iterator pcell(&s.get_triangulation(),
+                                                                           owned->first->level(),
+                                                                           owned->first->index(),
+                                                                           &dof_p);
                 fp.reinit(pcell);
                 std::vector<Vector<double>> uq(1, Vector<double>(dim));
                 std::vector<double>         pq(1);
@@ -93,15 +93,18 @@ namespace
 
   template <int dim>
   void
-  run(const std::string &root, const std::string &scene, const unsigned int refinement,
-      const unsigned int n_points, const unsigned int steps)
+  run(const std::string &root,
+      const std::string &scene,
+      const unsigned int refinement,
+      const unsigned int n_points,
+      const unsigned int steps)
   {
     ParameterHandler prm;
-    valvefsi_benchmarks::read_scene(prm,
-                                    root + "/parameters/fluid/" + scene,
-                                    {{"fluid/mesh", "initial refinement",
-                                      std::to_string(refinement)}});
-    const auto             parameters = fluid::parse_fluid_parameters(prm, dim);
+    valvefsi_benchmarks::read_scene(
+      prm,
+      root + "/parameters/fluid/" + scene,
+      {{"fluid/mesh", "initial refinement", std::to_string(refinement)}});
+    const auto               parameters = fluid::parse_fluid_parameters(prm, dim);
     fluid::NavierStokes<dim> s(parameters, MPI_COMM_WORLD);
     s.make_grid();
     s.setup_and_initialize();
@@ -110,8 +113,8 @@ namespace
 
     // points uniformly in the bounding box of the channel, those inside the cylinder dropped
     // by the search (NaN) in both methods alike
-    const auto box = GridTools::compute_bounding_box(s.get_triangulation());
-    std::mt19937 random(42);
+    const auto              box = GridTools::compute_bounding_box(s.get_triangulation());
+    std::mt19937            random(42);
     std::vector<Point<dim>> points(n_points);
     for (auto &p : points)
       for (unsigned int d = 0; d < dim; ++d)
@@ -121,8 +124,8 @@ namespace
     points = Utilities::MPI::broadcast(MPI_COMM_WORLD, points, 0);
 
     MPI_Barrier(MPI_COMM_WORLD);
-    auto       start = std::chrono::steady_clock::now();
-    const auto old   = per_point_values(s, points);
+    auto         start = std::chrono::steady_clock::now();
+    const auto   old   = per_point_values(s, points);
     const double t_old = Utilities::MPI::max(seconds_since(start), MPI_COMM_WORLD);
 
     MPI_Barrier(MPI_COMM_WORLD);
@@ -131,8 +134,8 @@ namespace
     search.reinit(points, s.get_triangulation(), s.get_mapping());
     const double t_search = Utilities::MPI::max(seconds_since(start), MPI_COMM_WORLD);
     MPI_Barrier(MPI_COMM_WORLD);
-    start = std::chrono::steady_clock::now();
-    const unsigned int repeat = 10;
+    start                              = std::chrono::steady_clock::now();
+    const unsigned int          repeat = 10;
     std::vector<Vector<double>> now;
     for (unsigned int r = 0; r < repeat; ++r)
       now = s.point_values(search);
@@ -154,12 +157,11 @@ namespace
           }
       }
     if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
-      std::cout << "| " << scene << " r" << refinement << " | " << s.n_cells() << " | "
-                << n_points << " (" << found << " inside) | " << std::setprecision(3) << t_old
-                << " | " << t_search << " | " << t_eval << " | " << std::setprecision(3)
+      std::cout << "| " << scene << " r" << refinement << " | " << s.n_cells() << " | " << n_points
+                << " (" << found << " inside) | " << std::setprecision(3) << t_old << " | "
+                << t_search << " | " << t_eval << " | " << std::setprecision(3)
                 << t_old / (t_search + t_eval) << " | " << t_old / t_eval << " | "
-                << std::setprecision(2) << worst / scale << " | " << mismatch << " |"
-                << std::endl;
+                << std::setprecision(2) << worst / scale << " | " << mismatch << " |" << std::endl;
   }
 } // namespace
 

@@ -106,8 +106,8 @@ namespace valvefsi
     r.computed  = v;
     r.expected  = c.expected;
     r.tolerance = c.tolerance;
-    r.error = c.expected != 0 ? std::abs(v - c.expected) / std::abs(c.expected) : std::abs(v);
-    r.ok    = std::isfinite(v) && r.error <= c.tolerance;
+    r.error     = c.expected != 0 ? std::abs(v - c.expected) / std::abs(c.expected) : std::abs(v);
+    r.ok        = std::isfinite(v) && r.error <= c.tolerance;
     return r;
   }
 

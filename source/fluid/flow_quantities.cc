@@ -4,9 +4,7 @@
 #include <valvefsi/fluid/point_evaluation.h>
 
 #include <deal.II/base/quadrature_lib.h>
-
 #include <deal.II/fe/fe_values.h>
-
 #include <deal.II/numerics/vector_tools_evaluate.h>
 
 #include <cmath>
@@ -22,14 +20,16 @@ namespace valvefsi
     FlowQuantities<dim>
     NavierStokes<dim>::compute_quantities() const
     {
-      TimerOutput::Scope scope(timer_output, "monitors");
-      FlowQuantities<dim> r;
-      const QGauss<dim>   quadrature(parameters.velocity_degree + 2);
-      FEValues<dim>       fe(mapping, fe_u, quadrature,
+      TimerOutput::Scope               scope(timer_output, "monitors");
+      FlowQuantities<dim>              r;
+      const QGauss<dim>                quadrature(parameters.velocity_degree + 2);
+      FEValues<dim>                    fe(mapping,
+                       fe_u,
+                       quadrature,
                        update_values | update_gradients | update_JxW_values |
                          update_quadrature_points);
-      FEValues<dim>       fe_pressure(mapping, fe_p, quadrature, update_values);
-      const unsigned int  nq = quadrature.size();
+      FEValues<dim>                    fe_pressure(mapping, fe_p, quadrature, update_values);
+      const unsigned int               nq = quadrature.size();
       const FEValuesExtractors::Vector velocity(0);
       std::vector<Tensor<1, dim>>      u(nq), un1(nq), un2(nq);
       std::vector<Tensor<2, dim>>      grad(nq);
@@ -43,16 +43,17 @@ namespace valvefsi
       const double                     dt = parameters.time.time_step;
       const double                     nu = parameters.viscosity;
 
-      double local[8] = {0, 0, 0, 0, 0, 0, 0, 0}; // E, enstrophy, div^2, eu^2, ep^2, ep, vol, |u_ex|^2
-      double umax = 0, cfl = 0, max_error = 0;
+      double local[8] =
+        {0, 0, 0, 0, 0, 0, 0, 0}; // E, enstrophy, div^2, eu^2, ep^2, ep, vol, |u_ex|^2
+      double         umax = 0, cfl = 0, max_error = 0;
       Tensor<1, dim> force;
       if (exact_velocity)
         exact_velocity->set_time(current_time);
       if (exact_pressure)
         exact_pressure->set_time(current_time);
       body_force->set_time(current_time);
-      const bool have_history = step > 0;
-      const bool bdf2         = parameters.time.scheme == "bdf2";
+      const bool                           have_history = step > 0;
+      const bool                           bdf2         = parameters.time.scheme == "bdf2";
       std::vector<types::global_dof_index> cell_dofs(fe_u.n_dofs_per_cell());
 
       for (const auto &cell : dof_u.active_cell_iterators())
@@ -124,9 +125,9 @@ namespace valvefsi
                       {
                         // the time derivative of the scheme: BDF2 once two steps exist
                         const Tensor<1, dim> dudt =
-                          step >= 2 && bdf2 ? (1.5 * u[q] - 2.0 * un1[q] + 0.5 * un2[q]) / dt :
-                          have_history      ? (u[q] - un1[q]) / dt :
-                                              Tensor<1, dim>();
+                          step >= 2 && bdf2 ? (1.5 * u[q] - 2.0 * un1[q] + 0.5 * un2[q]) / dt
+                          : have_history    ? (u[q] - un1[q]) / dt
+                                            : Tensor<1, dim>();
                         Tensor<1, dim> fq;
                         for (unsigned int k = 0; k < dim; ++k)
                           fq[k] = f[q][k];
@@ -139,7 +140,8 @@ namespace valvefsi
                   }
               }
           }
-      Utilities::MPI::sum(ArrayView<const double>(local, 8), communicator,
+      Utilities::MPI::sum(ArrayView<const double>(local, 8),
+                          communicator,
                           ArrayView<double>(local, 8));
       for (unsigned int d = 0; d < dim; ++d)
         r.force[d] = Utilities::MPI::sum(force[d], communicator);
@@ -187,8 +189,8 @@ namespace valvefsi
     {
       TimerOutput::Scope scope(timer_output, "monitors: points");
       // a point on a cell or partition boundary is found in several cells: the average
-      const auto u = VectorTools::point_values<dim>(search.search(), dof_u, u_n);
-      const auto p = VectorTools::point_values<1>(search.search(), dof_p, p_n);
+      const auto                  u = VectorTools::point_values<dim>(search.search(), dof_u, u_n);
+      const auto                  p = VectorTools::point_values<1>(search.search(), dof_p, p_n);
       std::vector<Vector<double>> result(search.points().size(), Vector<double>(dim + 1));
       for (unsigned int i = 0; i < result.size(); ++i)
         {
@@ -204,11 +206,11 @@ namespace valvefsi
       return result;
     }
 
-#define VALVEFSI_INSTANTIATE(dim)                                                    \
-  template FlowQuantities<dim> NavierStokes<dim>::compute_quantities() const;        \
-  template std::vector<Vector<double>> NavierStokes<dim>::point_values(              \
-    const std::vector<Point<dim>> &) const;                                          \
-  template std::vector<Vector<double>> NavierStokes<dim>::point_values(              \
+#define VALVEFSI_INSTANTIATE(dim)                                                     \
+  template FlowQuantities<dim>         NavierStokes<dim>::compute_quantities() const; \
+  template std::vector<Vector<double>> NavierStokes<dim>::point_values(               \
+    const std::vector<Point<dim>> &) const;                                           \
+  template std::vector<Vector<double>> NavierStokes<dim>::point_values(               \
     const PointEvaluation<dim> &) const;
     VALVEFSI_INSTANTIATE(2)
     VALVEFSI_INSTANTIATE(3)

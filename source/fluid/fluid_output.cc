@@ -11,21 +11,21 @@ namespace valvefsi
   {
     using namespace dealii;
 
-
     template <int dim>
     std::string
-    NavierStokes<dim>::write_output(const std::string &directory,
-                                    const std::string &base,
-                                    const unsigned int index,
-                                    const std::vector<const DataPostprocessor<dim> *>
-                                      &velocity_fields) const
+    NavierStokes<dim>::write_output(
+      const std::string                                 &directory,
+      const std::string                                 &base,
+      const unsigned int                                 index,
+      const std::vector<const DataPostprocessor<dim> *> &velocity_fields) const
     {
       TimerOutput::Scope scope(timer_output, "output");
-      DataOut<dim> out;
+      DataOut<dim>       out;
       out.attach_dof_handler(dof_u);
       const std::vector<std::string> names(dim, "velocity");
       const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector_part(
-        dim, DataComponentInterpretation::component_is_part_of_vector);
+        dim,
+        DataComponentInterpretation::component_is_part_of_vector);
       out.add_data_vector(u_n, names, DataOut<dim>::type_dof_data, vector_part);
       for (const auto *field : velocity_fields)
         out.add_data_vector(u_n, *field);
@@ -41,13 +41,13 @@ namespace valvefsi
       for (auto &s : subdomain)
         s = triangulation.locally_owned_subdomain();
       out.add_data_vector(subdomain, "subdomain");
-      const unsigned int subdivisions =
-        parameters.output.subdivisions > 0 ? parameters.output.subdivisions :
-                                             parameters.velocity_degree;
+      const unsigned int subdivisions = parameters.output.subdivisions > 0
+                                          ? parameters.output.subdivisions
+                                          : parameters.velocity_degree;
       out.build_patches(mapping, subdivisions, DataOut<dim>::curved_inner_cells);
       DataOutBase::VtkFlags flags;
-      flags.time          = current_time;
-      flags.cycle         = step;
+      flags.time              = current_time;
+      flags.cycle             = step;
       flags.compression_level = DataOutBase::VtkFlags::best_speed;
       out.set_flags(flags);
       return out.write_vtu_with_pvtu_record(directory + "/", base, index, communicator, 5, 0);

@@ -1,6 +1,7 @@
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/parameters.h>
 #include <valvefsi/core/problem.h>
+
 #include <valvefsi/fluid/fluid_parameters.h>
 #include <valvefsi/fluid/postprocessor.h>
 
@@ -94,7 +95,8 @@ namespace valvefsi
           prm.enter_subsection("mesh");
           prm.declare_entry("type",
                             "hyper rectangle",
-                            Selection("hyper rectangle|cavity|channel with cylinder|tank|pipe|file"),
+                            Selection(
+                              "hyper rectangle|cavity|channel with cylinder|tank|pipe|file"),
                             "hyper rectangle: box lower..upper with 'subdivisions' cells, boundary "
                             "ids 0..2dim-1 (x-, x+, y-, y+, z-, z+). cavity: unit square/cube, ids "
                             "as hyper rectangle (lid = id 3). channel with cylinder: the DFG "
@@ -104,33 +106,59 @@ namespace valvefsi
                             "ids as hyper rectangle. pipe: 3D cylinder along x of 'radius' and "
                             "'length' starting at x=0 (ids 0 wall, 1 inlet, 2 outlet). file: read "
                             "'file' (gmsh .msh, .ucd/.inp or .vtk), ids from the file.");
-          prm.declare_entry("file", "", Anything(), "Mesh file for type = file (relative to the "
-                                                     "scene file).");
+          prm.declare_entry("file",
+                            "",
+                            Anything(),
+                            "Mesh file for type = file (relative to the "
+                            "scene file).");
           prm.declare_entry("initial refinement", "0", Integer(0, 12), "Global refinements.");
-          prm.declare_entry("lower corner", "0, 0, 0", Anything(), "hyper rectangle / tank: "
-                                                                    "lower corner (dim numbers "
-                                                                    "are used).");
-          prm.declare_entry("upper corner", "1, 1, 1", Anything(), "hyper rectangle / tank: upper "
-                                                                    "corner.");
-          prm.declare_entry("subdivisions", "1, 1, 1", Anything(), "hyper rectangle / tank: "
-                                                                    "cells per direction before "
-                                                                    "refinement.");
-          prm.declare_entry("region of interest lower", "0, 0, 0", Anything(),
+          prm.declare_entry("lower corner",
+                            "0, 0, 0",
+                            Anything(),
+                            "hyper rectangle / tank: "
+                            "lower corner (dim numbers "
+                            "are used).");
+          prm.declare_entry("upper corner",
+                            "1, 1, 1",
+                            Anything(),
+                            "hyper rectangle / tank: upper "
+                            "corner.");
+          prm.declare_entry("subdivisions",
+                            "1, 1, 1",
+                            Anything(),
+                            "hyper rectangle / tank: "
+                            "cells per direction before "
+                            "refinement.");
+          prm.declare_entry("region of interest lower",
+                            "0, 0, 0",
+                            Anything(),
                             "tank: lower corner of the uniformly resolved region.");
-          prm.declare_entry("region of interest upper", "0, 0, 0", Anything(),
+          prm.declare_entry("region of interest upper",
+                            "0, 0, 0",
+                            Anything(),
                             "tank: upper corner of the uniformly resolved region.");
-          prm.declare_entry("stretching", "2", Double(0.01, 20),
+          prm.declare_entry("stretching",
+                            "2",
+                            Double(0.01, 20),
                             "tank: tanh stretching strength outside the region of interest.");
           prm.declare_entry("radius", "1", Double(0), "pipe: radius.");
           prm.declare_entry("length", "1", Double(0), "pipe: length along x.");
           prm.declare_entry("axial cells", "4", Integer(1), "pipe: cells along the axis.");
-          prm.declare_entry("shell region width", "0.03", Double(0, 0.05),
+          prm.declare_entry("shell region width",
+                            "0.03",
+                            Double(0, 0.05),
                             "channel with cylinder: width of the layer of shells around the "
                             "cylinder.");
-          prm.declare_entry("number of shells", "2", Integer(1), "channel with cylinder: shells "
-                                                                  "around the cylinder.");
-          prm.declare_entry("skewness", "2", Double(0), "channel with cylinder: concentration of "
-                                                         "the shells at the cylinder.");
+          prm.declare_entry("number of shells",
+                            "2",
+                            Integer(1),
+                            "channel with cylinder: shells "
+                            "around the cylinder.");
+          prm.declare_entry("skewness",
+                            "2",
+                            Double(0),
+                            "channel with cylinder: concentration of "
+                            "the shells at the cylinder.");
           prm.declare_entry("cylinder position",
                             "0.2",
                             Double(0.15, 1.5),
@@ -149,8 +177,11 @@ namespace valvefsi
                             "BDF1.");
           prm.declare_entry("time step", "1e-2", Double(0), "dt [s].");
           prm.declare_entry("end time", "1", Double(0), "Final time [s].");
-          prm.declare_entry("maximum steps", "1000000000", Integer(1), "Stop after this many "
-                                                                        "steps.");
+          prm.declare_entry("maximum steps",
+                            "1000000000",
+                            Integer(1),
+                            "Stop after this many "
+                            "steps.");
           prm.declare_entry("steady state tolerance",
                             "0",
                             Double(0),
@@ -178,18 +209,33 @@ namespace valvefsi
           prm.leave_subsection();
 
           prm.enter_subsection("initial condition");
-          declare_expression(prm, "velocity", "", "u(x, 0): dim components separated by ';' "
-                                                   "(muParser, variables x, y, z, t); empty = 0.");
-          declare_expression(prm, "pressure", "", "Kinematic pressure p/rho at t = 0 (empty = 0). "
-                                                   "With an exact solution, both default to it.");
-          prm.declare_entry("constants", "", Anything(), "Constants 'a=1, b=2' of the expressions "
-                                                          "in this subsection.");
+          declare_expression(prm,
+                             "velocity",
+                             "",
+                             "u(x, 0): dim components separated by ';' "
+                             "(muParser, variables x, y, z, t); empty = 0.");
+          declare_expression(prm,
+                             "pressure",
+                             "",
+                             "Kinematic pressure p/rho at t = 0 (empty = 0). "
+                             "With an exact solution, both default to it.");
+          prm.declare_entry("constants",
+                            "",
+                            Anything(),
+                            "Constants 'a=1, b=2' of the expressions "
+                            "in this subsection.");
           prm.leave_subsection();
 
           prm.enter_subsection("exact solution");
-          declare_expression(prm, "velocity", "", "Exact velocity (for error norms); empty = none.");
-          declare_expression(prm, "pressure", "", "Exact kinematic pressure (compared after "
-                                                   "removing the mean).");
+          declare_expression(prm,
+                             "velocity",
+                             "",
+                             "Exact velocity (for error norms); empty = none.");
+          declare_expression(prm,
+                             "pressure",
+                             "",
+                             "Exact kinematic pressure (compared after "
+                             "removing the mean).");
           prm.declare_entry("constants", "", Anything(), "Constants of these expressions.");
           prm.declare_entry("built-in",
                             "none",
@@ -207,8 +253,11 @@ namespace valvefsi
           prm.leave_subsection();
 
           prm.enter_subsection("body force");
-          declare_expression(prm, "function", "", "Body force per unit mass f(x, t), dim "
-                                                   "components; empty = 0.");
+          declare_expression(prm,
+                             "function",
+                             "",
+                             "Body force per unit mass f(x, t), dim "
+                             "components; empty = 0.");
           prm.declare_entry("constants", "", Anything(), "Constants of the expression.");
           prm.leave_subsection();
 
@@ -255,9 +304,12 @@ namespace valvefsi
                             Selection("ilu|amg|jacobi"),
                             "Preconditioner of GMRES for the momentum step (Trilinos).");
           prm.declare_entry("momentum tolerance", "1e-10", Double(0), "Relative residual.");
-          prm.declare_entry("pressure tolerance", "1e-10", Double(0), "Relative residual of the "
-                                                                       "pressure Poisson (CG + "
-                                                                       "ML AMG).");
+          prm.declare_entry("pressure tolerance",
+                            "1e-10",
+                            Double(0),
+                            "Relative residual of the "
+                            "pressure Poisson (CG + "
+                            "ML AMG).");
           prm.declare_entry("maximum iterations", "2000", Integer(1), "Per linear solve.");
           prm.declare_entry("preconditioner rebuild interval",
                             "10",
@@ -269,12 +321,18 @@ namespace valvefsi
 
           prm.enter_subsection("mesh adaptation");
           prm.declare_entry("enable", "false", Bool(), "Adapt the mesh during the run.");
-          prm.declare_entry("indicator", "kelly", Selection("kelly|vorticity"),
-                            "kelly: Kelly estimator of the velocity; vorticity: ||curl u||_L2(K) h_K"
-                            " per cell.");
+          prm.declare_entry(
+            "indicator",
+            "kelly",
+            Selection("kelly|vorticity"),
+            "kelly: Kelly estimator of the velocity; vorticity: ||curl u||_L2(K) h_K"
+            " per cell.");
           prm.declare_entry("interval", "10", Integer(1), "Adapt every this many steps.");
-          prm.declare_entry("refine fraction", "0.3", Double(0, 1), "Fixed fraction of the "
-                                                                     "indicator to refine.");
+          prm.declare_entry("refine fraction",
+                            "0.3",
+                            Double(0, 1),
+                            "Fixed fraction of the "
+                            "indicator to refine.");
           prm.declare_entry("coarsen fraction", "0.1", Double(0, 1), "Fixed fraction to coarsen.");
           prm.declare_entry("minimum level", "0", Integer(0), "Coarsest refinement level.");
           prm.declare_entry("maximum level", "4", Integer(0), "Finest refinement level.");
@@ -296,8 +354,11 @@ namespace valvefsi
                             Anything(),
                             "Two points 'x,y ; x,y' (3 coordinates in 3D): the column dp is p(a) "
                             "- p(b) in physical units (rho p).");
-          prm.declare_entry("velocity points", "", Anything(), "Points whose velocity is "
-                                                                "monitored.");
+          prm.declare_entry("velocity points",
+                            "",
+                            Anything(),
+                            "Points whose velocity is "
+                            "monitored.");
           prm.declare_entry("interval", "1", Integer(1), "Write a monitor row every N steps.");
           prm.declare_entry("line samples",
                             "",
@@ -316,11 +377,19 @@ namespace valvefsi
           prm.leave_subsection();
 
           prm.enter_subsection("output");
-          prm.declare_entry("interval", "0", Integer(0), "Write fields every N steps (0: initial "
-                                                          "and final state only).");
-          prm.declare_entry("time interval", "0", Double(0), "Write fields every this much "
-                                                              "simulated time (0: off).");
-          prm.declare_entry("subdivisions", "0", Integer(0, 8),
+          prm.declare_entry("interval",
+                            "0",
+                            Integer(0),
+                            "Write fields every N steps (0: initial "
+                            "and final state only).");
+          prm.declare_entry("time interval",
+                            "0",
+                            Double(0),
+                            "Write fields every this much "
+                            "simulated time (0: off).");
+          prm.declare_entry("subdivisions",
+                            "0",
+                            Integer(0, 8),
                             "Patch subdivisions per cell (0: velocity degree).");
           prm.leave_subsection();
 
@@ -346,8 +415,11 @@ namespace valvefsi
                             "reference length / reference velocity of subsection monitors; the "
                             "final value otherwise. Relative tolerance (absolute if expected = 0). "
                             "A failed check exits with status 4.");
-          prm.declare_entry("start time", "0", Double(0), "Start of the window of max, min and "
-                                                           "strouhal checks.");
+          prm.declare_entry("start time",
+                            "0",
+                            Double(0),
+                            "Start of the window of max, min and "
+                            "strouhal checks.");
           prm.leave_subsection();
         }
         prm.leave_subsection();
@@ -446,11 +518,11 @@ namespace valvefsi
 
       auto &t = f.time;
       prm.enter_subsection("time stepping");
-      t.scheme           = prm.get("scheme");
-      t.time_step        = prm.get_double("time step");
-      t.end_time         = prm.get_double("end time");
-      t.max_steps        = prm.get_integer("maximum steps");
-      t.steady_tolerance = prm.get_double("steady state tolerance");
+      t.scheme              = prm.get("scheme");
+      t.time_step           = prm.get_double("time step");
+      t.end_time            = prm.get_double("end time");
+      t.max_steps           = prm.get_integer("maximum steps");
+      t.steady_tolerance    = prm.get_double("steady state tolerance");
       t.checkpoint_interval = prm.get_integer("checkpoint interval");
       t.restart_file        = prm.get("restart file");
       if (!t.restart_file.empty())
@@ -470,8 +542,8 @@ namespace valvefsi
       f.initial_pressure = expression(prm, "pressure", "constants", "fluid/initial condition");
       prm.leave_subsection();
       prm.enter_subsection("exact solution");
-      f.exact_velocity = expression(prm, "velocity", "constants", "fluid/exact solution");
-      f.exact_pressure = expression(prm, "pressure", "constants", "fluid/exact solution");
+      f.exact_velocity      = expression(prm, "velocity", "constants", "fluid/exact solution");
+      f.exact_pressure      = expression(prm, "pressure", "constants", "fluid/exact solution");
       f.exact_builtin       = prm.get("built-in");
       f.womersley_radius    = prm.get_double("radius");
       f.womersley_amplitude = prm.get_double("amplitude");
@@ -496,7 +568,7 @@ namespace valvefsi
           constants << std::setprecision(17) << "A = " << f.womersley_amplitude
                     << ", omega = " << f.womersley_omega;
           f.body_force.constants = constants.str();
-          f.body_force.key = "fluid/body force/function";
+          f.body_force.key       = "fluid/body force/function";
         }
 
       auto &b = f.boundaries;
@@ -511,10 +583,10 @@ namespace valvefsi
           if (parts.size() != 3)
             throw InputError("parameter '" + bc + "periodic': entry '" + item +
                              "' must read 'id1 : id2 : direction'");
-          const auto a = ids_of(parts[0], bc + "periodic");
-          const auto c = ids_of(parts[1], bc + "periodic");
-          const std::string dir = parts[2];
-          const unsigned int d  = dir == "x" ? 0 : dir == "y" ? 1 : dir == "z" ? 2 : 99;
+          const auto         a   = ids_of(parts[0], bc + "periodic");
+          const auto         c   = ids_of(parts[1], bc + "periodic");
+          const std::string  dir = parts[2];
+          const unsigned int d   = dir == "x" ? 0 : dir == "y" ? 1 : dir == "z" ? 2 : 99;
           if (a.size() != 1 || c.size() != 1 || d >= dim)
             throw InputError("parameter '" + bc + "periodic': entry '" + item +
                              "' must read 'id1 : id2 : direction' with direction x, y" +
@@ -526,21 +598,23 @@ namespace valvefsi
           const std::string path = bc + "velocity " + std::to_string(i);
           prm.enter_subsection("velocity " + std::to_string(i));
           VelocityBoundary v;
-          v.ids = ids_of(prm.get("boundary ids"), path + "/boundary ids");
-          v.function        = expression(prm, "function", "constants", path);
-          v.waveform_file   = prm.get("waveform file");
-          v.waveform_column = prm.get_integer("waveform column");
+          v.ids               = ids_of(prm.get("boundary ids"), path + "/boundary ids");
+          v.function          = expression(prm, "function", "constants", path);
+          v.waveform_file     = prm.get("waveform file");
+          v.waveform_column   = prm.get_integer("waveform column");
           v.waveform_periodic = prm.get_bool("waveform periodic");
           prm.leave_subsection();
           if (v.ids.empty())
             {
               if (!v.function.empty())
-                throw InputError("parameter '" + path + "/function' is set but 'boundary ids' "
+                throw InputError("parameter '" + path +
+                                 "/function' is set but 'boundary ids' "
                                  "is empty");
               continue;
             }
           if (v.function.empty())
-            throw InputError("parameter '" + path + "/function': the boundary ids of this "
+            throw InputError("parameter '" + path +
+                             "/function': the boundary ids of this "
                              "subsection need a velocity function");
           if (!v.waveform_file.empty())
             v.waveform_file = scene_file(v.waveform_file);
@@ -568,16 +642,16 @@ namespace valvefsi
           for (std::size_t j = i + 1; j < all.size(); ++j)
             if (all[i].first == all[j].first)
               throw InputError("fluid/boundary conditions: boundary id " +
-                               std::to_string(all[i].first) + " is given twice ('" +
-                               all[i].second + "' and '" + all[j].second + "')");
+                               std::to_string(all[i].first) + " is given twice ('" + all[i].second +
+                               "' and '" + all[j].second + "')");
       }
 
       auto &s = f.solver;
       prm.enter_subsection("linear solvers");
-      s.momentum_preconditioner = prm.get("momentum preconditioner");
-      s.momentum_tolerance      = prm.get_double("momentum tolerance");
-      s.pressure_tolerance      = prm.get_double("pressure tolerance");
-      s.max_iterations          = prm.get_integer("maximum iterations");
+      s.momentum_preconditioner         = prm.get("momentum preconditioner");
+      s.momentum_tolerance              = prm.get_double("momentum tolerance");
+      s.pressure_tolerance              = prm.get_double("pressure tolerance");
+      s.max_iterations                  = prm.get_integer("maximum iterations");
       s.preconditioner_rebuild_interval = prm.get_integer("preconditioner rebuild interval");
       prm.leave_subsection();
 
@@ -598,7 +672,7 @@ namespace valvefsi
 
       auto &mo = f.monitors;
       prm.enter_subsection("monitors");
-      mo.force_boundaries   = ids_of(prm.get("force boundaries"), "fluid/monitors/force boundaries");
+      mo.force_boundaries = ids_of(prm.get("force boundaries"), "fluid/monitors/force boundaries");
       mo.reference_velocity = prm.get_double("reference velocity");
       mo.reference_length   = prm.get_double("reference length");
       if (!(mo.reference_velocity > 0 && mo.reference_length > 0))
@@ -618,13 +692,13 @@ namespace valvefsi
             throw InputError("parameter '" + key + "': entry '" + item +
                              "' must read 'name : point : point : number of points'");
           MonitorParameters::Line line;
-          line.name = parts[0];
+          line.name    = parts[0];
           const auto a = parse_points(parts[1], key, dim), b = parse_points(parts[2], key, dim);
           if (a.size() != 1 || b.size() != 1)
             throw InputError("parameter '" + key + "': entry '" + item +
                              "' needs one start and one end point");
-          line.a = a[0];
-          line.b = b[0];
+          line.a         = a[0];
+          line.b         = b[0];
           const double n = parse_double(parts[3], key);
           if (n < 2 || n != std::floor(n))
             throw InputError("parameter '" + key + "': entry '" + item +
@@ -675,7 +749,7 @@ namespace valvefsi
       prm.leave_subsection();
 
       prm.enter_subsection("checks");
-      f.checks = parse_monitor_checks(prm.get("values"), "fluid/checks/values");
+      f.checks           = parse_monitor_checks(prm.get("values"), "fluid/checks/values");
       f.check_start_time = prm.get_double("start time");
       prm.leave_subsection();
       prm.leave_subsection();

@@ -3,7 +3,6 @@
 #include <valvefsi/fluid/navier_stokes.h>
 
 #include <deal.II/base/quadrature_lib.h>
-
 #include <deal.II/fe/fe_values.h>
 
 namespace valvefsi
@@ -27,15 +26,15 @@ namespace valvefsi
                                         TrilinosWrappers::SparseMatrix &,
                                         TrilinosWrappers::MPI::Vector &rhs)
     {
-      const auto        &dof = solver.velocity_dof_handler();
-      const auto        &fe  = dof.get_fe();
-      const QGauss<dim>  quadrature(fe.degree + 1);
-      FEValues<dim>      values(solver.get_mapping(),
+      const auto                          &dof = solver.velocity_dof_handler();
+      const auto                          &fe  = dof.get_fe();
+      const QGauss<dim>                    quadrature(fe.degree + 1);
+      FEValues<dim>                        values(solver.get_mapping(),
                            fe,
                            quadrature,
                            update_values | update_JxW_values | update_quadrature_points);
-      const unsigned int n = fe.n_dofs_per_cell();
-      Vector<double>     cell_rhs(n);
+      const unsigned int                   n = fe.n_dofs_per_cell();
+      Vector<double>                       cell_rhs(n);
       std::vector<Vector<double>>          f(quadrature.size(), Vector<double>(dim));
       std::vector<types::global_dof_index> dofs(n);
       force.set_time(context.time);

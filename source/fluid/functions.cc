@@ -1,12 +1,13 @@
-// Scene-defined functions of the fluid: muParser expressions, CSV waveforms, the Womersley solution.
+// Scene-defined functions of the fluid: muParser expressions, CSV waveforms, the Womersley
+// solution.
 #include <valvefsi/core/csv.h>
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/expression.h>
 #include <valvefsi/core/parameters.h>
+
 #include <valvefsi/fluid/functions.h>
 
 #include <deal.II/base/function_parser.h>
-
 #include <deal.II/lac/vector.h>
 
 #include <algorithm>
@@ -77,8 +78,12 @@ namespace valvefsi
     {
       if (e.empty())
         return std::make_unique<dealii::Functions::ZeroFunction<dim>>(n_components);
-      return parse_function<dim>(
-        e.expression, n_components, dim == 2 ? "x,y,t" : "x,y,z,t", true, e.key, parse_constants(e));
+      return parse_function<dim>(e.expression,
+                                 n_components,
+                                 dim == 2 ? "x,y,t" : "x,y,z,t",
+                                 true,
+                                 e.key,
+                                 parse_constants(e));
     }
 
     namespace

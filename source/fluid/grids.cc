@@ -1,6 +1,7 @@
 // The fluid grids: generated boxes, channels, tanks with tanh stretching, pipes, and files.
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/parameters.h>
+
 #include <valvefsi/fluid/grids.h>
 
 #include <deal.II/grid/grid_generator.h>
@@ -24,10 +25,10 @@ namespace valvefsi
       /// stretched outside with matching slope, so that spacing varies smoothly.
       struct StretchedAxis
       {
-        double a, b;        // region of interest in physical space
-        double lo, hi;      // domain ends
-        double beta;        // stretching strength
-        double e_lo, e_hi;  // extents of the stretched zones in the computational coordinate
+        double a, b;       // region of interest in physical space
+        double lo, hi;     // domain ends
+        double beta;       // stretching strength
+        double e_lo, e_hi; // extents of the stretched zones in the computational coordinate
 
         StretchedAxis(double lo, double a, double b, double hi, double beta)
           : a(a)
@@ -172,7 +173,10 @@ namespace valvefsi
           dealii::Point<dim>         xi_lower, xi_upper;
           for (unsigned int d = 0; d < dim; ++d)
             {
-              axes.emplace_back(m.lower[d], m.roi_lower[d], m.roi_upper[d], m.upper[d],
+              axes.emplace_back(m.lower[d],
+                                m.roi_lower[d],
+                                m.roi_upper[d],
+                                m.upper[d],
                                 m.stretching);
               xi_lower[d] = m.roi_lower[d] - axes[d].e_lo;
               xi_upper[d] = m.roi_upper[d] + axes[d].e_hi;
@@ -183,8 +187,8 @@ namespace valvefsi
           // three cells there the mesh jumps from fine to coarse, which the user should hear of
           for (unsigned int d = 0; d < dim; ++d)
             {
-              const double h = (xi_upper[d] - xi_lower[d]) /
-                               (subdivisions[d] << m.initial_refinement);
+              const double h =
+                (xi_upper[d] - xi_lower[d]) / (subdivisions[d] << m.initial_refinement);
               for (const double e : {axes[d].e_lo, axes[d].e_hi})
                 if (e > 0 && e / h < 3)
                   throw InputError(
@@ -194,21 +198,26 @@ namespace valvefsi
                     "(at least 3 needed); increase 'subdivisions' or 'initial refinement', or "
                     "lower 'stretching'");
             }
-          dealii::GridGenerator::subdivided_hyper_rectangle(tria, subdivisions, xi_lower, xi_upper,
+          dealii::GridGenerator::subdivided_hyper_rectangle(tria,
+                                                            subdivisions,
+                                                            xi_lower,
+                                                            xi_upper,
                                                             true);
           TankManifold<dim> manifold(axes);
-          dealii::GridTools::transform([&](const dealii::Point<dim> &xi) {
-            return manifold.push_forward(xi);
-          },
-                                       tria);
+          dealii::GridTools::transform(
+            [&](const dealii::Point<dim> &xi) { return manifold.push_forward(xi); },
+            tria);
           tria.set_all_manifold_ids(0);
           tria.set_manifold(0, manifold);
           description << "tank (tanh stretching " << m.stretching << ")";
         }
       else if (m.type == "channel with cylinder")
         {
-          dealii::GridGenerator::channel_with_cylinder(tria, m.shell_region_width, m.n_shells,
-                                                       m.skewness, true);
+          dealii::GridGenerator::channel_with_cylinder(tria,
+                                                       m.shell_region_width,
+                                                       m.n_shells,
+                                                       m.skewness,
+                                                       true);
           description << "channel with cylinder (DFG)";
           if (std::abs(m.cylinder_x - 0.2) > 1e-12)
             {
@@ -218,7 +227,7 @@ namespace valvefsi
               dealii::GridTools::transform(
                 [&](const dealii::Point<dim> &p) {
                   dealii::Point<dim> q = p;
-                  q[0] = p[0] < x0 ? p[0] * (x0 + shift) / x0 : p[0] + shift;
+                  q[0]                 = p[0] < x0 ? p[0] * (x0 + shift) / x0 : p[0] + shift;
                   return q;
                 },
                 tria);
@@ -228,8 +237,9 @@ namespace valvefsi
               if constexpr (dim == 2)
                 tria.set_manifold(0, dealii::PolarManifold<2>(centre));
               else
-                tria.set_manifold(0, dealii::CylindricalManifold<3>(
-                                       dealii::Tensor<1, 3>({0., 0., 1.}), centre));
+                tria.set_manifold(0,
+                                  dealii::CylindricalManifold<3>(dealii::Tensor<1, 3>({0., 0., 1.}),
+                                                                 centre));
               dealii::TransfiniteInterpolationManifold<dim> transfinite;
               transfinite.initialize(tria);
               tria.set_manifold(1, transfinite);
@@ -240,7 +250,9 @@ namespace valvefsi
         {
           if constexpr (dim == 3)
             {
-              dealii::GridGenerator::subdivided_cylinder(tria, m.axial_cells, m.radius,
+              dealii::GridGenerator::subdivided_cylinder(tria,
+                                                         m.axial_cells,
+                                                         m.radius,
                                                          0.5 * m.length);
               dealii::Tensor<1, dim> shift;
               shift[0] = 0.5 * m.length;

@@ -7,40 +7,35 @@
 // solenoidal velocity gives the pressure predictor p# = p^n + (4 psi^n - psi^{n-1})/(2dt).
 // The first step is BDF1 (p# = p^n + psi^n/dt, lap phi = div u/dt).
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/fluid/functions.h>
 #include <valvefsi/fluid/grids.h>
-#include <valvefsi/fluid/point_evaluation.h>
 #include <valvefsi/fluid/navier_stokes.h>
+#include <valvefsi/fluid/point_evaluation.h>
 
 #include <deal.II/base/quadrature_lib.h>
-
 #include <deal.II/distributed/grid_refinement.h>
 #include <deal.II/distributed/solution_transfer.h>
-
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
-
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
-
 #include <deal.II/grid/grid_tools.h>
-
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_solver.h>
-
 #include <deal.II/numerics/error_estimator.h>
 #include <deal.II/numerics/vector_tools.h>
-
-#include <dlfcn.h>
-#include <omp.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+
+#include <dlfcn.h>
+#include <omp.h>
 
 namespace valvefsi
 {
@@ -61,8 +56,8 @@ namespace valvefsi
           return;
         omp_set_num_threads(1);
         if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr)
-          if (auto *f = reinterpret_cast<void (*)(int)>(
-                dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+          if (auto *f =
+                reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
             f(1);
       }
     } // namespace
@@ -83,12 +78,12 @@ namespace valvefsi
     {
       one_thread_per_rank();
       body_force     = make_function<dim>(parameters.body_force, dim);
-      exact_velocity = parameters.exact_velocity.empty() ?
-                         nullptr :
-                         make_function<dim>(parameters.exact_velocity, dim);
-      exact_pressure = parameters.exact_pressure.empty() ?
-                         nullptr :
-                         make_function<dim>(parameters.exact_pressure, 1);
+      exact_velocity = parameters.exact_velocity.empty()
+                         ? nullptr
+                         : make_function<dim>(parameters.exact_velocity, dim);
+      exact_pressure = parameters.exact_pressure.empty()
+                         ? nullptr
+                         : make_function<dim>(parameters.exact_pressure, 1);
       if (parameters.exact_builtin == "womersley")
         {
           exact_velocity = make_womersley_solution<dim>(parameters.womersley_radius,
@@ -324,7 +319,11 @@ namespace valvefsi
             std::map<types::global_dof_index, double> values;
             for (const auto id : parameters.monitors.force_boundaries)
               VectorTools::interpolate_boundary_values(
-                mapping, dof_u, id, Functions::ConstantFunction<dim>(e.begin_raw(), dim), values);
+                mapping,
+                dof_u,
+                id,
+                Functions::ConstantFunction<dim>(e.begin_raw(), dim),
+                values);
             TrilinosWrappers::MPI::Vector v(owned_u, communicator);
             for (const auto &[i, value] : values)
               if (owned_u.is_element(i))
@@ -343,8 +342,11 @@ namespace valvefsi
     {
       phi_laplace = 0;
       p_mass      = 0;
-      const QGauss<dim> quadrature(parameters.velocity_degree + 1);
-      FEValues<dim>     fe(mapping, fe_p, quadrature, update_values | update_gradients | update_JxW_values);
+      const QGauss<dim>                    quadrature(parameters.velocity_degree + 1);
+      FEValues<dim>                        fe(mapping,
+                       fe_p,
+                       quadrature,
+                       update_values | update_gradients | update_JxW_values);
       const unsigned int                   n = fe_p.n_dofs_per_cell();
       FullMatrix<double>                   laplace(n, n), mass(n, n);
       std::vector<types::global_dof_index> dofs(n);
@@ -398,12 +400,12 @@ namespace valvefsi
       // the Dirichlet data at t = 0 win over the initial field on the boundary
       constraints_u.distribute(u);
       constraints_p.distribute(p);
-      u_n   = u;
-      u_nm1 = u;
-      u_nm2 = u;
-      p_n   = p;
-      phi_n   = 0;
-      phi_nm1 = 0;
+      u_n          = u;
+      u_nm1        = u;
+      u_nm2        = u;
+      p_n          = p;
+      phi_n        = 0;
+      phi_nm1      = 0;
       psi_factor_n = psi_factor_nm1 = 0;
       check_finite(u_n, p_n, step, current_time);
     }

@@ -2,15 +2,13 @@
 // the same time levels serialized, the scalars of the state in a small text file).
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/output.h>
+
 #include <valvefsi/fluid/navier_stokes.h>
 
 #include <deal.II/base/quadrature_lib.h>
-
 #include <deal.II/distributed/grid_refinement.h>
 #include <deal.II/distributed/solution_transfer.h>
-
 #include <deal.II/fe/fe_values.h>
-
 #include <deal.II/numerics/error_estimator.h>
 
 #include <cmath>
@@ -31,13 +29,16 @@ namespace valvefsi
     NavierStokes<dim>::adapt_mesh()
     {
       TimerOutput::Scope scope(timer_output, "mesh adaptation");
-      const auto     &a = parameters.adaptation;
-      Vector<float>   indicator(triangulation.n_active_cells());
+      const auto        &a = parameters.adaptation;
+      Vector<float>      indicator(triangulation.n_active_cells());
       if (a.indicator == "kelly")
         {
-          KellyErrorEstimator<dim>::estimate(mapping, dof_u,
-                                             QGauss<dim - 1>(parameters.velocity_degree + 1), {},
-                                             u_n, indicator);
+          KellyErrorEstimator<dim>::estimate(mapping,
+                                             dof_u,
+                                             QGauss<dim - 1>(parameters.velocity_degree + 1),
+                                             {},
+                                             u_n,
+                                             indicator);
         }
       else
         {
@@ -60,8 +61,10 @@ namespace valvefsi
                   std::sqrt(w2) * std::pow(cell->diameter(), 1.0);
               }
         }
-      parallel::distributed::GridRefinement::refine_and_coarsen_fixed_fraction(
-        triangulation, indicator, a.refine_fraction, a.coarsen_fraction);
+      parallel::distributed::GridRefinement::refine_and_coarsen_fixed_fraction(triangulation,
+                                                                               indicator,
+                                                                               a.refine_fraction,
+                                                                               a.coarsen_fraction);
       for (const auto &cell : triangulation.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -153,8 +156,8 @@ namespace valvefsi
     void
     NavierStokes<dim>::load_checkpoint(const std::string &prefix)
     {
-      TimerOutput::Scope scope(timer_output, "checkpoint");
-      const std::string state_file = prefix + ".state";
+      TimerOutput::Scope                 scope(timer_output, "checkpoint");
+      const std::string                  state_file = prefix + ".state";
       std::map<std::string, std::string> entries;
       {
         std::ifstream in(state_file);
@@ -163,22 +166,30 @@ namespace valvefsi
         std::string header;
         std::getline(in, header);
         if (header != "valvefsi fluid checkpoint 1")
-          throw InputError(state_file + ": not a valvefsi fluid checkpoint (first line '" +
-                           header + "')");
+          throw InputError(state_file + ": not a valvefsi fluid checkpoint (first line '" + header +
+                           "')");
         std::string key, value;
         while (in >> key >> value)
           entries[key] = value;
       }
-      for (const char *key : {"dimension", "velocity_degree", "cells", "velocity_dofs",
-                              "pressure_dofs", "time", "step", "psi_factor_n", "psi_factor_nm1",
-                              "relative_change", "steps_since_preconditioner"})
+      for (const char *key : {"dimension",
+                              "velocity_degree",
+                              "cells",
+                              "velocity_dofs",
+                              "pressure_dofs",
+                              "time",
+                              "step",
+                              "psi_factor_n",
+                              "psi_factor_nm1",
+                              "relative_change",
+                              "steps_since_preconditioner"})
         if (entries.count(key) == 0)
           throw InputError(state_file + ": entry '" + key + "' is missing");
       if (std::stoi(entries["dimension"]) != dim ||
           std::stoul(entries["velocity_degree"]) != parameters.velocity_degree)
         throw InputError(state_file + ": written for dimension " + entries["dimension"] +
-                         " and velocity degree " + entries["velocity_degree"] +
-                         ", the scene has " + std::to_string(dim) + " and " +
+                         " and velocity degree " + entries["velocity_degree"] + ", the scene has " +
+                         std::to_string(dim) + " and " +
                          std::to_string(parameters.velocity_degree));
       if (!std::filesystem::exists(prefix))
         throw InputError(prefix + ": the mesh file of the fluid checkpoint is missing");
@@ -196,8 +207,9 @@ namespace valvefsi
         }
       catch (const std::exception &e)
         {
-          throw InputError(prefix + ": cannot load the fluid checkpoint mesh (was it written "
-                                    "for this scene's coarse mesh?): " +
+          throw InputError(prefix +
+                           ": cannot load the fluid checkpoint mesh (was it written "
+                           "for this scene's coarse mesh?): " +
                            exception_message(e));
         }
       setup_dofs();
@@ -233,9 +245,9 @@ namespace valvefsi
       check_finite(u_n, p_n, step, current_time);
     }
 
-#define VALVEFSI_INSTANTIATE(dim)                                                    \
-  template void NavierStokes<dim>::adapt_mesh();                                     \
-  template void NavierStokes<dim>::save_checkpoint(const std::string &) const;       \
+#define VALVEFSI_INSTANTIATE(dim)                                              \
+  template void NavierStokes<dim>::adapt_mesh();                               \
+  template void NavierStokes<dim>::save_checkpoint(const std::string &) const; \
   template void NavierStokes<dim>::load_checkpoint(const std::string &);
     VALVEFSI_INSTANTIATE(2)
     VALVEFSI_INSTANTIATE(3)

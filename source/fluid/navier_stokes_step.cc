@@ -3,17 +3,14 @@
 // solves momentum and projection into a trial level without touching the time levels, and
 // accept_step() shifts them. The formulas are those of navier_stokes.cc's header.
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/fluid/navier_stokes.h>
 
 #include <deal.II/base/quadrature_lib.h>
-
 #include <deal.II/dofs/dof_tools.h>
-
 #include <deal.II/fe/fe_values.h>
-
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_solver.h>
-
 #include <deal.II/numerics/vector_tools.h>
 
 #include <cmath>
@@ -28,14 +25,14 @@ namespace valvefsi
     void
     NavierStokes<dim>::prepare_step()
     {
-      const double dt           = parameters.time.time_step;
-      step_context              = StepContext();
-      step_context.time_step    = dt;
-      step_context.time         = current_time + dt;
-      step_context.bdf2         = parameters.time.scheme == "bdf2" && step > 0;
+      const double dt              = parameters.time.time_step;
+      step_context                 = StepContext();
+      step_context.time_step       = dt;
+      step_context.time            = current_time + dt;
+      step_context.bdf2            = parameters.time.scheme == "bdf2" && step > 0;
       step_context.bdf_coefficient = step_context.bdf2 ? 1.5 : 1.0;
-      step_context.step         = step + 1;
-      step_context.solve_index  = 0;
+      step_context.step            = step + 1;
+      step_context.solve_index     = 0;
       {
         TimerOutput::Scope scope(timer_output, "velocity constraints");
         make_velocity_constraints(step_context.time, constraints_u);
@@ -95,23 +92,25 @@ namespace valvefsi
     void
     NavierStokes<dim>::assemble_and_solve_momentum(StepStatistics &stats)
     {
-      const double dt    = step_context.time_step;
-      const bool   bdf2  = step_context.bdf2;
-      const double t_new = step_context.time;
+      const double       dt    = step_context.time_step;
+      const bool         bdf2  = step_context.bdf2;
+      const double       t_new = step_context.time;
       TimerOutput::Scope assembly_scope(timer_output, "momentum assembly");
       body_force->set_time(t_new);
 
       momentum_matrix = 0;
       TrilinosWrappers::MPI::Vector rhs(owned_u, communicator);
 
-      const QGauss<dim>  quadrature(parameters.velocity_degree + 1);
-      FEValues<dim>      fe(mapping, fe_u, quadrature,
+      const QGauss<dim>                quadrature(parameters.velocity_degree + 1);
+      FEValues<dim>                    fe(mapping,
+                       fe_u,
+                       quadrature,
                        update_values | update_gradients | update_JxW_values |
                          update_quadrature_points);
-      FEValues<dim>      fe_pressure(mapping, fe_p, quadrature, update_values);
-      const unsigned int n  = fe_u.n_dofs_per_cell();
-      const unsigned int nq = quadrature.size();
-      const double       nu = parameters.viscosity;
+      FEValues<dim>                    fe_pressure(mapping, fe_p, quadrature, update_values);
+      const unsigned int               n  = fe_u.n_dofs_per_cell();
+      const unsigned int               nq = quadrature.size();
+      const double                     nu = parameters.viscosity;
       const FEValuesExtractors::Vector velocity(0);
 
       // BDF coefficients: du/dt ~ (a0 u + a1 u^n + a2 u^{n-1}) / dt
@@ -120,16 +119,16 @@ namespace valvefsi
       const double b1 = bdf2 ? 2.0 * psi_factor_n / dt : psi_factor_n / dt;
       const double b2 = bdf2 ? -0.5 * psi_factor_nm1 / dt : 0.0;
 
-      FullMatrix<double>                   cell_matrix(n, n);
-      Vector<double>                       cell_rhs(n);
-      std::vector<types::global_dof_index> dofs(n);
-      std::vector<Tensor<1, dim>>          un(nq), unm1(nq);
-      std::vector<double>                  div_n(nq), div_nm1(nq), pn(nq), phin(nq), phinm1(nq);
-      std::vector<Vector<double>>          force(nq, Vector<double>(dim));
-      std::vector<double>                  value_c(n);
-      std::vector<Tensor<1, dim>>          grad_c(n);
-      std::vector<double>                  conv_c(n);
-      std::vector<unsigned int>            component(n);
+      FullMatrix<double>                     cell_matrix(n, n);
+      Vector<double>                         cell_rhs(n);
+      std::vector<types::global_dof_index>   dofs(n);
+      std::vector<Tensor<1, dim>>            un(nq), unm1(nq);
+      std::vector<double>                    div_n(nq), div_nm1(nq), pn(nq), phin(nq), phinm1(nq);
+      std::vector<Vector<double>>            force(nq, Vector<double>(dim));
+      std::vector<double>                    value_c(n);
+      std::vector<Tensor<1, dim>>            grad_c(n);
+      std::vector<double>                    conv_c(n);
+      std::vector<unsigned int>              component(n);
       std::vector<std::vector<unsigned int>> same_component(dim);
       for (unsigned int k = 0; k < n; ++k)
         {
@@ -175,17 +174,21 @@ namespace valvefsi
                   {
                     // component-wise coupling only (vector Laplacian, convection)
                     for (const unsigned int j : same_component[component[i]])
-                        cell_matrix(i, j) +=
-                          (value_c[i] * ((a0 / dt + 0.5 * div_star) * value_c[j] + conv_c[j]) +
-                           nu * (grad_c[i] * grad_c[j])) *
-                          JxW;
+                      cell_matrix(i, j) +=
+                        (value_c[i] * ((a0 / dt + 0.5 * div_star) * value_c[j] + conv_c[j]) +
+                         nu * (grad_c[i] * grad_c[j])) *
+                        JxW;
                     cell_rhs(i) += ((f[component[i]] + history[component[i]]) * value_c[i] +
                                     p_sharp * grad_c[i][component[i]]) *
                                    JxW;
                   }
               }
             cell->get_dof_indices(dofs);
-            constraints_u.distribute_local_to_global(cell_matrix, cell_rhs, dofs, momentum_matrix, rhs);
+            constraints_u.distribute_local_to_global(cell_matrix,
+                                                     cell_rhs,
+                                                     dofs,
+                                                     momentum_matrix,
+                                                     rhs);
           }
       for (auto *term : forcing_terms)
         term->add_to_momentum(*this, step_context, momentum_matrix, rhs);
@@ -246,7 +249,7 @@ namespace valvefsi
       else
         u = u_n;
       constraints_u.set_zero(u);
-      const double  rhs_norm = rhs.l2_norm();
+      const double rhs_norm = rhs.l2_norm();
       if (rhs_norm == 0)
         {
           // only the zero velocity solves a system with a zero right-hand side
@@ -268,10 +271,10 @@ namespace valvefsi
         }
       catch (const std::exception &e)
         {
-          throw SolverError("momentum step " + std::to_string(step + 1) + " (t = " +
-                            std::to_string(t_new) + "): GMRES did not converge in " +
-                            std::to_string(control.last_step()) +
-                            " iterations (residual " + std::to_string(control.last_value()) +
+          throw SolverError("momentum step " + std::to_string(step + 1) +
+                            " (t = " + std::to_string(t_new) + "): GMRES did not converge in " +
+                            std::to_string(control.last_step()) + " iterations (residual " +
+                            std::to_string(control.last_value()) +
                             "); reduce the time step or try another preconditioner");
         }
       stats.momentum_iterations = control.last_step();
@@ -283,7 +286,7 @@ namespace valvefsi
         TrilinosWrappers::MPI::Vector change(owned_u, communicator);
         change = u_n;
         change -= u;
-        const double umax = u.linfty_norm();
+        const double umax     = u.linfty_norm();
         trial_relative_change = umax > 0 ? change.linfty_norm() / (dt * umax) : 0;
       }
       u_trial = u;
@@ -293,12 +296,12 @@ namespace valvefsi
     void
     NavierStokes<dim>::project_and_update_pressure(StepStatistics &stats)
     {
-      const double dt   = step_context.time_step;
-      const bool   bdf2 = step_context.bdf2;
+      const double       dt   = step_context.time_step;
+      const bool         bdf2 = step_context.bdf2;
       TimerOutput::Scope assembly_scope(timer_output, "projection assembly");
       // rhs_phi = -(c div u, q), rhs_div = (div u, q)
       TrilinosWrappers::MPI::Vector rhs_phi(owned_p, communicator), rhs_div(owned_p, communicator);
-      const QGauss<dim>  quadrature(parameters.velocity_degree + 1);
+      const QGauss<dim>             quadrature(parameters.velocity_degree + 1);
       FEValues<dim>      fe(mapping, fe_p, quadrature, update_values | update_JxW_values);
       FEValues<dim>      fe_velocity(mapping, fe_u, quadrature, update_gradients);
       const unsigned int n  = fe_p.n_dofs_per_cell();
@@ -334,54 +337,54 @@ namespace valvefsi
       rhs_div.compress(VectorOperation::add);
 
       assembly_scope.stop();
-      TimerOutput::Scope solve_scope(timer_output, "projection solves");
+      TimerOutput::Scope            solve_scope(timer_output, "projection solves");
       TrilinosWrappers::MPI::Vector phi(owned_p, communicator), div_u(owned_p, communicator);
       phi = phi_n;
       constraints_phi.set_zero(phi);
       if (rhs_phi.l2_norm() == 0)
         phi = 0;
       else
-      {
-        SolverControl control(parameters.solver.max_iterations,
-                              std::max(parameters.solver.pressure_tolerance * rhs_phi.l2_norm(),
-                                       1e-300),
-                              false,
-                              false);
-        try
-          {
-            TrilinosWrappers::SolverCG cg(control);
-            cg.solve(phi_laplace, phi, rhs_phi, phi_amg);
-          }
-        catch (const std::exception &)
-          {
-            throw SolverError("pressure Poisson at step " + std::to_string(step + 1) +
-                              ": CG did not converge in " + std::to_string(control.last_step()) +
-                              " iterations");
-          }
-        stats.pressure_iterations = control.last_step();
-        stats.pressure_residual   = control.last_value();
-      }
+        {
+          SolverControl control(parameters.solver.max_iterations,
+                                std::max(parameters.solver.pressure_tolerance * rhs_phi.l2_norm(),
+                                         1e-300),
+                                false,
+                                false);
+          try
+            {
+              TrilinosWrappers::SolverCG cg(control);
+              cg.solve(phi_laplace, phi, rhs_phi, phi_amg);
+            }
+          catch (const std::exception &)
+            {
+              throw SolverError("pressure Poisson at step " + std::to_string(step + 1) +
+                                ": CG did not converge in " + std::to_string(control.last_step()) +
+                                " iterations");
+            }
+          stats.pressure_iterations = control.last_step();
+          stats.pressure_residual   = control.last_value();
+        }
       constraints_phi.distribute(phi);
       if (rhs_div.l2_norm() == 0)
         div_u = 0;
       else
-      {
-        SolverControl control(parameters.solver.max_iterations,
-                              std::max(1e-12 * rhs_div.l2_norm(), 1e-300),
-                              false,
-                              false);
-        try
-          {
-            TrilinosWrappers::SolverCG cg(control);
-            cg.solve(p_mass, div_u, rhs_div, mass_jacobi);
-          }
-        catch (const std::exception &)
-          {
-            throw SolverError("divergence projection at step " + std::to_string(step + 1) +
-                              ": CG did not converge");
-          }
-        stats.projection_iterations = control.last_step();
-      }
+        {
+          SolverControl control(parameters.solver.max_iterations,
+                                std::max(1e-12 * rhs_div.l2_norm(), 1e-300),
+                                false,
+                                false);
+          try
+            {
+              TrilinosWrappers::SolverCG cg(control);
+              cg.solve(p_mass, div_u, rhs_div, mass_jacobi);
+            }
+          catch (const std::exception &)
+            {
+              throw SolverError("divergence projection at step " + std::to_string(step + 1) +
+                                ": CG did not converge");
+            }
+          stats.projection_iterations = control.last_step();
+        }
       constraints_p.distribute(div_u);
 
       // p^{n+1} = p^n + phi - nu div u~
@@ -393,7 +396,9 @@ namespace valvefsi
         {
           // fix the free constant: zero mean pressure
           const double mean = VectorTools::compute_mean_value(
-            mapping, dof_p, QGauss<dim>(parameters.velocity_degree + 1),
+            mapping,
+            dof_p,
+            QGauss<dim>(parameters.velocity_degree + 1),
             [&]() {
               TrilinosWrappers::MPI::Vector g(owned_p, relevant_p, communicator);
               g = p;
@@ -425,13 +430,13 @@ namespace valvefsi
     }
 
     // the class is instantiated in navier_stokes.cc; the members defined here:
-#define VALVEFSI_INSTANTIATE(dim)                                                   \
-  template void           NavierStokes<dim>::prepare_step();                         \
-  template StepStatistics NavierStokes<dim>::solve_step();                           \
-  template void           NavierStokes<dim>::accept_step();                          \
-  template StepStatistics NavierStokes<dim>::advance();                              \
-  template void           NavierStokes<dim>::assemble_and_solve_momentum(StepStatistics &); \
-  template void           NavierStokes<dim>::project_and_update_pressure(StepStatistics &); \
+#define VALVEFSI_INSTANTIATE(dim)                                                                \
+  template void           NavierStokes<dim>::prepare_step();                                     \
+  template StepStatistics NavierStokes<dim>::solve_step();                                       \
+  template void           NavierStokes<dim>::accept_step();                                      \
+  template StepStatistics NavierStokes<dim>::advance();                                          \
+  template void           NavierStokes<dim>::assemble_and_solve_momentum(StepStatistics &);      \
+  template void           NavierStokes<dim>::project_and_update_pressure(StepStatistics &);      \
   template void           NavierStokes<dim>::check_finite(const TrilinosWrappers::MPI::Vector &, \
                                                 const TrilinosWrappers::MPI::Vector &, \
                                                 unsigned int,                          \

@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+
 #include <valvefsi/fluid/postprocessor.h>
 
 #include <algorithm>
@@ -22,8 +23,7 @@ namespace valvefsi
     PostprocessorRegistry<dim>::add(const std::string &name, Entry entry)
     {
       if (!entries.emplace(name, std::move(entry)).second)
-        throw std::logic_error("two fluid postprocessors registered under the name '" + name +
-                               "'");
+        throw std::logic_error("two fluid postprocessors registered under the name '" + name + "'");
       return true;
     }
 

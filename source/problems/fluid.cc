@@ -8,6 +8,7 @@
 #include <valvefsi/core/output.h>
 #include <valvefsi/core/problem.h>
 #include <valvefsi/core/time_control.h>
+
 #include <valvefsi/fluid/navier_stokes.h>
 #include <valvefsi/fluid/postprocessor.h>
 
@@ -87,12 +88,12 @@ namespace valvefsi
               << "\n  mesh: " << solver.mesh_description() << ", " << solver.n_cells()
               << " cells\n  Q" << parameters.velocity_degree << "/Q"
               << parameters.velocity_degree - 1 << ": " << solver.n_velocity_dofs()
-              << " velocity + " << solver.n_pressure_dofs() << " pressure DoFs\n  nu = "
-              << parameters.viscosity << ", dt = " << t.time_step << ", end time = " << t.end_time
-              << ", scheme " << t.scheme << std::endl;
+              << " velocity + " << solver.n_pressure_dofs()
+              << " pressure DoFs\n  nu = " << parameters.viscosity << ", dt = " << t.time_step
+              << ", end time = " << t.end_time << ", scheme " << t.scheme << std::endl;
           if (restart)
-            out << "  continued from step " << solver.step_number() << ", t = "
-                << format(solver.time()) << std::endl;
+            out << "  continued from step " << solver.step_number()
+                << ", t = " << format(solver.time()) << std::endl;
           if (!context.test_mode)
             out << "  MPI ranks: " << context.n_ranks << ", output: " << context.output_directory
                 << std::endl;
@@ -117,27 +118,27 @@ namespace valvefsi
           // linear-solver work of every step
           std::unique_ptr<CsvMonitor> solver_log;
           if (context.is_root)
-            solver_log = std::make_unique<CsvMonitor>(
-              context.output_directory + "/solver_log.csv",
-              std::vector<std::string>{"time",
-                                       "step",
-                                       "momentum_iterations",
-                                       "momentum_residual",
-                                       "pressure_iterations",
-                                       "pressure_residual",
-                                       "projection_iterations",
-                                       "preconditioner_rebuilt",
-                                       "relative_change"},
-              keep_until);
+            solver_log =
+              std::make_unique<CsvMonitor>(context.output_directory + "/solver_log.csv",
+                                           std::vector<std::string>{"time",
+                                                                    "step",
+                                                                    "momentum_iterations",
+                                                                    "momentum_residual",
+                                                                    "pressure_iterations",
+                                                                    "pressure_residual",
+                                                                    "projection_iterations",
+                                                                    "preconditioner_rebuilt",
+                                                                    "relative_change"},
+                                           keep_until);
 
           MonitorHistory history;
           if (restart)
             history = kept_history(context, columns);
-          unsigned int output_index     = restart ? dealii::Utilities::MPI::broadcast(
-                                                  MPI_COMM_WORLD, unsigned(pvd.n_kept()), 0) :
-                                                    0;
-          double       last_output_time = restart ? solver.time() : 0;
-          const auto   write_fields     = [&]() {
+          unsigned int output_index =
+            restart ? dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, unsigned(pvd.n_kept()), 0)
+                    : 0;
+          double     last_output_time = restart ? solver.time() : 0;
+          const auto write_fields     = [&]() {
             std::vector<const dealii::DataPostprocessor<dim> *> fields;
             for (const auto &p : postprocessors)
               if (p->velocity_field() != nullptr)
@@ -168,9 +169,10 @@ namespace valvefsi
             }
 
           unsigned int total_momentum = 0, total_pressure = 0;
-          bool         steady         = false;
-          bool         cfl_warning    = false;
-          const bool   has_cfl = std::find(columns.begin(), columns.end(), "max_cfl") != columns.end();
+          bool         steady      = false;
+          bool         cfl_warning = false;
+          const bool   has_cfl =
+            std::find(columns.begin(), columns.end(), "max_cfl") != columns.end();
           while (clock.running(solver.time(), solver.step_number()))
             {
               StepStatistics stats;
@@ -185,13 +187,13 @@ namespace valvefsi
                     {
                       // the failed step was not accepted: the solver holds the last good state
                       write_checkpoint(context);
-                      checkpoint = "; a checkpoint of t = " + format(solver.time()) +
-                                   " is in checkpoint*";
+                      checkpoint =
+                        "; a checkpoint of t = " + format(solver.time()) + " is in checkpoint*";
                     }
-                  throw SolverError(std::string(e.what()) + ". The fields written last (t = " +
-                                    format(last_output_time) + ") and the monitor rows up to t = " +
-                                    format(solver.time()) + " stay in " +
-                                    context.output_directory + checkpoint);
+                  throw SolverError(std::string(e.what()) +
+                                    ". The fields written last (t = " + format(last_output_time) +
+                                    ") and the monitor rows up to t = " + format(solver.time()) +
+                                    " stay in " + context.output_directory + checkpoint);
                 }
               if (solver_log)
                 solver_log->add_row({solver.time(),
@@ -213,13 +215,13 @@ namespace valvefsi
                 solver.adapt_mesh();
               if (clock.monitor_due(n) || last || steady)
                 {
-                  row = record();
+                  row              = record();
                   const double cfl = has_cfl ? history["max_cfl"].back() : 0;
                   if (cfl > 1.5 && !cfl_warning && !context.test_mode)
                     {
                       cfl_warning = true;
-                      out << "  warning: max CFL " << format(cfl, 3) << " at t = "
-                          << format(solver.time())
+                      out << "  warning: max CFL " << format(cfl, 3)
+                          << " at t = " << format(solver.time())
                           << ": the semi-implicit convection loses accuracy and stability above "
                              "CFL ~1.5-2 (DFG 2D-2 at CFL 2.5 ran without blowing up but gave "
                              "wrong forces); reduce the time step"
@@ -248,8 +250,8 @@ namespace valvefsi
             write_fields();
 
           // final state and checks
-          out << "  final state: step " << solver.step_number() << ", t = "
-              << format(solver.time()) << (steady ? " (steady state reached)" : "") << "\n";
+          out << "  final state: step " << solver.step_number() << ", t = " << format(solver.time())
+              << (steady ? " (steady state reached)" : "") << "\n";
           for (std::size_t i = 0; i < columns.size(); ++i)
             if (columns[i] != "time" && columns[i] != "step")
               {
@@ -278,9 +280,9 @@ namespace valvefsi
                 << "\nmesh " << solver.mesh_description() << "\ncells " << solver.n_cells()
                 << "\nvelocity dofs " << solver.n_velocity_dofs() << "\npressure dofs "
                 << solver.n_pressure_dofs() << "\nsteps " << solver.step_number() << "\ntime "
-                << format(solver.time(), 10) << "\nmpi ranks " << context.n_ranks
-                << "\nwall time " << format(wall(), 5) << "\nmomentum iterations "
-                << total_momentum << "\npressure iterations " << total_pressure << "\n";
+                << format(solver.time(), 10) << "\nmpi ranks " << context.n_ranks << "\nwall time "
+                << format(wall(), 5) << "\nmomentum iterations " << total_momentum
+                << "\npressure iterations " << total_pressure << "\n";
               for (std::size_t i = 0; i < columns.size(); ++i)
                 s << columns[i] << " " << format(row[i], 10) << "\n";
               write_file_atomically(context.output_directory + "/summary.txt", s.str());

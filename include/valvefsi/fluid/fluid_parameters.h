@@ -33,12 +33,12 @@ namespace valvefsi
 
     struct MeshParameters
     {
-      std::string              type = "hyper rectangle";
-      std::string              file; // gmsh / ucd / vtk file name (type = file)
-      unsigned int             initial_refinement = 0;
-      std::vector<double>      lower, upper;       // hyper rectangle, cavity
-      std::vector<unsigned int> subdivisions;      // hyper rectangle, tank
-      bool                     colorize = true;     // hyper rectangle: ids 0..2dim-1
+      std::string               type = "hyper rectangle";
+      std::string               file; // gmsh / ucd / vtk file name (type = file)
+      unsigned int              initial_refinement = 0;
+      std::vector<double>       lower, upper;    // hyper rectangle, cavity
+      std::vector<unsigned int> subdivisions;    // hyper rectangle, tank
+      bool                      colorize = true; // hyper rectangle: ids 0..2dim-1
       // tank (thesis 4.2): uniform region of interest [roi_lower, roi_upper] stretched by tanh to
       // [lower, upper]
       std::vector<double> roi_lower, roi_upper;
@@ -58,7 +58,7 @@ namespace valvefsi
       std::vector<unsigned int> ids;
       Expression                function;      // u(x, t), dim components
       std::string               waveform_file; // CSV: time, factor (optional)
-      unsigned int              waveform_column = 1;
+      unsigned int              waveform_column   = 1;
       bool                      waveform_periodic = true;
     };
 
@@ -72,29 +72,29 @@ namespace valvefsi
 
     struct TimeParameters
     {
-      std::string  scheme = "bdf2"; // bdf2 | bdf1
-      double       time_step = 1e-2;
-      double       end_time  = 1;
-      unsigned int max_steps = 1000000000;
-      double       steady_tolerance = 0; // stop when max|u^{n+1}-u^n|/(dt max|u|) falls below
+      std::string  scheme              = "bdf2"; // bdf2 | bdf1
+      double       time_step           = 1e-2;
+      double       end_time            = 1;
+      unsigned int max_steps           = 1000000000;
+      double       steady_tolerance    = 0; // stop when max|u^{n+1}-u^n|/(dt max|u|) falls below
       unsigned int checkpoint_interval = 0; // steps; 0: no checkpoints
       std::string  restart_file;            // checkpoint prefix to continue from ("": none)
     };
 
     struct SolverParameters
     {
-      std::string  momentum_preconditioner = "ilu"; // ilu | amg | jacobi
-      double       momentum_tolerance      = 1e-10;
-      double       pressure_tolerance      = 1e-10;
-      unsigned int max_iterations          = 2000;
+      std::string  momentum_preconditioner         = "ilu"; // ilu | amg | jacobi
+      double       momentum_tolerance              = 1e-10;
+      double       pressure_tolerance              = 1e-10;
+      unsigned int max_iterations                  = 2000;
       unsigned int preconditioner_rebuild_interval = 10;
     };
 
     struct AdaptationParameters
     {
-      bool         enabled = false;
-      std::string  indicator = "kelly"; // kelly | vorticity
-      unsigned int interval  = 10;
+      bool         enabled         = false;
+      std::string  indicator       = "kelly"; // kelly | vorticity
+      unsigned int interval        = 10;
       double       refine_fraction = 0.3, coarsen_fraction = 0.1;
       unsigned int min_level = 0, max_level = 4;
     };
@@ -104,7 +104,7 @@ namespace valvefsi
       std::vector<unsigned int>        force_boundaries;
       double                           reference_velocity = 1;
       double                           reference_length   = 1; // length (2D) or area (3D)
-      std::vector<std::vector<double>> pressure_points; // p(a) - p(b): exactly two points
+      std::vector<std::vector<double>> pressure_points;        // p(a) - p(b): exactly two points
       std::vector<std::vector<double>> velocity_points;
       unsigned int                     interval = 1;
       struct Line
@@ -124,7 +124,7 @@ namespace valvefsi
 
     struct OutputParameters
     {
-      unsigned int interval = 0; // steps; 0: initial and final state only
+      unsigned int interval      = 0; // steps; 0: initial and final state only
       double       time_interval = 0;
       unsigned int subdivisions  = 0; // patches per cell, 0: velocity degree
     };
@@ -133,11 +133,11 @@ namespace valvefsi
 
     struct FluidParameters
     {
-      unsigned int dimension         = 2;
-      double       viscosity         = 1e-3; // kinematic
-      double       density           = 1;
-      unsigned int velocity_degree   = 2;
-      unsigned int mapping_degree    = 0; // 0: velocity degree
+      unsigned int         dimension       = 2;
+      double               viscosity       = 1e-3; // kinematic
+      double               density         = 1;
+      unsigned int         velocity_degree = 2;
+      unsigned int         mapping_degree  = 0; // 0: velocity degree
       MeshParameters       mesh;
       BoundaryParameters   boundaries;
       TimeParameters       time;
@@ -149,12 +149,12 @@ namespace valvefsi
       Expression           exact_velocity, exact_pressure;
       // built-in exact solutions: "womersley" (pulsatile flow driven by -dp/dx = A cos(omega t):
       // pipe of radius R along x in 3D, channel |y| < R in 2D)
-      std::string exact_builtin = "none";
-      double      womersley_radius = 1, womersley_amplitude = 1, womersley_omega = 1;
-      Expression           body_force;
+      std::string              exact_builtin    = "none";
+      double                   womersley_radius = 1, womersley_amplitude = 1, womersley_omega = 1;
+      Expression               body_force;
       std::vector<std::string> postprocessors = {"automatic"}; // names, or "automatic"
-      std::vector<Check>   checks;
-      double               check_start_time = 0; // max/min/strouhal use rows with t >= this
+      std::vector<Check>       checks;
+      double                   check_start_time = 0; // max/min/strouhal use rows with t >= this
     };
 
     void

@@ -5,7 +5,6 @@
 #define valvefsi_fluid_forcing_h
 
 #include <deal.II/base/function.h>
-
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
@@ -21,12 +20,12 @@ namespace valvefsi
     /// What a forcing term needs to know of the step being solved.
     struct StepContext
     {
-      double       time             = 0; ///< t^{n+1}
-      double       time_step        = 0; ///< dt
-      double       bdf_coefficient  = 1; ///< a0: the matrix holds (a0 / dt) M for du/dt
-      bool         bdf2             = false;
-      unsigned int step             = 0; ///< n + 1
-      unsigned int solve_index      = 0; ///< 0 for the first solve_step() of the step, 1, ...
+      double       time            = 0; ///< t^{n+1}
+      double       time_step       = 0; ///< dt
+      double       bdf_coefficient = 1; ///< a0: the matrix holds (a0 / dt) M for du/dt
+      bool         bdf2            = false;
+      unsigned int step            = 0; ///< n + 1
+      unsigned int solve_index     = 0; ///< 0 for the first solve_step() of the step, 1, ...
     };
 
     /**
@@ -47,10 +46,10 @@ namespace valvefsi
 
       /// Adds to the momentum matrix and right-hand side of the step described by @p context.
       virtual void
-      add_to_momentum(const NavierStokes<dim>                 &solver,
-                      const StepContext                       &context,
-                      dealii::TrilinosWrappers::SparseMatrix  &matrix,
-                      dealii::TrilinosWrappers::MPI::Vector   &rhs) = 0;
+      add_to_momentum(const NavierStokes<dim>                &solver,
+                      const StepContext                      &context,
+                      dealii::TrilinosWrappers::SparseMatrix &matrix,
+                      dealii::TrilinosWrappers::MPI::Vector  &rhs) = 0;
 
       /// Optionally adds to the right-hand side of the pressure-increment Poisson problem
       /// (the solver's rhs is -(a0 / dt) (div u~, q)); entries through the constraints of the

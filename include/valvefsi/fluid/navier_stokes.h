@@ -6,27 +6,21 @@
 #include <valvefsi/fluid/fluid_parameters.h>
 #include <valvefsi/fluid/forcing.h>
 
+#include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/tensor.h>
-#include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/timer.h>
-
 #include <deal.II/distributed/tria.h>
-
 #include <deal.II/dofs/dof_handler.h>
-
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/mapping_q_cache.h>
-
 #include <deal.II/grid/grid_tools_cache.h>
-
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
-
 #include <deal.II/numerics/data_postprocessor.h>
 
 #include <memory>
@@ -42,7 +36,7 @@ namespace valvefsi
     {
       unsigned int momentum_iterations = 0, pressure_iterations = 0, projection_iterations = 0;
       double       momentum_residual = 0, pressure_residual = 0; // final, absolute l2
-      bool         amg_rebuilt       = false; // momentum preconditioner rebuilt this step
+      bool         amg_rebuilt = false; // momentum preconditioner rebuilt this step
     };
 
     /// Integral quantities of the current state (monitors).
@@ -50,11 +44,11 @@ namespace valvefsi
     struct FlowQuantities
     {
       dealii::Tensor<1, dim> force; // on the force boundaries, physical units (rho included)
-      double kinetic_energy = 0;   // 1/2 rho int |u|^2
-      double enstrophy      = 0;   // 1/2 int |curl u|^2
-      double divergence_l2  = 0;   // || div u ||_L2
-      double max_velocity   = 0;   // at quadrature points
-      double max_cfl        = 0;   // max over cells of dt |u| / h, h = cell diameter / degree
+      double                 kinetic_energy = 0; // 1/2 rho int |u|^2
+      double                 enstrophy      = 0; // 1/2 int |curl u|^2
+      double                 divergence_l2  = 0; // || div u ||_L2
+      double                 max_velocity   = 0; // at quadrature points
+      double max_cfl        = 0; // max over cells of dt |u| / h, h = cell diameter / degree
       double velocity_error = -1, pressure_error = -1; // L2 errors against the exact solution
       double exact_velocity_norm = -1;
       double max_velocity_error  = -1; // max over quadrature points of |u - u_exact|
@@ -169,11 +163,11 @@ namespace valvefsi
       /// pressure, subdomain) as .pvtu with one .vtu per rank; returns the name of the .pvtu
       /// file (relative to @p directory).
       std::string
-      write_output(const std::string                                        &directory,
-                   const std::string                                        &base,
-                   unsigned int                                              index,
-                   const std::vector<const dealii::DataPostprocessor<dim> *> &velocity_fields =
-                     {}) const;
+      write_output(
+        const std::string                                         &directory,
+        const std::string                                         &base,
+        unsigned int                                               index,
+        const std::vector<const dealii::DataPostprocessor<dim> *> &velocity_fields = {}) const;
 
       // read-only access for postprocessors and coupling objects
       const dealii::DoFHandler<dim> &
@@ -303,11 +297,11 @@ namespace valvefsi
 
       dealii::parallel::distributed::Triangulation<dim> triangulation;
       dealii::MappingQCache<dim> mapping; // support points of MappingQ(degree), cached per cell
-      dealii::FESystem<dim>                             fe_u;
-      dealii::FE_Q<dim>                                 fe_p;
-      dealii::DoFHandler<dim>                           dof_u, dof_p;
+      dealii::FESystem<dim>      fe_u;
+      dealii::FE_Q<dim>          fe_p;
+      dealii::DoFHandler<dim>    dof_u, dof_p;
 
-      dealii::IndexSet owned_u, relevant_u, owned_p, relevant_p;
+      dealii::IndexSet                  owned_u, relevant_u, owned_p, relevant_p;
       dealii::AffineConstraints<double> constraints_u;   // hanging, periodic, Dirichlet at t^{n+1}
       dealii::AffineConstraints<double> constraints_phi; // hanging, periodic, phi = 0 on outflow
       dealii::AffineConstraints<double> constraints_p;   // hanging, periodic
@@ -322,7 +316,7 @@ namespace valvefsi
       // psi = c phi is the
       // velocity correction u^n = u~^n - grad psi^n with c = dt (BDF1) or 2dt/3 (BDF2)
       dealii::TrilinosWrappers::MPI::Vector u_n, u_nm1, u_nm2, p_n, phi_n, phi_nm1;
-      double psi_factor_n = 0, psi_factor_nm1 = 0;
+      double                                psi_factor_n = 0, psi_factor_nm1 = 0;
       // force test functions: 1 in component d at the DoFs of the force boundaries
       std::vector<dealii::TrilinosWrappers::MPI::Vector> force_indicator;
 
@@ -330,20 +324,20 @@ namespace valvefsi
       std::vector<std::unique_ptr<dealii::Function<dim>>> boundary_velocity;
 
       // the open step (prepare_step .. accept_step): trial level of t^{n+1}
-      StepContext                   step_context;
-      bool                          step_prepared = false, step_solved = false;
-      dealii::TrilinosWrappers::MPI::Vector u_trial, p_trial, phi_trial;
-      double                        trial_relative_change = 0;
-      std::vector<ForcingTerm<dim> *> forcing_terms;
+      StepContext                                    step_context;
+      bool                                           step_prepared = false, step_solved = false;
+      dealii::TrilinosWrappers::MPI::Vector          u_trial, p_trial, phi_trial;
+      double                                         trial_relative_change = 0;
+      std::vector<ForcingTerm<dim> *>                forcing_terms;
       std::unique_ptr<dealii::GridTools::Cache<dim>> cache;
       // point searches of point_values(points), per point set; cleared when the mesh changes
       mutable std::vector<std::unique_ptr<PointEvaluation<dim>>> point_searches;
 
-      double       current_time = 0;
-      unsigned int step         = 0;
-      bool         pure_neumann_pressure = false;
-      double       last_relative_change  = 0;
-      std::string  grid_description;
+      double                      current_time          = 0;
+      unsigned int                step                  = 0;
+      bool                        pure_neumann_pressure = false;
+      double                      last_relative_change  = 0;
+      std::string                 grid_description;
       dealii::ConditionalOStream  pcout;
       mutable dealii::TimerOutput timer_output;
     };

@@ -7,9 +7,7 @@
 
 #include <deal.II/base/mpi_remote_point_evaluation.h>
 #include <deal.II/base/point.h>
-
 #include <deal.II/fe/mapping.h>
-
 #include <deal.II/grid/tria.h>
 
 #include <vector>

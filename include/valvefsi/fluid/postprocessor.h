@@ -81,10 +81,10 @@ namespace valvefsi
     public:
       struct Entry
       {
-        std::string                                                             description;
-        unsigned int                                                            position = 0;
-        std::string                                                             needs;
-        std::function<bool(const FluidParameters &)>                            implied;
+        std::string                                                                 description;
+        unsigned int                                                                position = 0;
+        std::string                                                                 needs;
+        std::function<bool(const FluidParameters &)>                                implied;
         std::function<std::unique_ptr<Postprocessor<dim>>(const FluidParameters &)> create;
       };
 
@@ -116,26 +116,25 @@ namespace valvefsi
  * Registers @p classname (a template on dim with a constructor from const FluidParameters &
  * and a static implied(const FluidParameters &)) for dim = 2 and 3.
  */
-#define VALVEFSI_REGISTER_FLUID_POSTPROCESSOR(classname, name, position, needs, description) \
-  namespace                                                                                 \
-  {                                                                                         \
-    template <int dim>                                                                      \
-    bool                                                                                    \
-    register_##classname()                                                                  \
-    {                                                                                       \
-      return ::valvefsi::fluid::PostprocessorRegistry<dim>::instance().add(                 \
-        name,                                                                               \
-        {description,                                                                       \
-         position,                                                                          \
-         needs,                                                                             \
+#define VALVEFSI_REGISTER_FLUID_POSTPROCESSOR(classname, name, position, needs, description)     \
+  namespace                                                                                      \
+  {                                                                                              \
+    template <int dim>                                                                           \
+    bool register_##classname()                                                                  \
+    {                                                                                            \
+      return ::valvefsi::fluid::PostprocessorRegistry<dim>::instance().add(                      \
+        name,                                                                                    \
+        {description,                                                                            \
+         position,                                                                               \
+         needs,                                                                                  \
          [](const ::valvefsi::fluid::FluidParameters &p) { return classname<dim>::implied(p); }, \
-         [](const ::valvefsi::fluid::FluidParameters &p)                                    \
-           -> std::unique_ptr<::valvefsi::fluid::Postprocessor<dim>> {                      \
-           return std::make_unique<classname<dim>>(p);                                      \
-         }});                                                                               \
-    }                                                                                       \
-    const bool registered_2d_##classname = register_##classname<2>();                       \
-    const bool registered_3d_##classname = register_##classname<3>();                       \
+         [](const ::valvefsi::fluid::FluidParameters &p)                                         \
+           -> std::unique_ptr<::valvefsi::fluid::Postprocessor<dim>> {                           \
+           return std::make_unique<classname<dim>>(p);                                           \
+         }});                                                                                    \
+    }                                                                                            \
+    const bool registered_2d_##classname = register_##classname<2>();                            \
+    const bool registered_3d_##classname = register_##classname<3>();                            \
   }
 
 #endif

@@ -17,8 +17,7 @@ namespace valvefsi
       static bool
       implied(const FluidParameters &p)
       {
-        return !p.exact_velocity.empty() || !p.exact_pressure.empty() ||
-               p.exact_builtin != "none";
+        return !p.exact_velocity.empty() || !p.exact_pressure.empty() || p.exact_builtin != "none";
       }
       std::vector<std::string>
       columns() const override
@@ -43,8 +42,8 @@ namespace valvefsi
         if (with_velocity)
           {
             row.push_back(q.velocity_error);
-            row.push_back(q.exact_velocity_norm > 0 ? q.velocity_error / q.exact_velocity_norm :
-                                                      q.velocity_error);
+            row.push_back(q.exact_velocity_norm > 0 ? q.velocity_error / q.exact_velocity_norm
+                                                    : q.velocity_error);
             row.push_back(q.max_velocity_error);
           }
         if (with_pressure)

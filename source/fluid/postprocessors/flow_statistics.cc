@@ -10,8 +10,7 @@ namespace valvefsi
     class FlowStatisticsPostprocessor : public Postprocessor<dim>
     {
     public:
-      explicit FlowStatisticsPostprocessor(const FluidParameters &)
-      {}
+      explicit FlowStatisticsPostprocessor(const FluidParameters &) {}
       static bool
       implied(const FluidParameters &)
       {

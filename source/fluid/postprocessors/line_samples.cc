@@ -4,6 +4,7 @@
 #include <valvefsi/core/csv.h>
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/output.h>
+
 #include <valvefsi/fluid/postprocessor.h>
 
 #include <algorithm>
@@ -63,7 +64,7 @@ namespace valvefsi
       {
         for (const auto &line : lines)
           {
-            const auto a = to_point(line.a), b = to_point(line.b);
+            const auto                      a = to_point(line.a), b = to_point(line.b);
             std::vector<dealii::Point<dim>> points;
             for (unsigned int i = 0; i < line.n_points; ++i)
               points.push_back(a + (double(i) / (line.n_points - 1)) * (b - a));
@@ -119,30 +120,29 @@ namespace valvefsi
             throw InputError("parameter '" + key + "': " + r.file + " has no column '" + column +
                              "'");
         const std::string &axis_name = r.coordinate_column;
-        const unsigned int axis      = axis_name == "x" ? 0 :
-                                       axis_name == "y" ? 1 :
-                                       axis_name == "z" ? 2 :
-                                                          99;
+        const unsigned int axis      = axis_name == "x"   ? 0
+                                       : axis_name == "y" ? 1
+                                       : axis_name == "z" ? 2
+                                                          : 99;
         if (axis >= dim)
           throw InputError("parameter '" + key + "': the coordinate column must be named x, y" +
                            std::string(dim == 3 ? " or z" : "") + " (got '" + axis_name + "')");
-        const auto line = std::find_if(lines.begin(), lines.end(), [&](const auto &l) {
-          return l.name == r.line;
-        });
+        const auto line =
+          std::find_if(lines.begin(), lines.end(), [&](const auto &l) { return l.name == r.line; });
         const auto a = to_point(line->a), b = to_point(line->b);
         if (std::abs(b[axis] - a[axis]) < 1e-14)
-          throw InputError("parameter '" + key + "': line '" + r.line + "' does not advance along " +
-                           axis_name);
+          throw InputError("parameter '" + key + "': line '" + r.line +
+                           "' does not advance along " + axis_name);
         Reference ref;
         ref.line = r.line;
         if (r.component == "uz" && dim == 2)
           throw InputError("parameter '" + key + "': no component uz in 2D");
-        ref.component      = r.component == "ux" ? 0 :
-                             r.component == "uy" ? 1 :
-                             r.component == "uz" ? 2 :
-                                                   dim;
-        ref.component_name = r.component;
-        ref.value_column   = r.value_column;
+        ref.component           = r.component == "ux"   ? 0
+                                  : r.component == "uy" ? 1
+                                  : r.component == "uz" ? 2
+                                                        : dim;
+        ref.component_name      = r.component;
+        ref.value_column        = r.value_column;
         const auto &coordinates = table.at(r.coordinate_column);
         const auto &values      = table.at(r.value_column);
         for (std::size_t i = 0; i < coordinates.size(); ++i)
