@@ -13,51 +13,6 @@ namespace valvefsi
   namespace contact
   {
     void
-    ContactBodies::update(const Eigen::VectorXd &u)
-    {
-      for (unsigned int i = 0; i < reference.size(); ++i)
-        surfaces.x[i] = reference[i] + value(u, i);
-    }
-
-    Eigen::Vector3d
-    ContactBodies::value(const Eigen::VectorXd &field, const int node) const
-    {
-      Eigen::Vector3d x = Eigen::Vector3d::Zero();
-      for (const auto &s : stencil[node])
-        x += s.w * field.segment<3>(s.dof);
-      return x;
-    }
-
-    void
-    ContactBodies::scatter(Eigen::VectorXd &field, const int node, const Eigen::Vector3d &f) const
-    {
-      for (const auto &s : stencil[node])
-        field.segment<3>(s.dof) += s.w * f;
-    }
-
-    void
-    ContactBodies::shift(Eigen::VectorXd &field, const int node, const Eigen::Vector3d &delta) const
-    {
-      if (weight_norm[node] > 0.)
-        for (const auto &s : stencil[node])
-          if (!s.prescribed)
-            field.segment<3>(s.dof) += (s.w / weight_norm[node]) * delta;
-    }
-
-    double
-    ContactBodies::shift_work(const Eigen::VectorXd &f,
-                              const int              node,
-                              const Eigen::Vector3d &delta) const
-    {
-      double W = 0.;
-      if (weight_norm[node] > 0.)
-        for (const auto &s : stencil[node])
-          if (!s.prescribed)
-            W += (s.w / weight_norm[node]) * f.segment<3>(s.dof).dot(delta);
-      return W;
-    }
-
-    void
     ContactResponse::initialize(const ContactBodies &bodies, const ContactSettings &s)
     {
       b        = bodies;
@@ -246,9 +201,9 @@ namespace valvefsi
     }
 
     void
-    ContactResponse::coupling(const Eigen::VectorXd &,
-                              Eigen::VectorXd &,
-                              std::vector<Eigen::Triplet<double>> *)
+    ContactResponse::add_forces(const Eigen::VectorXd &,
+                                Eigen::VectorXd &,
+                                std::vector<Eigen::Triplet<double>> *)
     {}
 
     bool
@@ -261,13 +216,11 @@ namespace valvefsi
     }
 
     bool
-    ContactResponse::end_step(Eigen::VectorXd   &u,
-                              Eigen::VectorXd   &v,
-                              Eigen::VectorXd   &a,
-                              ContactStatistics &stats)
+    ContactResponse::end_step(Eigen::VectorXd &u, Eigen::VectorXd &v, Eigen::VectorXd &a)
     {
-      stats            = ContactStatistics();
-      stats.candidates = pairs.size();
+      ContactStatistics &stats = step_statistics;
+      stats                    = ContactStatistics();
+      stats.candidates         = pairs.size();
       b.update(u);
       // deepest penetration before the response
       for (const auto &p : pairs)
@@ -323,6 +276,8 @@ namespace valvefsi
             if (touching[i] && reference[i] > 0.)
               stats.area_current += 0.5 * b.area[i] * current[i] / reference[i];
         }
+      max_penetration_seen[0] = std::max(max_penetration_seen[0], stats.max_penetration);
+      max_penetration_seen[1] = std::max(max_penetration_seen[1], stats.max_penetration_after);
       return changed;
     }
 
@@ -1107,9 +1062,9 @@ namespace valvefsi
       {}
 
       void
-      coupling(const Eigen::VectorXd               &u,
-               Eigen::VectorXd                     &R,
-               std::vector<Eigen::Triplet<double>> *triplets) override
+      add_forces(const Eigen::VectorXd               &u,
+                 Eigen::VectorXd                     &R,
+                 std::vector<Eigen::Triplet<double>> *triplets) override
       {
         if (step_count != chosen_step)
           choose_pairs();

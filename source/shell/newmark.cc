@@ -102,7 +102,9 @@ namespace valvefsi
     }
 
     void
-    NewmarkSolver::consistent_acceleration(DynamicState &s, const double lambda) const
+    NewmarkSolver::consistent_acceleration(DynamicState          &s,
+                                           const double           lambda,
+                                           const Eigen::VectorXd *external_forces) const
     {
       // the forces of the constrained state (an initial displacement may not satisfy u = T u)
       if (has_linear)
@@ -112,6 +114,8 @@ namespace valvefsi
         }
       Eigen::VectorXd R;
       static_forces(s.u, lambda, R);
+      if (external_forces)
+        R -= *external_forces;
       s.a.setZero(total_dofs);
       for (unsigned int i = 0; i < total_dofs; ++i)
         if (M[i] > 0.)
@@ -156,8 +160,8 @@ namespace valvefsi
       // force scale of the step's own motion: a body in free flight has no other forces
       const double motion_scale =
         std::max(M.cwiseProduct(s.v).norm() / dt, M.cwiseProduct(s.a).norm());
-      std::vector<double>                 history;
-      Eigen::VectorXd                     a, v, R, Rb, Rl, F, u_eval;
+      std::vector<double> history;
+      Eigen::VectorXd     a, v, R, Rb, Rl, F, u_eval;
       // damped Newton: take back half of the last update when it made things much worse
       Eigen::VectorXd du;
       unsigned int    backtracks = 0;
@@ -196,8 +200,12 @@ namespace valvefsi
                 {
                   Eigen::SparseMatrix<double> Kb;
                   double                      sb = 0.;
-                  bodies[b]->assemble(
-                    body_part(x, b), lambda_eval, Rb, &Kb, external ? &Rl : nullptr, &sb);
+                  bodies[b]->assemble(body_part(x, b),
+                                      lambda_eval,
+                                      Rb,
+                                      &Kb,
+                                      external ? &Rl : nullptr,
+                                      &sb);
                   R.segment(offsets[b], Rb.size()) = Rb;
                   if (external)
                     F.segment(offsets[b], Rb.size()) = -lambda_eval * Rl;
@@ -258,9 +266,8 @@ namespace valvefsi
             *log << "      newton " << std::setw(2) << it << "  |R| = " << std::scientific
                  << std::setprecision(3) << r << " (scale " << scale << ")" << std::defaultfloat
                  << std::endl;
-          if (!std::isfinite(r) ||
-              (settings.backtrack_growth > 0. && !history.empty() &&
-               r > settings.backtrack_growth * history.back()))
+          if (!std::isfinite(r) || (settings.backtrack_growth > 0. && !history.empty() &&
+                                    r > settings.backtrack_growth * history.back()))
             {
               if (backtrack())
                 {
@@ -271,16 +278,16 @@ namespace valvefsi
                 return false;
             }
           history.push_back(r);
-          backtracks = 0;
+          backtracks       = 0;
           const bool floor = it >= 2 && r > 0.3 * history[it - 1] && r < 1e-6 * scale;
           if ((r <= settings.tolerance * scale || floor) && violation <= constraint_tolerance)
             {
               report.iterations = it;
               report.residual   = r / scale;
               report.multipliers.assign(mu.data(), mu.data() + mu.size());
-              s.u               = u;
-              s.v               = v;
-              s.a               = a;
+              s.u = u;
+              s.v = v;
+              s.a = a;
               if (external && alpha)
                 {
                   // F_ext where the step ends (the work of a moving or follower load)
@@ -331,9 +338,8 @@ namespace valvefsi
               G.setFromTriplets(g.begin(), g.end());
               if (has_linear)
                 G = G * T;
-              G.prune([&](const Eigen::Index, const Eigen::Index j, const double) {
-                return !fixed[j];
-              });
+              G.prune(
+                [&](const Eigen::Index, const Eigen::Index j, const double) { return !fixed[j]; });
               g.clear();
               double diagonal = 0.;
               for (int col = 0; col < K.outerSize(); ++col)

@@ -6,8 +6,9 @@
 #include <valvefsi/core/checkpoint.h>
 #include <valvefsi/core/registry.h>
 
+#include <valvefsi/contact/contact_bodies.h>
 #include <valvefsi/contact/detection.h>
-#include <valvefsi/shell/step_constraint.h>
+#include <valvefsi/shell/step_coupling.h>
 
 #include <Eigen/Sparse>
 
@@ -20,65 +21,6 @@ namespace valvefsi
 {
   namespace contact
   {
-    /**
-     * The contact surfaces of all bodies: the physical control vertices (nodes) and physical
-     * triangles of each shell's control net in one numbering, with the global degree of
-     * freedom of every node (3 consecutive), its lumped mass and lumped area.
-     */
-    struct ContactBodies
-    {
-      SurfaceSet                    surfaces; // positions are set from the state by update()
-      std::vector<Eigen::Vector3d>  reference;
-      std::vector<int>              dof;    // first global dof of each node
-      std::vector<int>              vertex; // its vertex in the body's mesh
-      std::vector<char>             fixed;  // displacement strongly prescribed
-      std::vector<double>           mass;   // lumped nodal mass
-      std::vector<double>           area;   // lumped nodal reference area
-      std::vector<std::vector<int>> near;   // per node: nodes within two rings (self-contact)
-      std::vector<std::string>      body_name;
-      std::vector<double>           body_area;
-      /// Strain energy at the global displacement u of the elements of body b whose support
-      /// contains any of the mesh vertices given (for energy-consistent projections; may be
-      /// empty).
-      std::function<double(const Eigen::VectorXd &u, int b, const std::vector<int> &vertices)>
-        strain_energy;
-
-      /// One control vertex in the position of a node: global dof, vertex in its mesh, weight.
-      struct Weight
-      {
-        int    dof, vertex;
-        double w;
-        bool   prescribed; // shift() leaves it alone
-      };
-      /// Per node the control vertices whose weighted sum is its position: the vertex alone
-      /// with weight 1 (contact on the control net) or the Loop limit-point stencil (contact
-      /// on the limit surface). weight_norm is the sum of the squared weights of the vertices
-      /// that shift() may change.
-      std::vector<std::vector<Weight>> stencil;
-      std::vector<double>              weight_norm;
-
-      /// Node positions from the global displacement vector.
-      void
-      update(const Eigen::VectorXd &u);
-      /// Value of a nodal field (displacement, velocity, acceleration) at a node.
-      Eigen::Vector3d
-      value(const Eigen::VectorXd &field, int node) const;
-      /// Add a force acting on a node to a global force vector (transposed stencil).
-      void
-      scatter(Eigen::VectorXd &field, int node, const Eigen::Vector3d &force) const;
-      /// Change a nodal field so that its value at the node changes by delta (the smallest
-      /// change of the control values that does it: delta w_j / sum w^2 for each vertex j that
-      /// is not prescribed).
-      void
-      shift(Eigen::VectorXd &field, int node, const Eigen::Vector3d &delta) const;
-      /// Work of the forces f on the control vertices during shift(u, node, delta).
-      double
-      shift_work(const Eigen::VectorXd &f, int node, const Eigen::Vector3d &delta) const;
-      /// Nodes are limit points rather than control vertices (a move of one node then moves
-      /// its neighbours too).
-      bool limit_surface = false;
-    };
-
     struct ContactSettings
     {
       bool self_contact = false;
@@ -113,27 +55,26 @@ namespace valvefsi
     };
 
     /**
-     * A contact response, registered by name. A step of the dynamic solver calls begin_step()
-     * with the state at t_n (pairs and sides), coupling() inside every Newton iteration
-     * (penalty forces and their tangent), and end_step() after convergence (projection and
-     * momentum exchange of the restitution model; statistics for all).
+     * A contact response, registered by name: the shell::StepCoupling of the contact module.
+     * A step of the shell stepper (shell::ShellDynamics) calls begin_step() with the state at
+     * t_n (pairs and sides), add_forces() inside every Newton iteration (penalty forces and
+     * their tangent), and end_step() after convergence (projection and momentum exchange of
+     * the restitution model; statistics for all, see statistics()).
      */
-    class ContactResponse
+    class ContactResponse : public shell::StepCoupling
     {
     public:
-      virtual ~ContactResponse() = default;
-
       void
       initialize(const ContactBodies &bodies, const ContactSettings &settings);
 
       /// Pairs within the search distance at the start of the step and their sides.
       void
-      begin_step(const Eigen::VectorXd &u_old, const Eigen::VectorXd &external_force);
+      begin_step(const Eigen::VectorXd &u_old, const Eigen::VectorXd &external_force) override;
 
       /// After begin_step(): responses that act before the step (velocities of impacts
       /// predicted within it). Returns true if v was changed. Default: none.
-      virtual bool
-      predict(const Eigen::VectorXd &, Eigen::VectorXd &, const Eigen::VectorXd &, double)
+      bool
+      predict(const Eigen::VectorXd &, Eigen::VectorXd &, const Eigen::VectorXd &, double) override
       {
         return false;
       }
@@ -141,64 +82,102 @@ namespace valvefsi
       /// After a converged Newton solve of the step: may change the pairs that act in it
       /// (penalty: a node that ended behind another watched triangle than its own); returns
       /// true if it did, and the solver then solves the step again. Default: no change.
-      virtual bool
-      revise(const Eigen::VectorXd &)
+      bool
+      revise(const Eigen::VectorXd &) override
       {
         return false;
       }
 
       /// Does the response hold contacts with constraints in the Newton solve (restitution
       /// with resting contacts)? Then the solver calls constraints() and take_multipliers().
-      virtual bool
-      has_constraints() const
+      bool
+      has_constraints() const override
       {
         return false;
       }
 
+      /// The held gaps converge to 0.1 % of the touch distance.
+      double
+      constraint_tolerance() const override
+      {
+        return 1e-3 * settings.touch_distance;
+      }
+
       /// The equality constraints of the step at displacements u (gaps held at zero).
-      virtual void
-      constraints(const Eigen::VectorXd &, std::vector<shell::StepConstraint> &rows)
+      void
+      constraints(const Eigen::VectorXd &, std::vector<shell::StepConstraint> &rows) override
       {
         rows.clear();
       }
 
       /// The values alone of constraints() at u (no gradients, no curvature).
-      virtual void
-      constraint_values(const Eigen::VectorXd &, std::vector<double> &values)
+      void
+      constraint_values(const Eigen::VectorXd &, std::vector<double> &values) override
       {
         values.clear();
       }
 
       /// Multipliers (contact forces, N) of the constraints at the converged Newton solve.
-      virtual void
-      take_multipliers(const std::vector<double> &)
+      void
+      take_multipliers(const std::vector<double> &) override
       {}
 
       /// Penalty forces and tangent (default: none).
-      virtual void
-      coupling(const Eigen::VectorXd               &u,
-               Eigen::VectorXd                     &residual,
-               std::vector<Eigen::Triplet<double>> *triplets);
+      void
+      add_forces(const Eigen::VectorXd               &u,
+                 Eigen::VectorXd                     &residual,
+                 std::vector<Eigen::Triplet<double>> *triplets) override;
 
       /// After the step: responses that act on the converged state (default: none), then the
-      /// statistics. Returns true if u, v or a were changed.
+      /// statistics (statistics()). Returns true if u, v or a were changed.
       bool
-      end_step(Eigen::VectorXd   &u,
-               Eigen::VectorXd   &v,
-               Eigen::VectorXd   &a,
-               ContactStatistics &stats);
+      end_step(Eigen::VectorXd &u, Eigen::VectorXd &v, Eigen::VectorXd &a) override;
+
+      /// Statistics of the last end_step().
+      const ContactStatistics &
+      statistics() const
+      {
+        return step_statistics;
+      }
+      /// Deepest penetrations before and after the response over all end_step() calls.
+      double
+      max_penetration_before() const
+      {
+        return max_penetration_seen[0];
+      }
+      double
+      max_penetration_after() const
+      {
+        return max_penetration_seen[1];
+      }
+      /// Statistics and maxima of a run being continued (they are kept in the problem's
+      /// checkpoint).
+      void
+      set_statistics(const ContactStatistics &last, double max_before, double max_after)
+      {
+        step_statistics         = last;
+        max_penetration_seen[0] = max_before;
+        max_penetration_seen[1] = max_after;
+      }
+
+      /// The search distance: pairs are watched from the start of the step.
+      double
+      watch_distance() const override
+      {
+        return settings.search_distance;
+      }
 
       /// Should the solver recompute accelerations from the equation of motion after
       /// end_step() changed the displacements?
-      virtual bool
-      needs_consistent_acceleration() const
+      bool
+      needs_consistent_acceleration() const override
       {
         return false;
       }
 
       /// Potential energy stored in the contact forces (penalty; 0 otherwise).
-      virtual double
-      stored_energy() const
+      double
+      stored_energy() const override
       {
         return 0.;
       }
@@ -207,8 +186,8 @@ namespace valvefsi
       /// any force (penalty: F0 = |F_ext| is taken anew at each step start, pairs are chosen
       /// anew, and revised pairs act from the start of their step; the stored energy at the
       /// same positions changes by this much). Called once per accepted step.
-      virtual double
-      take_energy_jump()
+      double
+      take_energy_jump() override
       {
         return 0.;
       }
@@ -225,9 +204,9 @@ namespace valvefsi
       /// count and the response's own state); load() expects the same bodies, and takes the
       /// response's own state only if @p own_state (the checkpoint is of this response).
       void
-      save(CheckpointWriter &out) const;
+      save(CheckpointWriter &out) const override;
       void
-      load(CheckpointReader &in, bool own_state);
+      load(CheckpointReader &in, bool own_state) override;
 
     protected:
       /// The response's own part of a checkpoint (default: none).
@@ -281,6 +260,8 @@ namespace valvefsi
       std::map<std::pair<int, int>, double> last_side;
       std::vector<Eigen::Vector3d>          x_old;
       unsigned int                          step_count = 0; // begin_step() calls so far
+      ContactStatistics                     step_statistics;
+      double                                max_penetration_seen[2] = {0., 0.};
     };
 
     using ContactResponseRegistry = Registry<ContactResponse>;

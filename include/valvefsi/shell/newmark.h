@@ -17,14 +17,14 @@ namespace valvefsi
   {
     struct NewmarkSettings
     {
-      double       beta           = 0.25; // constant average acceleration (thesis 2.2.2)
-      double       gamma          = 0.5;
+      double beta  = 0.25; // constant average acceleration (thesis 2.2.2)
+      double gamma = 0.5;
       /**
        * Generalized-alpha (Chung and Hulbert 1993): the equation of motion holds at
        * a_{n+1-alpha_m}, v_{n+1-alpha_f}, u_{n+1-alpha_f} and lambda_{n+1-alpha_f}
        * (x_{n+1-alpha} = (1 - alpha) x_{n+1} + alpha x_n). 0, 0 is Newmark's method.
        */
-      double alpha_m = 0., alpha_f = 0.;
+      double       alpha_m = 0., alpha_f = 0.;
       unsigned int max_iterations = 20;
       /// Converged when |R| <= tolerance * max(|F_int|, |F_ext|, |M a|, |C v|).
       double tolerance = 1e-8;
@@ -60,8 +60,9 @@ namespace valvefsi
      * the step. With beta = 1/4, gamma = 1/2 the scheme is second order and conserves the energy
      * of linear undamped systems (but not always of nonlinear ones: the energy of a thin valve
      * leaflet can grow without bound); generalized-alpha (alpha_m, alpha_f of the settings)
-     * stays second order and damps the highest frequencies. Control vertices of the ghost layer carry no mass: their
-     * equations are quasi-static, which is what the boundary conditions of 2.2.5 ask.
+     * stays second order and damps the highest frequencies. Control vertices of the ghost layer
+     * carry no mass: their equations are quasi-static, which is what the boundary conditions
+     * of 2.2.5 ask.
      */
     class NewmarkSolver
     {
@@ -103,9 +104,12 @@ namespace valvefsi
                     double                *force_scale = nullptr) const;
 
       /// Accelerations consistent with the equation of motion at the state (u, v): for vertices
-      /// with mass a = (lambda F_ext - F_int - C v) / m, zero elsewhere.
+      /// with mass a = (lambda F_ext + f - F_int - C v) / m, zero elsewhere; f are optional
+      /// external nodal forces (global numbering).
       void
-      consistent_acceleration(DynamicState &s, double lambda) const;
+      consistent_acceleration(DynamicState          &s,
+                              double                 lambda,
+                              const Eigen::VectorXd *external_forces = nullptr) const;
 
       struct StepReport
       {

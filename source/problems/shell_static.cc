@@ -17,8 +17,15 @@
 
 namespace valvefsi
 {
-  namespace shell
+  namespace problems
   {
+    using shell::parse_shell_scene;
+    using shell::ShellModel;
+    using shell::ShellOutput;
+    using shell::ShellScene;
+    using shell::StaticSolver;
+    using shell::StepInfo;
+
     /**
      * Statics of one shell: builds the control net with its ghost layer, the material and the
      * discrete model, then follows the load path with Newton's method (load control or arc
@@ -209,5 +216,5 @@ namespace valvefsi
                               "shell static",
                               "statics of a thin shell (Loop subdivision, Kirchhoff-Love) along a "
                               "load path; parameters in subsection shell.")
-  } // namespace shell
+  } // namespace problems
 } // namespace valvefsi

@@ -1,0 +1,597 @@
+// Problem "shell dynamics": one to three shells in time, with contact between and within them.
+// A scene driver on shell::ShellDynamics: parsing, outputs, monitors, checkpoints and checks.
+#include <valvefsi/core/checkpoint.h>
+#include <valvefsi/core/csv.h>
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/output.h>
+#include <valvefsi/core/problem.h>
+
+#include <valvefsi/analysis/valve_measures.h>
+#include <valvefsi/contact/contact_bodies.h>
+#include <valvefsi/problems/shell_dynamics.h>
+#include <valvefsi/shell/shell_dynamics.h>
+#include <valvefsi/shell/shell_output.h>
+#include <valvefsi/shell/shell_scene.h>
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+namespace valvefsi
+{
+  namespace problems
+  {
+    using contact::ContactStatistics;
+
+    void
+    ShellDynamicsProblem::run(const RunContext &context)
+    {
+      std::ostream &out = *context.screen;
+      if (!context.is_root)
+        return; // the shell solver is serial
+      const auto start = std::chrono::steady_clock::now();
+
+      std::vector<shell::ShellModel *> bodies;
+      std::vector<Eigen::VectorXd>     mass, damping;
+      double                           min_thickness = std::numeric_limits<double>::max();
+      out << "valvefsi: shell dynamics, scene '" << context.scene_name << "'\n";
+      for (unsigned int b = 0; b < models.size(); ++b)
+        {
+          const auto           &sc   = scenes[b];
+          const Eigen::VectorXd area = models[b]->lumped_vertex_areas();
+          const auto           &mesh = models[b]->get_mesh();
+          const double          h    = sc.settings.thickness;
+          min_thickness              = std::min(min_thickness, h);
+          Eigen::VectorXd m = sc.density * h * area, c = sc.damping * area;
+          for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+            if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
+              c[v] += sc.nodal_damping;
+          bodies.push_back(models[b].get());
+          mass.push_back(m);
+          damping.push_back(c);
+          out << "  " << sc.name << ": " << sc.mesh_description << ", "
+              << mesh.n_physical_vertices() << " vertices (+"
+              << mesh.n_vertices() - mesh.n_physical_vertices() << " ghost), "
+              << mesh.n_physical_triangles() << " elements, " << sc.material_name
+              << (sc.settings.linear_kinematics ? ", linear kinematics" : "") << "\n"
+              << "    area " << std::setprecision(8) << models[b]->reference_area() << ", mass "
+              << m.sum() << "\n";
+        }
+      shell::ShellDynamics          dynamics(bodies, mass, damping, settings, load_curve);
+      const shell::NewmarkSolver   &solver  = dynamics.solver();
+      const shell::NewmarkSettings &newmark = settings.newmark;
+      out << "  unknowns: " << solver.n_dofs() << ", dt = " << dt << ", end time " << end_time
+          << (generalized_alpha
+                ? ", generalized-alpha: alpha_m = " + std::to_string(newmark.alpha_m) +
+                    ", alpha_f = " + std::to_string(newmark.alpha_f) + ","
+                : ", Newmark")
+          << " beta = " << newmark.beta << ", gamma = " << newmark.gamma
+          << ", load curve: " << load_curve_text << std::endl;
+
+      contact::ContactResponse *response         = contact_setup.response.get();
+      contact::ContactSettings &contact_settings = contact_setup.settings;
+      if (response)
+        {
+          double                   mean_edge = 0.;
+          std::vector<std::string> names;
+          for (const auto &sc : scenes)
+            names.push_back(sc.name);
+          const contact::ContactBodies cb =
+            contact::make_contact_bodies(body_models(),
+                                         names,
+                                         solver,
+                                         contact_setup.limit_surface,
+                                         mean_edge);
+          if (contact_settings.search_distance == 0.)
+            contact_settings.search_distance = 0.5 * mean_edge;
+          if (contact_settings.touch_distance == 0.)
+            contact_settings.touch_distance = 0.02 * mean_edge;
+          response->initialize(cb, contact_settings);
+          dynamics.set_coupling(response);
+          out << "  contact: " << contact_setup.response_name << ", "
+              << (contact_settings.self_contact ? "with" : "without") << " self-contact, "
+              << (contact_settings.two_sided ? "two-sided" : "outer side")
+              << (contact_setup.limit_surface ? ", on the limit surfaces" : "")
+              << ", search distance " << contact_settings.search_distance << ", touch distance "
+              << contact_settings.touch_distance << std::endl;
+        }
+      dynamics.set_log(&out, verbose ? &out : nullptr);
+
+      // initial state
+      {
+        shell::DynamicState s0;
+        s0.u.setZero(solver.n_dofs());
+        s0.v.setZero(solver.n_dofs());
+        for (unsigned int b = 0; b < models.size(); ++b)
+          {
+            const auto &mesh = models[b]->get_mesh();
+            if (scenes[b].initial_displacement)
+              s0.u.segment(solver.offset(b), models[b]->n_dofs()) =
+                models[b]->l2_projection(scenes[b].initial_displacement);
+            for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+              s0.v.segment<3>(solver.offset(b) + 3 * v) = scenes[b].initial_velocity;
+            for (const auto &[dof, value] : models[b]->constrained_dofs())
+              s0.u[solver.offset(b) + dof]                         = load_curve(0.) * value,
+                                      s0.v[solver.offset(b) + dof] = 0.;
+          }
+        dynamics.initialize(s0, 0.);
+      }
+      const shell::DynamicState &s = dynamics.state();
+
+      // outputs; a restart into the directory of the run it continues keeps what that run
+      // wrote up to the restart time
+      const double keep_until = restart_file.empty() ? -1e300 : checkpoint_time + 1e-6 * dt;
+      std::vector<std::unique_ptr<shell::ShellOutput>> writers;
+      std::vector<std::unique_ptr<PvdSeries>>          pvds;
+      std::vector<std::string>                         file_base;
+      for (unsigned int b = 0; b < models.size(); ++b)
+        {
+          std::string base = scenes[b].name;
+          std::replace(base.begin(), base.end(), ' ', '_');
+          file_base.push_back(base);
+          writers.push_back(
+            std::make_unique<shell::ShellOutput>(*models[b], scenes[b].output_subdivisions));
+          pvds.push_back(std::make_unique<PvdSeries>(context.output_directory + "/" + base + ".pvd",
+                                                     keep_until));
+        }
+      unsigned int n_written = 0, frame = 0;
+      // region strains of tagged meshes (the valve) at every surface output
+      std::unique_ptr<CsvMonitor> region_csv;
+      for (const auto &m : models)
+        if (!m->get_mesh().triangle_tag.empty() && !region_csv)
+          region_csv = std::make_unique<CsvMonitor>(context.output_directory + "/regions.csv",
+                                                    std::vector<std::string>{"time",
+                                                                             "load_factor",
+                                                                             "body",
+                                                                             "region",
+                                                                             "major_strain",
+                                                                             "minor_strain",
+                                                                             "area"},
+                                                    keep_until);
+      auto write_surfaces = [&](const double time) {
+        if (region_csv)
+          for (const auto &[key, x] : analysis::region_strains(body_models(), solver, s.u))
+            region_csv->add_row(
+              {time, load_curve(time), double(key.first), double(key.second), x[0], x[1], x[2]});
+        for (unsigned int b = 0; b < models.size(); ++b)
+          {
+            std::ostringstream name;
+            name << file_base[b] << "-" << std::setw(5) << std::setfill('0') << frame << ".vtu";
+            writers[b]->write(context.output_directory + "/" + name.str(),
+                              solver.body_part(s.u, b));
+            pvds[b]->add(time, name.str());
+            ++n_written;
+          }
+        ++frame;
+      };
+
+      std::vector<std::string> columns = {"time", "step", "newton_iterations", "load_factor"};
+      for (const auto &m : monitors)
+        for (const char *c : {"_ux", "_uy", "_uz"})
+          columns.push_back(m.name + c);
+      for (const char *c :
+           {"kinetic", "strain", "external_work", "damping_work", "contact_energy", "total"})
+        columns.push_back(c);
+      if (response)
+        for (const char *c : {"contact_candidates",
+                              "active_contacts",
+                              "predicted_impacts",
+                              "corrected_nodes",
+                              "coaptation_area",
+                              "contact_area_current",
+                              "max_penetration",
+                              "max_penetration_after",
+                              "contact_work"})
+          columns.push_back(c);
+      if (contact_setup.free_edge_id >= 0)
+        for (const char *c : {"free_edge_touching_fraction",
+                              "free_edge_median_gap",
+                              "free_edge_max_gap",
+                              "free_edge_median_opening",
+                              "free_edge_max_opening"})
+          columns.push_back(c);
+      CsvMonitor csv(context.output_directory + "/monitor.csv", columns, keep_until);
+      if (!restart_file.empty())
+        {
+          if (csv.n_kept() > 0 || (!pvds.empty() && pvds[0]->n_kept() > 0))
+            out << "  kept " << csv.n_kept() << " rows of monitor.csv and "
+                << (pvds.empty() ? 0 : pvds[0]->n_kept())
+                << " frames of the .pvd series up to t = " << checkpoint_time << std::endl;
+          if (!csv.moved_to().empty())
+            out << "  note: monitor.csv had other columns; moved to " << csv.moved_to()
+                << std::endl;
+        }
+      const double          touch     = response ? contact_settings.touch_distance : 0.;
+      std::array<double, 5> last_gaps = {{0., 0., 0., 0., 0.}};
+
+      double       E0    = solver.kinetic_energy(s.v) + solver.strain_energy(s.u);
+      double       E_ref = std::abs(E0), max_drift = 0., max_kinetic = 0., kinetic = 0.;
+      double       max_pen_after = 0., max_pen_before = 0.;
+      unsigned int total_newton = 0;
+      // the contact statistics of the last step and the deepest penetrations so far
+      ContactStatistics stats;
+      auto              take_contact_statistics = [&]() {
+        if (!response)
+          return;
+        stats          = response->statistics();
+        max_pen_before = response->max_penetration_before();
+        max_pen_after  = response->max_penetration_after();
+      };
+      double next_output = output_interval;
+
+      // checkpoint: the state at the end of a step and the running sums of the summary
+      auto save_checkpoint = [&]() {
+        const std::string file = context.output_directory + "/checkpoint.bin";
+        {
+          std::ofstream    f(file + ".part", std::ios::binary);
+          CheckpointWriter w(f);
+          const auto      &n = dynamics.counters();
+          w << checkpoint_tag << body_sizes() << dynamics.time()
+            << std::uint64_t(dynamics.step_number()) << std::uint64_t(frame) << next_output;
+          dynamics.save(w); // u, v, a, F_ext and the work of loads, dampers, contact
+          w << E0 << E_ref << max_drift << max_kinetic << max_pen_before << max_pen_after
+            << std::uint64_t(total_newton) << std::uint64_t(n.cuts) << std::uint64_t(n.travel_cuts)
+            << std::uint64_t(n.revisions) << contact_setup.response_name
+            << std::uint64_t(stats.candidates) << std::uint64_t(stats.active)
+            << std::uint64_t(stats.corrected) << std::uint64_t(stats.predicted) << stats.area
+            << stats.area_current << stats.max_penetration << stats.max_penetration_after
+            << stats.energy_change << stats.body_area;
+          // the response's part as one block, so that a restart with another response can
+          // take the watched sides and skip the rest
+          std::ostringstream part;
+          if (response)
+            {
+              CheckpointWriter pw(part);
+              response->save(pw);
+            }
+          w << part.str() << checkpoint_end_tag;
+          if (!f)
+            throw std::runtime_error("cannot write the checkpoint " + file + ".part");
+        }
+        std::filesystem::rename(file + ".part", file);
+      };
+      if (!restart_file.empty())
+        {
+          // header and end checked by the constructor
+          std::istringstream         f(restart_data);
+          CheckpointReader           r(f, restart_file);
+          std::string                tag, name;
+          std::vector<std::uint64_t> sizes;
+          double                     time = 0.;
+          std::uint64_t              n_step, n_frame, n_newton, n_cuts, n_travel, n_revisions;
+          std::uint64_t              n_candidates, n_active, n_corrected, n_predicted;
+          r >> tag >> sizes >> time >> n_step >> n_frame >> next_output;
+          dynamics.load(r);
+          r >> E0 >> E_ref >> max_drift >> max_kinetic >> max_pen_before >> max_pen_after >>
+            n_newton >> n_cuts >> n_travel >> n_revisions >> name >> n_candidates >> n_active >>
+            n_corrected >> n_predicted >> stats.area >> stats.area_current >>
+            stats.max_penetration >> stats.max_penetration_after >> stats.energy_change >>
+            stats.body_area;
+          stats.candidates          = n_candidates;
+          stats.active              = n_active;
+          stats.corrected           = n_corrected;
+          stats.predicted           = n_predicted;
+          const bool  same_response = name == contact_setup.response_name;
+          std::string part;
+          r >> part;
+          if (response && !part.empty())
+            {
+              std::istringstream pin(part);
+              CheckpointReader   pr(pin, restart_file);
+              response->load(pr, same_response);
+            }
+          if (response)
+            response->set_statistics(stats, max_pen_before, max_pen_after);
+          if (!same_response)
+            out << "  note: the checkpoint was written with contact response '" << name
+                << "'; continuing with '" << contact_setup.response_name
+                << "' (the sides of watched pairs are kept, the rest of the response's state "
+                   "starts afresh)"
+                << std::endl;
+          r >> tag;
+          if (tag != checkpoint_end_tag)
+            throw InputError("time integration/restart file: '" + restart_file +
+                             "' is corrupt (its parts do not add up)");
+          dynamics.set_time_and_step(time, n_step);
+          dynamics.set_counters({static_cast<unsigned int>(n_cuts),
+                                 static_cast<unsigned int>(n_travel),
+                                 static_cast<unsigned int>(n_revisions)});
+          frame        = n_frame;
+          total_newton = n_newton;
+          if (output_interval > 0.)
+            next_output = std::max(next_output, time + 0.5 * output_interval);
+          out << "  restart from " << restart_file << " at t = " << time << " (step " << n_step
+              << ")" << std::endl;
+          // frame numbers after those of the kept frames (the stopped run may have written
+          // its last state after the checkpoint), so that no listed file is overwritten
+          for (const auto &p : pvds)
+            for (const std::string &f : p->kept_files())
+              {
+                const auto dash = f.rfind('-'), dot = f.rfind(".vtu");
+                if (dash != std::string::npos && dot != std::string::npos && dot > dash + 1 &&
+                    std::all_of(f.begin() + dash + 1, f.begin() + dot, ::isdigit))
+                  frame = std::max<unsigned int>(frame, std::stoul(f.substr(dash + 1)) + 1);
+              }
+        }
+      const double       restart_time    = dynamics.time();
+      const unsigned int restart_step    = dynamics.step_number();
+      double             next_checkpoint = dynamics.time() + checkpoint_interval;
+
+      auto monitor_row = [&](const unsigned int iterations, const bool write = true) {
+        const double        t   = dynamics.time();
+        std::vector<double> row = {t,
+                                   double(dynamics.step_number()),
+                                   double(iterations),
+                                   load_curve(t)};
+        for (const auto &m : monitors)
+          {
+            const Eigen::VectorXd ub = solver.body_part(s.u, m.body);
+            const Eigen::Vector3d d  = models[m.body]->limit_point(m.vertex, ub) -
+                                      models[m.body]->limit_point(m.vertex, Eigen::VectorXd());
+            row.insert(row.end(), {d[0], d[1], d[2]});
+          }
+        const shell::EnergyAccount e = dynamics.energy();
+        kinetic                      = e.kinetic;
+        const double total           = e.total();
+        max_kinetic                  = std::max(max_kinetic, kinetic);
+        E_ref                        = std::max({E_ref, kinetic, e.strain});
+        max_drift                    = std::max(max_drift, std::abs(total - E0));
+        row.insert(row.end(),
+                   {kinetic, e.strain, e.external_work, e.damping_work, e.stored, total});
+        if (response)
+          row.insert(row.end(),
+                     {double(stats.candidates),
+                      double(stats.active),
+                      double(stats.predicted),
+                      double(stats.corrected),
+                      stats.area,
+                      stats.area_current,
+                      stats.max_penetration,
+                      stats.max_penetration_after,
+                      e.coupling_work});
+        if (contact_setup.free_edge_id >= 0)
+          {
+            last_gaps = analysis::free_edge_gaps(body_models(),
+                                                 solver,
+                                                 s.u,
+                                                 contact_setup.free_edge_id,
+                                                 contact_setup.limit_surface,
+                                                 touch);
+            row.insert(row.end(), last_gaps.begin(), last_gaps.end());
+          }
+        if (write)
+          csv.add_row(row);
+        return row;
+      };
+      // exact-solution checks sample every step
+      auto sample_exact = [&]() {
+        const double t = dynamics.time();
+        for (auto &c : exact)
+          {
+            if (t < c.start - 1e-12 * end_time)
+              continue;
+            const auto &m = *std::find_if(monitors.begin(), monitors.end(), [&](const auto &x) {
+              return x.name == c.monitor;
+            });
+            const Eigen::VectorXd ub = solver.body_part(s.u, m.body);
+            const double          u =
+              (models[m.body]->limit_point(m.vertex, ub) -
+               models[m.body]->limit_point(m.vertex, Eigen::VectorXd()))[c.component];
+            const double ue = c.f->value(dealii::Point<1>(t));
+            c.max_error     = std::max(c.max_error, std::abs(u - ue));
+            c.max_value     = std::max(c.max_value, std::abs(ue));
+          }
+      };
+
+      // the state at the start; a resumed series has it already (the row and frame that the
+      // stopped run wrote at the restart time)
+      const auto resumed = [&](const double last) {
+        return std::abs(last - dynamics.time()) <= 1e-6 * dt;
+      };
+      monitor_row(0, !resumed(csv.last_kept_value()));
+      sample_exact();
+      if (pvds.empty() || !resumed(pvds[0]->last_kept_time()))
+        write_surfaces(dynamics.time());
+
+      const unsigned int n_steps =
+        restart_step + std::max(1., std::round((end_time - restart_time) / dt));
+      if (std::abs(restart_time + (n_steps - restart_step) * dt - end_time) > 1e-9 * end_time)
+        out << "  note: end time " << end_time << " is not a multiple of dt; running "
+            << n_steps - restart_step
+            << " steps to t = " << restart_time + (n_steps - restart_step) * dt << std::endl;
+      while (dynamics.step_number() < n_steps)
+        {
+          unsigned int iterations = 0;
+          try
+            {
+              iterations = dynamics.advance(dt);
+            }
+          catch (const SolverError &)
+            {
+              // keep what was written and put the last good state on disk
+              take_contact_statistics();
+              write_surfaces(dynamics.time());
+              if (checkpoint_interval > 0.)
+                save_checkpoint();
+              throw;
+            }
+          take_contact_statistics();
+          const unsigned int step = dynamics.step_number();
+          const double       t    = dynamics.time();
+          total_newton += iterations;
+          sample_exact();
+          if (step % monitor_every == 0 || step == n_steps)
+            monitor_row(iterations);
+          if (step % progress_every == 0 || step == n_steps)
+            {
+              std::ostringstream line;
+              line << "  step " << std::setw(6) << step << "  t = " << std::setprecision(6)
+                   << std::setw(10) << t << "  E_kin = " << std::setprecision(5) << kinetic;
+              if (response)
+                line << "  contacts " << stats.active << "  area " << stats.area;
+              if (!context.test_mode)
+                {
+                  const double el =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                  line << "  newton " << iterations << "  wall " << std::setprecision(3) << el
+                       << " s  ETA " << el * (n_steps - step) / (step - restart_step) << " s";
+                }
+              out << line.str() << std::endl;
+            }
+          if (output_interval > 0. && t >= next_output - 1e-9 * dt)
+            {
+              write_surfaces(t);
+              next_output += output_interval;
+            }
+          if (checkpoint_interval > 0. && (t >= next_checkpoint - 1e-9 * dt || step == n_steps))
+            {
+              save_checkpoint();
+              next_checkpoint += checkpoint_interval;
+            }
+        }
+      if (output_interval == 0. || frame == 0 || pvds.empty())
+        write_surfaces(dynamics.time());
+
+      // summary and checks
+      const unsigned int step      = dynamics.step_number();
+      const double       t         = dynamics.time();
+      const auto        &n         = dynamics.counters();
+      const double       W_contact = dynamics.energy().coupling_work;
+      std::ostringstream summary;
+      summary << "scene: " << context.scene_name
+              << "\nproblem: shell dynamics\nbodies: " << models.size()
+              << "\nunknowns: " << solver.n_dofs() << "\nsteps: " << step
+              << "\nfinal time: " << std::setprecision(10) << t << "\n";
+      std::vector<std::string> failures;
+      auto                     report = [&](const std::string &text, const bool ok) {
+        out << "  " << text << std::endl;
+        summary << text << "\n";
+        if (!ok)
+          failures.push_back(text);
+      };
+      {
+        std::ostringstream l;
+        l << "energy: initial " << std::setprecision(8) << E0 << ", max drift of the total "
+          << std::setprecision(3) << std::scientific << max_drift / std::max(E_ref, 1e-300)
+          << std::defaultfloat << " (relative to " << std::setprecision(6) << E_ref
+          << "), work of the contact response " << W_contact;
+        report(l.str(), true);
+      }
+      if (energy_tolerance > 0.)
+        {
+          const double       drift = max_drift / std::max(E_ref, 1e-300);
+          std::ostringstream l;
+          l << "check energy drift: " << std::setprecision(3) << std::scientific << drift
+            << std::defaultfloat << " (tolerance " << energy_tolerance << ") "
+            << (drift <= energy_tolerance ? "ok" : "FAILED");
+          report(l.str(), drift <= energy_tolerance);
+        }
+      for (const auto &c : exact)
+        {
+          const double       e = c.max_error / std::max(c.max_value, 1e-300);
+          std::ostringstream l;
+          l << "check " << c.monitor << " u" << char('x' + c.component) << " vs " << c.expression
+            << " for t >= " << c.start << ": max error " << std::setprecision(3) << std::scientific
+            << e << std::defaultfloat << " of max " << std::setprecision(6) << c.max_value
+            << " (tolerance " << c.tolerance << ") " << (e <= c.tolerance ? "ok" : "FAILED");
+          report(l.str(), e <= c.tolerance);
+        }
+      if (response)
+        {
+          std::ostringstream l;
+          l << "contact: final active nodes " << stats.active << ", coaptation area "
+            << std::setprecision(6) << stats.area;
+          for (unsigned int b = 0; b < models.size(); ++b)
+            l << ", " << scenes[b].name << " "
+              << (stats.body_area.size() > b ? stats.body_area[b] : 0.);
+          l << " (reference); deformed " << stats.area_current;
+          l << "; deepest penetration before the response " << std::setprecision(3)
+            << max_pen_before / min_thickness << ", after it " << max_pen_after / min_thickness
+            << " of the thickness";
+          report(l.str(), true);
+        }
+      {
+        const auto  regions  = analysis::region_strains(body_models(), solver, s.u);
+        const char *names[4] = {"", "commissure (attachment)", "central free edge", "belly"};
+        for (const auto &[key, x] : regions)
+          {
+            std::ostringstream l;
+            l << "region " << scenes[key.first].name << " " << key.second << " ("
+              << (key.second < 4 ? names[key.second] : "") << "): mean major strain "
+              << std::setprecision(4) << x[0] << ", minor " << x[1] << ", area " << x[2];
+            report(l.str(), true);
+          }
+      }
+      if (contact_setup.free_edge_id >= 0)
+        {
+          std::ostringstream l;
+          l << "free edges: " << std::setprecision(3) << 100. * last_gaps[0]
+            << " % of the nodes within the touch distance, median gap " << last_gaps[1]
+            << ", max gap " << last_gaps[2] << "; opening (through-gap) median " << last_gaps[3]
+            << ", max " << last_gaps[4];
+          report(l.str(), true);
+        }
+      if (area_expected >= 0.)
+        {
+          const double       area = area_deformed ? stats.area_current : stats.area;
+          const double       e    = std::abs(area - area_expected) / area_expected;
+          std::ostringstream l;
+          l << "check " << (area_deformed ? "deformed " : "")
+            << "coaptation area: " << std::setprecision(6) << area << ", expected " << area_expected
+            << ", relative error " << std::setprecision(3) << e << " (tolerance " << area_tolerance
+            << ") " << (e <= area_tolerance ? "ok" : "FAILED");
+          report(l.str(), e <= area_tolerance);
+        }
+      if (penetration_tolerance > 0.)
+        {
+          const double       p = max_pen_after / min_thickness;
+          std::ostringstream l;
+          l << "check penetration: " << std::setprecision(3) << p << " of the thickness (bound "
+            << penetration_tolerance << ") " << (p <= penetration_tolerance ? "ok" : "FAILED");
+          report(l.str(), p <= penetration_tolerance);
+        }
+      if (rest_tolerance > 0.)
+        {
+          const double       r = kinetic / std::max(max_kinetic, 1e-300);
+          std::ostringstream l;
+          l << "check rest: final kinetic energy " << std::setprecision(3) << r
+            << " of its maximum (bound " << rest_tolerance << ") "
+            << (r <= rest_tolerance ? "ok" : "FAILED");
+          report(l.str(), r <= rest_tolerance);
+        }
+      if (!context.test_mode)
+        {
+          const double el =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          summary << "newton iterations: " << total_newton << "\nstep cuts: " << n.cuts
+                  << "\nstep cuts for the travel limit: " << n.travel_cuts
+                  << "\nsteps solved again with revised contact pairs: " << n.revisions
+                  << "\nwall time: " << el << " s\n";
+          out << "  " << step << " steps, " << total_newton << " Newton iterations, " << n.cuts
+              << " step cuts (+" << n.travel_cuts << " for the travel limit), " << n.revisions
+              << " steps solved again with revised contact pairs, wall time "
+              << std::setprecision(4) << el << " s, " << n_written << " surfaces written to "
+              << context.output_directory << std::endl;
+        }
+      write_file_atomically(context.output_directory + "/summary.txt", summary.str());
+      if (!failures.empty())
+        throw CheckError(failures.front());
+    }
+
+    VALVEFSI_REGISTER_PROBLEM(ShellDynamicsProblem,
+                              "shell dynamics",
+                              "dynamics of one to three thin shells (Newmark, lumped mass and "
+                              "damping) with optional contact; parameters in subsections shell, "
+                              "shell 2, shell 3, time integration and contact.")
+  } // namespace problems
+} // namespace valvefsi
