@@ -4,7 +4,8 @@
 // load times the load curve) in prepare_step / solve_step / accept_step. It must follow the
 // scene's run to round-off (tip displacement at every step; the scene's monitor.csv and a
 // ShellDynamics run of the unmodified model), solve_step must be repeatable bit for bit, and
-// the energy account must balance with the work of the external forces in it.
+// the energy account must balance with the work of the external forces in it; with
+// generalized-alpha too.
 #include <valvefsi/core/csv.h>
 #include <valvefsi/core/expression.h>
 
@@ -44,7 +45,8 @@ namespace
       const shell::ShellSettings &model_settings,
       dealii::ParameterHandler   &prm,
       const Eigen::VectorXd      *forces,
-      const unsigned int          repeat_at = 0)
+      const unsigned int          repeat_at       = 0,
+      const double                spectral_radius = -1.)
   {
     shell::ShellModel     model(scene.mesh, scene.material, model_settings);
     const Eigen::VectorXd area = model.lumped_vertex_areas();
@@ -57,12 +59,26 @@ namespace
 
     prm.enter_subsection("time integration");
     shell::ShellDynamicsSettings settings;
-    settings.newmark.beta                                     = prm.get_double("beta");
-    settings.newmark.gamma                                    = prm.get_double("gamma");
-    settings.newmark.max_iterations                           = prm.get_integer("max iterations");
-    settings.newmark.tolerance                                = prm.get_double("tolerance");
-    settings.newmark.backtrack_growth                         = prm.get_double("backtrack growth");
-    settings.max_cuts                                         = prm.get_integer("max step cuts");
+    settings.newmark.beta             = prm.get_double("beta");
+    settings.newmark.gamma            = prm.get_double("gamma");
+    settings.newmark.max_iterations   = prm.get_integer("max iterations");
+    settings.newmark.tolerance        = prm.get_double("tolerance");
+    settings.newmark.backtrack_growth = prm.get_double("backtrack growth");
+    settings.max_cuts                 = prm.get_integer("max step cuts");
+    if (spectral_radius >= 0.)
+      {
+        // generalized-alpha as the problem derives it from the spectral radius
+        auto        &n   = settings.newmark;
+        const double rho = spectral_radius;
+        n.alpha_m        = (2. * rho - 1.) / (rho + 1.);
+        n.alpha_f        = rho / (rho + 1.);
+        n.gamma          = 0.5 - n.alpha_m + n.alpha_f;
+        n.beta           = 0.25 * std::pow(1. - n.alpha_m + n.alpha_f, 2);
+        // Newton to round-off: the force scale of the convergence test counts the surface load
+        // only where the model has it, so with the default 1e-8 the two runs stop at iterates
+        // 1.4e-10 of max |w| apart (with Newmark both reach round-off in the same iterations)
+        n.tolerance = 1e-13;
+      }
     const double                                     dt       = prm.get_double("time step");
     const double                                     end_time = prm.get_double("end time");
     const std::shared_ptr<dealii::FunctionParser<1>> curve =
@@ -214,5 +230,27 @@ main()
   VALVEFSI_CHECK(std::abs(drift_driven - drift_loaded) <= 1e-8 * loaded.E_ref &&
                    drift_driven <= 0.01 * driven.E_ref,
                  "the energy balances within the scheme's drift");
+
+  // generalized-alpha: the external forces enter at (1 - alpha_f) f_{n+1} + alpha_f f_n, as
+  // the load factor does
+  const History alpha_loaded     = run(scene, scene.settings, prm, nullptr, 0, 0.8);
+  const History alpha_driven     = run(scene, unloaded, prm, &surface_load, 0, 0.8);
+  double        alpha_difference = 0., alpha_max = 0.;
+  for (unsigned int i = 0; i < alpha_loaded.tip.size(); ++i)
+    {
+      alpha_difference =
+        std::max(alpha_difference, std::abs(alpha_driven.tip[i] - alpha_loaded.tip[i]));
+      alpha_max = std::max(alpha_max, std::abs(alpha_loaded.tip[i]));
+    }
+  dealii::deallog << "generalized-alpha (spectral radius 0.8): external nodal forces vs the "
+                  << "surface load: max |dw| / max |w| = " << std::scientific
+                  << std::setprecision(1) << alpha_difference / alpha_max << std::defaultfloat
+                  << "; work " << std::setprecision(8) << alpha_driven.work << " vs "
+                  << alpha_loaded.work << std::endl;
+  VALVEFSI_CHECK(alpha_driven.tip.size() == alpha_loaded.tip.size() &&
+                   alpha_difference <= 1e-10 * alpha_max &&
+                   std::abs(alpha_driven.work - alpha_loaded.work) <=
+                     1e-10 * std::abs(alpha_loaded.work),
+                 "generalized-alpha with external nodal forces reproduces the surface load");
   return 0;
 }
