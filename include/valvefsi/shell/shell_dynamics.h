@@ -112,12 +112,13 @@ namespace valvefsi
       /// Begin a step of size @p dt from the current state.
       void
       prepare_step(double dt);
-      /// Solve the prepared step with external nodal forces @p f (nullptr: none); returns
-      /// false if Newton's method failed (the state is then the prepared one). The state
-      /// afterwards is the step's trial state.
+      /// Solve the prepared step with external nodal forces @p external_forces (nullptr:
+      /// none); returns false if Newton's method failed (the state is then the prepared one).
+      /// The state afterwards is the step's trial state; repeatable, commits nothing.
       bool
       solve_step(const Eigen::VectorXd *external_forces = nullptr);
-      /// Commit the solved step (throws SolverError if the state is not finite).
+      /// Commit the solved step (throws SolverError if the state is not finite, after the
+      /// coupling's end of step, as advance() does).
       void
       accept_step();
 
