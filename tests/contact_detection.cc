@@ -15,8 +15,13 @@ namespace
 {
   // n x n nodes on [0,1]^2 at height z (optionally folded back over itself at x = fold)
   void
-  add_sheet(SurfaceSet &s, const int n, const double z, const int body, std::mt19937 &rng,
-            const double noise, const bool folded = false)
+  add_sheet(SurfaceSet   &s,
+            const int     n,
+            const double  z,
+            const int     body,
+            std::mt19937 &rng,
+            const double  noise,
+            const bool    folded = false)
   {
     std::uniform_real_distribution<double> u(-noise, noise);
     const int                              first = static_cast<int>(s.x.size());
@@ -57,9 +62,9 @@ namespace
   compare(const SurfaceSet &s, const double d, const bool self, const std::string &what)
   {
     DetectionStatistics grid_stats, brute_stats;
-    const auto          a = find_contacts(s, d, self, &grid_stats);
-    const auto          b = find_contacts_brute_force(s, d, self, &brute_stats);
-    bool                same = a.size() == b.size();
+    const auto          a     = find_contacts(s, d, self, &grid_stats);
+    const auto          b     = find_contacts_brute_force(s, d, self, &brute_stats);
+    bool                same  = a.size() == b.size();
     double              worst = 0;
     for (std::size_t i = 0; same && i < a.size(); ++i)
       {
@@ -82,13 +87,13 @@ main()
   {
     const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
     double                xi, eta;
-    const auto            p1 = closest_point_on_triangle({0.2, 0.3, 0.5}, a, b, c, xi, eta);
-    const auto            p2 = closest_point_on_triangle({0.7, 0.7, -1}, a, b, c, xi, eta);
+    const auto            p1  = closest_point_on_triangle({0.2, 0.3, 0.5}, a, b, c, xi, eta);
+    const auto            p2  = closest_point_on_triangle({0.7, 0.7, -1}, a, b, c, xi, eta);
     const double          xi2 = xi, eta2 = eta;
     const auto            p3 = closest_point_on_triangle({-1, -2, 0.3}, a, b, c, xi, eta);
     VALVEFSI_CHECK((p1 - Eigen::Vector3d(0.2, 0.3, 0)).norm() < 1e-15, "interior projection");
-    VALVEFSI_CHECK((p2 - Eigen::Vector3d(0.5, 0.5, 0)).norm() < 1e-15 && std::abs(xi2 - 0.5) < 1e-15 &&
-                     std::abs(eta2 - 0.5) < 1e-15,
+    VALVEFSI_CHECK((p2 - Eigen::Vector3d(0.5, 0.5, 0)).norm() < 1e-15 &&
+                     std::abs(xi2 - 0.5) < 1e-15 && std::abs(eta2 - 0.5) < 1e-15,
                    "closest point on the hypotenuse");
     VALVEFSI_CHECK(p3.norm() < 1e-15 && xi == 0 && eta == 0, "closest point at a vertex");
     dealii::deallog << "closest points: interior, edge and vertex cases exact" << std::endl;
@@ -105,8 +110,8 @@ main()
     for (std::size_t i = 0; i < s.x.size(); ++i)
       if (s.node_body[i] == 1)
         s.x[i] += Eigen::Vector3d(0.3 / 20, 0.1 / 20, 0);
-    const auto c     = find_contacts(s, 0.015, false);
-    double     worst = 0;
+    const auto c            = find_contacts(s, 0.015, false);
+    double     worst        = 0;
     int        upper_inside = 0;
     for (const auto &k : c)
       if (s.node_body[k.node] == 1 && k.inside)
@@ -115,8 +120,8 @@ main()
           worst = std::max(worst, std::abs(k.distance - 0.01));
         }
     dealii::deallog << "flat sheets: " << c.size() << " pairs, " << upper_inside
-                    << " with the upper node over a lower triangle, max |distance - gap| "
-                    << worst << std::endl;
+                    << " with the upper node over a lower triangle, max |distance - gap| " << worst
+                    << std::endl;
     VALVEFSI_CHECK(worst < 1e-15 && upper_inside > 0, "normal distance of flat sheets");
   }
   // perturbed sheets and a sphere (three bodies)

@@ -37,7 +37,7 @@ namespace
       {Override{"", "output directory", dir},
        Override{"time integration", "scheme", scheme},
        Override{"time integration", "spectral radius", "0.8"},
-              Override{"shell", "initial displacement", "0; 0; 0"},
+       Override{"shell", "initial displacement", "0; 0; 0"},
        Override{"time integration", "load curve", "sin(0.95 * t)^4"},
        Override{"time integration", "time step", exact_string(period / n)},
        Override{"time integration", "end time", exact_string(period)},
@@ -76,9 +76,9 @@ namespace
             error = std::max(error, std::abs(w[i] - ref[j]));
           }
         errors.push_back(error / w_max);
-        dealii::deallog << n << " steps per period: max |w - w_ref| / max |w_ref| = "
-                        << std::scientific << std::setprecision(2) << errors.back()
-                        << std::defaultfloat;
+        dealii::deallog << n
+                        << " steps per period: max |w - w_ref| / max |w_ref| = " << std::scientific
+                        << std::setprecision(2) << errors.back() << std::defaultfloat;
         if (errors.size() > 1)
           {
             const double rate = std::log2(errors[errors.size() - 2] / errors.back());

@@ -59,8 +59,8 @@ main(int argc, char **argv)
       std::string brute = "-", brute_per = "-";
       if (s.x.size() <= 20000)
         {
-          const auto t1 = std::chrono::steady_clock::now();
-          const auto b  = find_contacts_brute_force(s, 0.6 * h, false);
+          const auto   t1 = std::chrono::steady_clock::now();
+          const auto   b  = find_contacts_brute_force(s, 0.6 * h, false);
           const double tb =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
           if (b.size() != pairs.size())

@@ -85,13 +85,13 @@ main(int argc, char **argv)
   const double       period = 2 * M_PI / eta;
   std::ostringstream md;
   md << "# Dynamic cantilever (thesis 3.2.5): tip error over the last of three periods\n\n"
-     << "Exact W(1, t) = 0.5 cos(1.9 t); error = max |w_tip - W| / 0.5 for 2T <= t <= 3T.\n\n"
-     ;
+     << "Exact W(1, t) = 0.5 cos(1.9 t); error = max |w_tip - W| / 0.5 for 2T <= t <= 3T.\n\n";
   std::cout << md.str() << std::flush;
   const std::vector<int> per_period = {25, 50, 100, 200, 400};
   // the time-step table for one scheme (Newmark's trapezoidal rule or generalized-alpha)
-  auto dt_table = [&](const std::string &title, const std::vector<Override> &scheme,
-                      const std::string &tag) {
+  auto dt_table = [&](const std::string           &title,
+                      const std::vector<Override> &scheme,
+                      const std::string           &tag) {
     std::ostringstream head;
     head << "## Time step (mesh 40 x 4), " << title << "\n\n"
          << "| steps per period | dt | error vs exact | rate | change of w(1, 3T) to dt/2 | rate | "
@@ -103,10 +103,11 @@ main(int argc, char **argv)
     for (const int n : per_period)
       {
         const double          dt = period / n;
-        std::vector<Override> o  = {
-          Override{"time integration", "time step", exact_string(dt)},
-          Override{"time integration", "end time", exact_string(3 * period)},
-          Override{"time integration", "output interval", "0"}};
+        std::vector<Override> o  = {Override{"time integration", "time step", exact_string(dt)},
+                                    Override{"time integration",
+                                            "end time",
+                                            exact_string(3 * period)},
+                                    Override{"time integration", "output interval", "0"}};
         o.insert(o.end(), scheme.begin(), scheme.end());
         runs.push_back(run(scene, o, "output/dynamics_benchmark/" + tag + std::to_string(n)));
       }

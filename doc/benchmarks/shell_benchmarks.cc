@@ -11,14 +11,14 @@
 
 #include <deal.II/base/parameter_handler.h>
 
-#include "benchmark_tools.h"
-
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+
+#include "benchmark_tools.h"
 
 using namespace valvefsi;
 using namespace valvefsi::shell;
@@ -84,8 +84,8 @@ namespace
     // integrate from the clamp with curvature kappa0; returns (curvature at the tip, w/L)
     auto integrate = [k](const double kappa0, const int n) {
       double       theta = 0, kappa = kappa0, z = 0;
-      const double h     = 1. / n;
-      auto         f     = [k](const double t, const double c) {
+      const double h = 1. / n;
+      auto         f = [k](const double t, const double c) {
         return std::array<double, 3>{{c, -k * std::cos(t), std::sin(t)}};
       };
       for (int i = 0; i < n; ++i)
@@ -103,7 +103,7 @@ namespace
     double lo = 0, hi = k; // theta'(0) lies in (0, k]
     for (int it = 0; it < 80; ++it)
       {
-        const double mid = 0.5 * (lo + hi);
+        const double mid                           = 0.5 * (lo + hi);
         (integrate(mid, 2000).first > 0 ? hi : lo) = mid;
       }
     return integrate(0.5 * (lo + hi), 20000).second;
@@ -172,10 +172,15 @@ main(int argc, char **argv)
      [](unsigned int n) { return rectangle(n, n / 10); },
      {20, 40, 80},
      {3}},
-    {"cantilever under a tip force, F L^2/EI = 6", "cantilever_tip_force.prm",
-     "elastica w/L (Mattiasson 1981), computed here by shooting", "tip", 2,
-     -0.04 * elastica_tip_deflection(6.), [](unsigned int n) { return rectangle(n, n / 10); },
-     {20, 40, 80}, {3}},
+    {"cantilever under a tip force, F L^2/EI = 6",
+     "cantilever_tip_force.prm",
+     "elastica w/L (Mattiasson 1981), computed here by shooting",
+     "tip",
+     2,
+     -0.04 * elastica_tip_deflection(6.),
+     [](unsigned int n) { return rectangle(n, n / 10); },
+     {20, 40, 80},
+     {3}},
     {"Scordelis-Lo roof (linear regime)",
      "scordelis_lo_roof.prm",
      "0.3006 x 1e-3 (Kirchhoff-Love limit; MacNeal-Harder 0.3024)",

@@ -627,8 +627,7 @@ namespace valvefsi
           s.supports.push_back(sup);
         }
       for (const auto &x : split(prm.get("point supports"), ';'))
-        s.point_supports.push_back(
-          parse_vector(x, (sec + "/boundary conditions/point supports")));
+        s.point_supports.push_back(parse_vector(x, (sec + "/boundary conditions/point supports")));
       const auto prescribed =
         parse_ids(prm.get("prescribed"), (sec + "/boundary conditions/prescribed"));
       if (!prescribed.empty())

@@ -2,7 +2,6 @@
 
 #include <valvefsi/shell/static_solver.h>
 
-
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -177,8 +176,8 @@ namespace valvefsi
                 << std::endl;
           if (!std::isfinite(r))
             return false;
-          const auto &hist        = info.residual_history;
-          const bool  round_off   = it >= 2 && r > 0.3 * hist[it - 1] &&
+          const auto &hist      = info.residual_history;
+          const bool  round_off = it >= 2 && r > 0.3 * hist[it - 1] &&
                                  (r < 1e-6 * force || last_update <= 1e-9 * x.norm());
           if (r <= settings.tolerance * std::max(force, 1e-300) || round_off)
             {

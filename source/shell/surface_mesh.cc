@@ -107,19 +107,19 @@ namespace valvefsi
       };
       for (const auto &[v, g_out] : ghost_of_outgoing)
         {
-          const int        g_in      = ghost_of_incoming.at(v);
-          const int        a         = incoming_neighbour.at(v);
-          const int        n_private = std::max(0, 3 - n_interior[v]);
-          const Stencil    x         = {{v, 1.}};
-          Stencil          d_previous = combine({{a, 1.}}, 1., x, -1.);
-          Stencil          d          = combine({{g_in, 1.}}, 1., x, -1.);
+          const int              g_in       = ghost_of_incoming.at(v);
+          const int              a          = incoming_neighbour.at(v);
+          const int              n_private  = std::max(0, 3 - n_interior[v]);
+          const Stencil          x          = {{v, 1.}};
+          Stencil                d_previous = combine({{a, 1.}}, 1., x, -1.);
+          Stencil                d          = combine({{g_in, 1.}}, 1., x, -1.);
           const std::vector<int> ids = {ghost_boundary_ids[g_in][0], ghost_boundary_ids[g_out][0]};
-          int              previous   = g_in;
+          int                    previous = g_in;
           for (int k = 0; k < n_private; ++k)
             {
               // next direction of a hexagonal lattice: d_{j+1} = d_j - d_{j-1}
-              const Stencil d_next = combine(d, 1., d_previous, -1.);
-              const Stencil q_at   = combine(x, 1., d_next, 1.);
+              const Stencil                       d_next = combine(d, 1., d_previous, -1.);
+              const Stencil                       q_at   = combine(x, 1., d_next, 1.);
               std::vector<std::pair<int, double>> stencil;
               for (const auto &[w, c] : q_at)
                 if (c != 0.)

@@ -252,7 +252,7 @@ namespace valvefsi
         int                          triangle;
         std::vector<int>             vertices;
         std::vector<QuadraturePoint> qp;
-        QuadraturePoint              centroid; // for element_states(): output, strains
+        QuadraturePoint              centroid;     // for element_states(): output, strains
         std::vector<int>             block_offset; // see setup_pattern()
       };
       struct EdgePoint
@@ -293,17 +293,17 @@ namespace valvefsi
       QuadraturePoint
       make_quadrature_point(const Element &e, const ShapeValues &s, double w) const;
 
-      SurfaceMesh                                      mesh;
-      std::shared_ptr<const Material>                  material;
-      ShellSettings                                    settings;
-      std::vector<std::vector<int>>                    v2t;
-      std::vector<Element>                             elements;
-      std::vector<std::vector<int>>                    elements_of_vertex; // support of each
-      std::vector<int>                                 element_triangle;
-      std::vector<EdgePoint>                           edge_points;
+      SurfaceMesh                     mesh;
+      std::shared_ptr<const Material> material;
+      ShellSettings                   settings;
+      std::vector<std::vector<int>>   v2t;
+      std::vector<Element>            elements;
+      std::vector<std::vector<int>>   elements_of_vertex; // support of each
+      std::vector<int>                element_triangle;
+      std::vector<EdgePoint>          edge_points;
       /// Sparsity of the stiffness (all 3 x 3 vertex blocks that an element or edge point
       /// couples), values zero; assemble() fills a copy in place instead of sorting triplets.
-      Eigen::SparseMatrix<double> pattern;
+      Eigen::SparseMatrix<double>                      pattern;
       std::vector<std::vector<std::pair<int, double>>> limit_stencil;
       std::vector<std::pair<int, Eigen::Vector3d>>     point_forces; // dof-vertex, force
       struct PointSupport
@@ -312,8 +312,8 @@ namespace valvefsi
         std::vector<double> weights;
         std::vector<int>    block_offset;
       };
-      std::vector<PointSupport> point_supports;
-      std::vector<std::pair<int, double>>              constraints;
+      std::vector<PointSupport>                                        point_supports;
+      std::vector<std::pair<int, double>>                              constraints;
       std::vector<std::pair<int, std::vector<std::pair<int, double>>>> ghost_constraints;
     };
   } // namespace shell
