@@ -12,8 +12,7 @@
 #include <sstream>
 #include <vector>
 
-#include "tests.h"
-#include <sys/wait.h>
+#include "scene_tools.h"
 
 namespace
 {
@@ -53,22 +52,8 @@ subsection fluid
 end
 )";
 
-  std::string
-  read(const std::string &file)
-  {
-    std::ifstream      in(file);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
-  void
-  replace(std::string &text, const std::string &from, const std::string &to)
-  {
-    const auto pos = text.find(from);
-    VALVEFSI_CHECK(pos != std::string::npos, "no '" << from << "'");
-    text.replace(pos, from.size(), to);
-  }
+  using valvefsi_tests::read;
+  using valvefsi_tests::replace;
 
   int
   run(const std::string &name,
@@ -81,12 +66,9 @@ end
     replace(text, "OUTPUT", output);
     replace(text, "END", end);
     replace(text, "CHECKPOINT", checkpoint);
-    std::ofstream(name + ".prm") << text;
-    const std::string launcher = ranks > 1 ? "mpirun -np " + std::to_string(ranks) + " " : "";
-    const std::string command =
-      launcher + std::string(VALVEFSI_EXECUTABLE) + " " + name + ".prm > " + name + ".log 2>&1";
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return valvefsi_tests::run_scene(name,
+                                     text,
+                                     ranks > 1 ? "mpirun -np " + std::to_string(ranks) + " " : "");
   }
 
   /// Time stamps of the frames of a .pvd series (-1 for a listed file that does not exist).

@@ -11,36 +11,17 @@
 #include <sstream>
 #include <vector>
 
-#include "tests.h"
-#include <sys/wait.h>
+#include "scene_tools.h"
 
 namespace
 {
-  std::string
-  read(const std::string &file)
-  {
-    std::ifstream      in(file);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
-  void
-  replace(std::string &text, const std::string &from, const std::string &to)
-  {
-    const auto pos = text.find(from);
-    VALVEFSI_CHECK(pos != std::string::npos, "the scene has no line '" << from << "'");
-    text.replace(pos, from.size(), to);
-  }
+  using valvefsi_tests::read;
+  using valvefsi_tests::replace;
 
   int
   run(const std::string &scene, const std::string &text)
   {
-    std::ofstream(scene + ".prm") << text;
-    const std::string command =
-      std::string(VALVEFSI_EXECUTABLE) + " " + scene + ".prm > " + scene + ".log 2>&1";
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return valvefsi_tests::run_scene(scene, text);
   }
 
   /// The data rows of monitor.csv from time t on.

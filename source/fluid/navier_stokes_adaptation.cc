@@ -85,21 +85,33 @@ namespace valvefsi
 
       setup_dofs();
       // the constraints of setup_dofs are those of t^n: right for the transferred fields
+      set_time_levels([&](std::vector<TrilinosWrappers::MPI::Vector *> &u,
+                          std::vector<TrilinosWrappers::MPI::Vector *> &p) {
+        transfer_u.interpolate(u);
+        transfer_p.interpolate(p);
+        for (auto *v : u)
+          constraints_u.distribute(*v);
+        // phi with the hanging-node/periodic constraints only: the pinned DoF of a
+        // pure-Neumann pressure moves with the mesh, and forcing the transferred increment to
+        // zero there would put a spike into the next pressure predictors
+        for (auto *q : p)
+          constraints_p.distribute(*q);
+      });
+    }
+
+    template <int dim>
+    void
+    NavierStokes<dim>::set_time_levels(
+      const std::function<void(std::vector<TrilinosWrappers::MPI::Vector *> &,
+                               std::vector<TrilinosWrappers::MPI::Vector *> &)> &fill)
+    {
       TrilinosWrappers::MPI::Vector u0(owned_u, communicator), u1(owned_u, communicator),
         u2(owned_u, communicator);
       TrilinosWrappers::MPI::Vector q0(owned_p, communicator), q1(owned_p, communicator),
         q2(owned_p, communicator);
       std::vector<TrilinosWrappers::MPI::Vector *> out_u = {&u0, &u1, &u2};
       std::vector<TrilinosWrappers::MPI::Vector *> out_p = {&q0, &q1, &q2};
-      transfer_u.interpolate(out_u);
-      transfer_p.interpolate(out_p);
-      for (auto *v : out_u)
-        constraints_u.distribute(*v);
-      // phi with the hanging-node/periodic constraints only: the pinned DoF of a pure-Neumann
-      // pressure moves with the mesh, and forcing the transferred increment to zero there
-      // would put a spike into the next pressure predictors
-      for (auto *q : {&q0, &q1, &q2})
-        constraints_p.distribute(*q);
+      fill(out_u, out_p);
       u_n     = u0;
       u_nm1   = u1;
       u_nm2   = u2;
@@ -224,20 +236,11 @@ namespace valvefsi
 
       parallel::distributed::SolutionTransfer<dim, TrilinosWrappers::MPI::Vector> transfer_u(dof_u),
         transfer_p(dof_p);
-      TrilinosWrappers::MPI::Vector u0(owned_u, communicator), u1(owned_u, communicator),
-        u2(owned_u, communicator);
-      TrilinosWrappers::MPI::Vector q0(owned_p, communicator), q1(owned_p, communicator),
-        q2(owned_p, communicator);
-      std::vector<TrilinosWrappers::MPI::Vector *> out_u = {&u0, &u1, &u2};
-      std::vector<TrilinosWrappers::MPI::Vector *> out_p = {&q0, &q1, &q2};
-      transfer_u.deserialize(out_u);
-      transfer_p.deserialize(out_p);
-      u_n     = u0;
-      u_nm1   = u1;
-      u_nm2   = u2;
-      p_n     = q0;
-      phi_n   = q1;
-      phi_nm1 = q2;
+      set_time_levels([&](std::vector<TrilinosWrappers::MPI::Vector *> &u,
+                          std::vector<TrilinosWrappers::MPI::Vector *> &p) {
+        transfer_u.deserialize(u);
+        transfer_p.deserialize(p);
+      });
 
       // setup_dofs() started a new preconditioner count; the saved one decides when the
       // reused ilu/amg would have been rebuilt (the first step rebuilds it in any case)
@@ -245,9 +248,12 @@ namespace valvefsi
       check_finite(u_n, p_n, step, current_time);
     }
 
-#define VALVEFSI_INSTANTIATE(dim)                                              \
-  template void NavierStokes<dim>::adapt_mesh();                               \
-  template void NavierStokes<dim>::save_checkpoint(const std::string &) const; \
+#define VALVEFSI_INSTANTIATE(dim)                                                 \
+  template void NavierStokes<dim>::adapt_mesh();                                  \
+  template void NavierStokes<dim>::set_time_levels(                               \
+    const std::function<void(std::vector<TrilinosWrappers::MPI::Vector *> &,      \
+                             std::vector<TrilinosWrappers::MPI::Vector *> &)> &); \
+  template void NavierStokes<dim>::save_checkpoint(const std::string &) const;    \
   template void NavierStokes<dim>::load_checkpoint(const std::string &);
     VALVEFSI_INSTANTIATE(2)
     VALVEFSI_INSTANTIATE(3)

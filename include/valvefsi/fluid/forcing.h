@@ -33,6 +33,8 @@ namespace valvefsi
      * in kinematic form (divided by the density): a force density g (N/m^3) enters as g / rho.
      * A term adds its cell or point contributions through solver.velocity_constraints()
      * (distribute_local_to_global), so that hanging nodes and Dirichlet rows stay consistent;
+     * matrix entries go in together with the right-hand side (the five-argument form, with a
+     * zero local vector if need be), so that inhomogeneous Dirichlet values are accounted for;
      * entries must lie in the cell-coupling sparsity of the velocity DoFs (any coupling within
      * one cell does). The solver compresses matrix and vector after all terms have added.
      * Terms that add to the matrix should keep it symmetric where they can, so that the

@@ -23,6 +23,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -274,6 +275,12 @@ namespace valvefsi
       make_coarse_grid();
       void
       setup_dofs();
+      /// Sets u^n, u^{n-1}, u^{n-2} and p^n, phi^n, phi^{n-1} from distributed vectors that
+      /// @p fill writes (mesh transfer, checkpoint).
+      void
+      set_time_levels(
+        const std::function<void(std::vector<dealii::TrilinosWrappers::MPI::Vector *> &,
+                                 std::vector<dealii::TrilinosWrappers::MPI::Vector *> &)> &fill);
       void
       make_velocity_constraints(double t, dealii::AffineConstraints<double> &c) const;
       void

@@ -20,6 +20,17 @@ namespace valvefsi
 {
   namespace fluid
   {
+    /// A point of the parameters (a list of dim coordinates).
+    template <int dim>
+    dealii::Point<dim>
+    to_point(const std::vector<double> &x)
+    {
+      dealii::Point<dim> p;
+      for (unsigned int d = 0; d < dim; ++d)
+        p[d] = x[d];
+      return p;
+    }
+
     template <int dim>
     class Postprocessor
     {
@@ -68,6 +79,28 @@ namespace valvefsi
       virtual void
       load(std::istream &)
       {}
+    };
+
+    /// A postprocessor whose columns are integrals of the shared cell loop (FlowQuantities).
+    template <int dim>
+    class FlowQuantitiesPostprocessor : public Postprocessor<dim>
+    {
+    public:
+      bool
+      needs_flow_quantities() const override
+      {
+        return true;
+      }
+      void
+      execute(const NavierStokes<dim> &,
+              const FlowQuantities<dim> &q,
+              std::vector<double>       &row) override
+      {
+        add_values(q, row);
+      }
+      /// Appends the values of columns() computed from @p q.
+      virtual void
+      add_values(const FlowQuantities<dim> &q, std::vector<double> &row) const = 0;
     };
 
     /**

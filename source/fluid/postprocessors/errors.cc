@@ -7,7 +7,7 @@ namespace valvefsi
   namespace fluid
   {
     template <int dim>
-    class ErrorsPostprocessor : public Postprocessor<dim>
+    class ErrorsPostprocessor : public FlowQuantitiesPostprocessor<dim>
     {
     public:
       explicit ErrorsPostprocessor(const FluidParameters &p)
@@ -29,15 +29,8 @@ namespace valvefsi
           c.push_back("pressure_error");
         return c;
       }
-      bool
-      needs_flow_quantities() const override
-      {
-        return true;
-      }
       void
-      execute(const NavierStokes<dim> &,
-              const FlowQuantities<dim> &q,
-              std::vector<double>       &row) override
+      add_values(const FlowQuantities<dim> &q, std::vector<double> &row) const override
       {
         if (with_velocity)
           {

@@ -7,7 +7,7 @@ namespace valvefsi
   namespace fluid
   {
     template <int dim>
-    class FlowStatisticsPostprocessor : public Postprocessor<dim>
+    class FlowStatisticsPostprocessor : public FlowQuantitiesPostprocessor<dim>
     {
     public:
       explicit FlowStatisticsPostprocessor(const FluidParameters &) {}
@@ -21,15 +21,8 @@ namespace valvefsi
       {
         return {"kinetic_energy", "enstrophy", "divergence_l2", "max_cfl"};
       }
-      bool
-      needs_flow_quantities() const override
-      {
-        return true;
-      }
       void
-      execute(const NavierStokes<dim> &,
-              const FlowQuantities<dim> &q,
-              std::vector<double>       &row) override
+      add_values(const FlowQuantities<dim> &q, std::vector<double> &row) const override
       {
         row.push_back(q.kinetic_energy);
         row.push_back(q.enstrophy);

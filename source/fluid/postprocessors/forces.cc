@@ -7,7 +7,7 @@ namespace valvefsi
   namespace fluid
   {
     template <int dim>
-    class ForcesPostprocessor : public Postprocessor<dim>
+    class ForcesPostprocessor : public FlowQuantitiesPostprocessor<dim>
     {
     public:
       explicit ForcesPostprocessor(const FluidParameters &p)
@@ -30,15 +30,8 @@ namespace valvefsi
         c.push_back("c_L");
         return c;
       }
-      bool
-      needs_flow_quantities() const override
-      {
-        return true;
-      }
       void
-      execute(const NavierStokes<dim> &,
-              const FlowQuantities<dim> &q,
-              std::vector<double>       &row) override
+      add_values(const FlowQuantities<dim> &q, std::vector<double> &row) const override
       {
         for (unsigned int d = 0; d < dim; ++d)
           row.push_back(q.force[d]);

@@ -64,7 +64,7 @@ namespace valvefsi
       {
         for (const auto &line : lines)
           {
-            const auto                      a = to_point(line.a), b = to_point(line.b);
+            const auto                      a = to_point<dim>(line.a), b = to_point<dim>(line.b);
             std::vector<dealii::Point<dim>> points;
             for (unsigned int i = 0; i < line.n_points; ++i)
               points.push_back(a + (double(i) / (line.n_points - 1)) * (b - a));
@@ -101,15 +101,6 @@ namespace valvefsi
         std::vector<double>             values;
       };
 
-      static dealii::Point<dim>
-      to_point(const std::vector<double> &x)
-      {
-        dealii::Point<dim> p;
-        for (unsigned int d = 0; d < dim; ++d)
-          p[d] = x[d];
-        return p;
-      }
-
       Reference
       load_reference(const MonitorParameters::ProfileReference &r) const
       {
@@ -129,7 +120,7 @@ namespace valvefsi
                            std::string(dim == 3 ? " or z" : "") + " (got '" + axis_name + "')");
         const auto line =
           std::find_if(lines.begin(), lines.end(), [&](const auto &l) { return l.name == r.line; });
-        const auto a = to_point(line->a), b = to_point(line->b);
+        const auto a = to_point<dim>(line->a), b = to_point<dim>(line->b);
         if (std::abs(b[axis] - a[axis]) < 1e-14)
           throw InputError("parameter '" + key + "': line '" + r.line +
                            "' does not advance along " + axis_name);

@@ -13,9 +13,9 @@ namespace valvefsi
       explicit PointValuesPostprocessor(const FluidParameters &p)
       {
         for (const auto &x : p.monitors.pressure_points)
-          pressure_points.emplace_back(to_point(x));
+          pressure_points.emplace_back(to_point<dim>(x));
         for (const auto &x : p.monitors.velocity_points)
-          velocity_points.emplace_back(to_point(x));
+          velocity_points.emplace_back(to_point<dim>(x));
       }
       static bool
       implied(const FluidParameters &p)
@@ -51,14 +51,6 @@ namespace valvefsi
       }
 
     private:
-      static dealii::Point<dim>
-      to_point(const std::vector<double> &x)
-      {
-        dealii::Point<dim> p;
-        for (unsigned int d = 0; d < dim; ++d)
-          p[d] = x[d];
-        return p;
-      }
       std::vector<dealii::Point<dim>> pressure_points, velocity_points;
     };
 

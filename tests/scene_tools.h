@@ -1,0 +1,47 @@
+// Shared by the tests that run the valvefsi executable on scenes they write (restarts, bad
+// input): read a file, replace a line of a scene text, run a scene and return its exit status.
+#ifndef valvefsi_tests_scene_tools_h
+#define valvefsi_tests_scene_tools_h
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "tests.h"
+#include <sys/wait.h>
+
+namespace valvefsi_tests
+{
+  inline std::string
+  read(const std::string &file)
+  {
+    std::ifstream      in(file);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  /// Replaces the first @p from in @p text; the test fails if there is none.
+  inline void
+  replace(std::string &text, const std::string &from, const std::string &to)
+  {
+    const auto pos = text.find(from);
+    VALVEFSI_CHECK(pos != std::string::npos, "the scene has no '" << from << "'");
+    text.replace(pos, from.size(), to);
+  }
+
+  /// Writes @p text to <name>.prm, runs the executable on it (screen output into <name>.log),
+  /// with @p launcher in front (e.g. "mpirun -np 2 "), and returns the exit status.
+  inline int
+  run_scene(const std::string &name, const std::string &text, const std::string &launcher = "")
+  {
+    std::ofstream(name + ".prm") << text;
+    const std::string command =
+      launcher + std::string(VALVEFSI_EXECUTABLE) + " " + name + ".prm > " + name + ".log 2>&1";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+} // namespace valvefsi_tests
+
+#endif
