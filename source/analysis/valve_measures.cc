@@ -2,9 +2,12 @@
 #include <valvefsi/contact/detection.h>
 #include <valvefsi/shell/newmark.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <set>
 
@@ -44,6 +47,65 @@ namespace valvefsi
       return r;
     }
 
+    namespace
+    {
+      /**
+       * For every node of @p nodes the distance to the nearest triangle of another part
+       * (body of @p set), by the contact detection with a search distance r that doubles
+       * until it exceeds twice the distance found: every triangle within r is tested exactly,
+       * so a distance d <= r / 2 is the minimum over all triangles (with a margin of r / 2
+       * for the rounding of the bounding-sphere and cell tests). Once r exceeds twice the
+       * diameter of the set all triangles are within r / 2; a node without any triangle of
+       * another part keeps the largest double, as the brute force over all triangles did.
+       * The distance of a pair is computed by the same closest_point_on_triangle() call and
+       * the minimum does not depend on the order of the pairs, so the result is that of the
+       * brute-force loop bit for bit.
+       */
+      std::vector<double>
+      nearest_other_part(const contact::SurfaceSet &set, const std::vector<int> &nodes)
+      {
+        std::vector<double> best(nodes.size(), std::numeric_limits<double>::max());
+        if (nodes.empty() || set.triangles.empty())
+          return best;
+        Eigen::AlignedBox3d box;
+        for (const auto &x : set.x)
+          box.extend(x);
+        const double diameter = box.diagonal().norm();
+        // a start at the mean edge length: closed valves find their gaps in the first round
+        double r = 0.;
+        for (const auto &t : set.triangles)
+          r += (set.x[t[1]] - set.x[t[0]]).norm();
+        r = std::max(r / set.triangles.size(), 1e-12 * diameter);
+        std::vector<int>            pending(nodes.size());
+        std::map<int, unsigned int> position; // node of the set -> index in nodes
+        for (unsigned int i = 0; i < nodes.size(); ++i)
+          position[nodes[i]] = i;
+        std::iota(pending.begin(), pending.end(), 0);
+        while (!pending.empty())
+          {
+            std::vector<int> query;
+            for (const int i : pending)
+              query.push_back(nodes[i]);
+            for (const auto &c : contact::find_contacts(set, r, false, nullptr, &query))
+              {
+                double &b = best[position.at(c.node)];
+                b         = std::min(b, c.gap);
+              }
+            const bool       all_within = r >= 2. * diameter;
+            std::vector<int> next;
+            for (const int i : pending)
+              if (!(best[i] <= 0.5 * r) && !all_within)
+                {
+                  best[i] = std::numeric_limits<double>::max();
+                  next.push_back(i);
+                }
+            pending.swap(next);
+            r *= 2.;
+          }
+        return best;
+      }
+    } // namespace
+
     std::array<double, 5>
     free_edge_gaps(const std::vector<const shell::ShellModel *> &models,
                    const shell::NewmarkSolver                   &solver,
@@ -52,15 +114,12 @@ namespace valvefsi
                    const bool                                    limit_surface_contact,
                    const double                                  touch)
     {
-      // all physical triangles with their connected part, current positions
-      struct Tri
-      {
-        Eigen::Vector3d x[3];
-        int             part;
-      };
-      std::vector<Tri>                             tris;
-      std::vector<std::pair<Eigen::Vector3d, int>> nodes; // free-edge node, part
-      int                                          part_offset = 0;
+      // all physical triangles with their connected part (numbered 0, 1, ... over all
+      // bodies), at their current positions, as one surface set of the contact detection
+      contact::SurfaceSet set;
+      std::vector<int>    nodes; // free-edge nodes (indices of the set)
+      std::map<long, int> part_number;
+      long                part_offset = 0;
       for (unsigned int b = 0; b < models.size(); ++b)
         {
           const auto           &mesh = models[b]->get_mesh();
@@ -75,71 +134,66 @@ namespace valvefsi
             if (mesh.ghost_triangle.empty() || !mesh.ghost_triangle[t])
               for (int k = 1; k < 3; ++k)
                 parent[find(mesh.triangles[t][k])] = find(mesh.triangles[t][0]);
+          const auto part = [&](const int v) {
+            return part_number.emplace(part_offset + find(v), int(part_number.size()))
+              .first->second;
+          };
           // on the surface where the contact acts: control vertices or their limit points
           // (each vertex once: a limit point is a stencil sum, and vertices share triangles)
-          std::vector<Eigen::Vector3d> position(mesh.n_vertices());
-          std::vector<char>            known(mesh.n_vertices(), 0);
-          auto                         x = [&](int v) -> const Eigen::Vector3d                         &{
-            if (!known[v])
+          std::vector<int> index(mesh.n_vertices(), -1);
+          const auto       node = [&](const int v) {
+            if (index[v] < 0)
               {
-                position[v] = limit_surface_contact
-                                                        ? models[b]->limit_point(v, ub)
-                                                        : Eigen::Vector3d(mesh.vertices[v] + ub.segment<3>(3 * v));
-                known[v]    = 1;
+                index[v] = int(set.x.size());
+                set.x.push_back(limit_surface_contact
+                                  ? models[b]->limit_point(v, ub)
+                                  : Eigen::Vector3d(mesh.vertices[v] + ub.segment<3>(3 * v)));
+                set.node_body.push_back(part(v));
               }
-            return position[v];
+            return index[v];
           };
           for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
             if (mesh.ghost_triangle.empty() || !mesh.ghost_triangle[t])
-              tris.push_back(
-                {{x(mesh.triangles[t][0]), x(mesh.triangles[t][1]), x(mesh.triangles[t][2])},
-                 part_offset + find(mesh.triangles[t][0])});
+              {
+                const auto &tri = mesh.triangles[t];
+                set.triangles.push_back({{node(tri[0]), node(tri[1]), node(tri[2])}});
+                set.triangle_body.push_back(part(tri[0]));
+              }
           std::set<int> edge_nodes;
           for (const auto &e : mesh.boundary_edges)
             if (e.boundary_id == free_edge_id)
               edge_nodes.insert({e.a, e.b});
           for (const int v : edge_nodes)
-            nodes.emplace_back(x(v), part_offset + find(v));
+            nodes.push_back(node(v));
           part_offset += mesh.n_vertices();
         }
-      std::vector<double> gaps;
-      for (const auto &[p, part] : nodes)
-        {
-          double best = std::numeric_limits<double>::max();
-          for (const auto &t : tris)
-            if (t.part != part)
-              {
-                double xi, eta;
-                best = std::min(
-                  best,
-                  (p - closest_point_on_triangle(p, t.x[0], t.x[1], t.x[2], xi, eta)).norm());
-              }
-          gaps.push_back(best);
-        }
+      const std::vector<double> gaps = nearest_other_part(set, nodes);
       if (gaps.empty())
         return {{0., 0., 0., 0., 0.}};
       std::vector<double> openings(gaps.size());
       for (unsigned int i = 0; i < nodes.size(); ++i)
         {
-          double       nearest = std::numeric_limits<double>::max();
-          unsigned int other   = i;
+          const Eigen::Vector3d &xi      = set.x[nodes[i]];
+          double                 nearest = std::numeric_limits<double>::max();
+          unsigned int           other   = i;
           for (unsigned int j = 0; j < nodes.size(); ++j)
-            if (nodes[j].second != nodes[i].second &&
-                (nodes[j].first - nodes[i].first).squaredNorm() < nearest)
+            if (set.node_body[nodes[j]] != set.node_body[nodes[i]] &&
+                (set.x[nodes[j]] - xi).squaredNorm() < nearest)
               {
-                nearest = (nodes[j].first - nodes[i].first).squaredNorm();
+                nearest = (set.x[nodes[j]] - xi).squaredNorm();
                 other   = j;
               }
           openings[i] = std::min(gaps[i], gaps[other]);
         }
-      std::sort(gaps.begin(), gaps.end());
+      std::vector<double> sorted = gaps;
+      std::sort(sorted.begin(), sorted.end());
       std::sort(openings.begin(), openings.end());
       const double within =
-        std::count_if(gaps.begin(), gaps.end(), [&](double g) { return g <= touch; }) /
-        double(gaps.size());
+        std::count_if(sorted.begin(), sorted.end(), [&](double g) { return g <= touch; }) /
+        double(sorted.size());
       return {{within,
-               gaps[gaps.size() / 2],
-               gaps.back(),
+               sorted[sorted.size() / 2],
+               sorted.back(),
                openings[openings.size() / 2],
                openings.back()}};
     }

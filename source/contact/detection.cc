@@ -169,10 +169,11 @@ namespace valvefsi
     } // namespace
 
     std::vector<Candidate>
-    find_contacts(const SurfaceSet    &s,
-                  const double         search_distance,
-                  const bool           self_contact,
-                  DetectionStatistics *statistics)
+    find_contacts(const SurfaceSet       &s,
+                  const double            search_distance,
+                  const bool              self_contact,
+                  DetectionStatistics    *statistics,
+                  const std::vector<int> *query_nodes)
     {
       DetectionStatistics    stats;
       std::vector<Candidate> out;
@@ -259,8 +260,11 @@ namespace valvefsi
             box.max().array() += search_distance;
           }
 
-      for (int node = 0; node < static_cast<int>(s.x.size()); ++node)
+      const int n_queries =
+        query_nodes ? static_cast<int>(query_nodes->size()) : static_cast<int>(s.x.size());
+      for (int q = 0; q < n_queries; ++q)
         {
+          const int node = query_nodes ? (*query_nodes)[q] : q;
           if (!self_contact)
             {
               bool near_other = false;

@@ -61,13 +61,15 @@ namespace valvefsi
      * enlarged sphere diameter) that the sphere's box overlaps; a node is tested only against
      * the triangles of its own cell, first by the sphere, then exactly. Without self-contact a
      * node outside the bounding boxes (enlarged by the search distance) of all other bodies is
-     * skipped before the cell lookup. The result is sorted by (node, triangle).
+     * skipped before the cell lookup. The result is sorted by (node, triangle). With
+     * @p query_nodes only these nodes are tested (all triangles take part).
      */
     std::vector<Candidate>
-    find_contacts(const SurfaceSet    &s,
-                  double               search_distance,
-                  bool                 self_contact,
-                  DetectionStatistics *statistics = nullptr);
+    find_contacts(const SurfaceSet       &s,
+                  double                  search_distance,
+                  bool                    self_contact,
+                  DetectionStatistics    *statistics  = nullptr,
+                  const std::vector<int> *query_nodes = nullptr);
 
     /// The same pairs by testing every node against every triangle (for tests and benchmarks).
     std::vector<Candidate>
