@@ -6,7 +6,7 @@
 #include <valvefsi/core/output.h>
 #include <valvefsi/core/problem.h>
 
-#include <valvefsi/analysis/valve_measures.h>
+#include <valvefsi/analysis/shell_postprocessor.h>
 #include <valvefsi/contact/contact_bodies.h>
 #include <valvefsi/problems/shell_dynamics.h>
 #include <valvefsi/shell/shell_dynamics.h>
@@ -145,24 +145,39 @@ namespace valvefsi
                                                      keep_until));
         }
       unsigned int n_written = 0, frame = 0;
-      // region strains of tagged meshes (the valve) at every surface output
-      std::unique_ptr<CsvMonitor> region_csv;
-      for (const auto &m : models)
-        if (!m->get_mesh().triangle_tag.empty() && !region_csv)
-          region_csv = std::make_unique<CsvMonitor>(context.output_directory + "/regions.csv",
-                                                    std::vector<std::string>{"time",
-                                                                             "load_factor",
-                                                                             "body",
-                                                                             "region",
-                                                                             "major_strain",
-                                                                             "minor_strain",
-                                                                             "area"},
-                                                    keep_until);
+
+      // the postprocessors of 'time integration/postprocessors/list'
+      analysis::ShellPostprocessorSetup setup;
+      setup.models = body_models();
+      for (const auto &sc : scenes)
+        setup.body_names.push_back(sc.name);
+      for (const auto &m : monitors)
+        setup.monitor_points.push_back({m.body, m.name, m.vertex});
+      setup.has_contact      = response != nullptr;
+      setup.free_edge_id     = contact_setup.free_edge_id;
+      setup.limit_surface    = contact_setup.limit_surface;
+      setup.touch_distance   = response ? contact_settings.touch_distance : 0.;
+      setup.min_thickness    = min_thickness;
+      setup.output_directory = context.output_directory;
+      setup.keep_until       = keep_until;
+      const auto postprocessors =
+        analysis::ShellPostprocessorRegistry::instance().create(postprocessor_list,
+                                                                setup,
+                                                                postprocessor_key);
+      // the contact statistics of the last step and the deepest penetrations so far
+      ContactStatistics stats;
+      double            max_pen_after = 0., max_pen_before = 0.;
+      auto              pp_state = [&](const shell::EnergyAccount *e) {
+        return analysis::ShellPostprocessorState{dynamics,
+                                                 load_curve(dynamics.time()),
+                                                 e,
+                                                 response ? &stats : nullptr,
+                                                 max_pen_before,
+                                                 max_pen_after};
+      };
       auto write_surfaces = [&](const double time) {
-        if (region_csv)
-          for (const auto &[key, x] : analysis::region_strains(body_models(), solver, s.u))
-            region_csv->add_row(
-              {time, load_curve(time), double(key.first), double(key.second), x[0], x[1], x[2]});
+        for (const auto &p : postprocessors)
+          p.second->write_files(pp_state(nullptr));
         for (unsigned int b = 0; b < models.size(); ++b)
           {
             std::ostringstream name;
@@ -176,31 +191,20 @@ namespace valvefsi
       };
 
       std::vector<std::string> columns = {"time", "step", "newton_iterations", "load_factor"};
-      for (const auto &m : monitors)
-        for (const char *c : {"_ux", "_uy", "_uz"})
-          columns.push_back(m.name + c);
-      for (const char *c :
-           {"kinetic", "strain", "external_work", "damping_work", "contact_energy", "total"})
-        columns.push_back(c);
-      if (response)
-        for (const char *c : {"contact_candidates",
-                              "active_contacts",
-                              "predicted_impacts",
-                              "corrected_nodes",
-                              "coaptation_area",
-                              "contact_area_current",
-                              "max_penetration",
-                              "max_penetration_after",
-                              "contact_work"})
+      for (const auto &p : postprocessors)
+        for (const auto &c : p.second->columns())
           columns.push_back(c);
-      if (contact_setup.free_edge_id >= 0)
-        for (const char *c : {"free_edge_touching_fraction",
-                              "free_edge_median_gap",
-                              "free_edge_max_gap",
-                              "free_edge_median_opening",
-                              "free_edge_max_opening"})
-          columns.push_back(c);
+      require_columns(value_checks, columns, "time integration/checks/values");
       CsvMonitor csv(context.output_directory + "/monitor.csv", columns, keep_until);
+      // the rows for the checks of 'values': those kept by a restart, then those written
+      MonitorHistory history;
+      if (!value_checks.empty() && csv.n_kept() > 0)
+        {
+          const auto table = read_csv_table(context.output_directory + "/monitor.csv");
+          for (const auto &c : columns)
+            if (table.count(c))
+              history[c] = table.at(c);
+        }
       if (!restart_file.empty())
         {
           if (csv.n_kept() > 0 || (!pvds.empty() && pvds[0]->n_kept() > 0))
@@ -211,16 +215,10 @@ namespace valvefsi
             out << "  note: monitor.csv had other columns; moved to " << csv.moved_to()
                 << std::endl;
         }
-      const double          touch     = response ? contact_settings.touch_distance : 0.;
-      std::array<double, 5> last_gaps = {{0., 0., 0., 0., 0.}};
-
       double       E0    = solver.kinetic_energy(s.v) + solver.strain_energy(s.u);
       double       E_ref = std::abs(E0), max_drift = 0., max_kinetic = 0., kinetic = 0.;
-      double       max_pen_after = 0., max_pen_before = 0.;
-      unsigned int total_newton = 0;
-      // the contact statistics of the last step and the deepest penetrations so far
-      ContactStatistics stats;
-      auto              take_contact_statistics = [&]() {
+      unsigned int total_newton            = 0;
+      auto         take_contact_statistics = [&]() {
         if (!response)
           return;
         stats          = response->statistics();
@@ -254,7 +252,14 @@ namespace valvefsi
               CheckpointWriter pw(part);
               response->save(pw);
             }
-          w << part.str() << checkpoint_end_tag;
+          w << part.str() << std::uint64_t(postprocessors.size());
+          for (const auto &p : postprocessors)
+            {
+              std::ostringstream state;
+              p.second->save(state);
+              w << p.first << state.str();
+            }
+          w << checkpoint_end_tag;
           if (!f)
             throw std::runtime_error("cannot write the checkpoint " + file + ".part");
         }
@@ -298,6 +303,20 @@ namespace valvefsi
                 << "' (the sides of watched pairs are kept, the rest of the response's state "
                    "starts afresh)"
                 << std::endl;
+          // the states of the postprocessors by name (one not in the checkpoint starts afresh)
+          std::uint64_t n_postprocessors = 0;
+          r >> n_postprocessors;
+          for (std::uint64_t i = 0; i < n_postprocessors; ++i)
+            {
+              std::string pp_name, state;
+              r >> pp_name >> state;
+              for (const auto &p : postprocessors)
+                if (p.first == pp_name)
+                  {
+                    std::istringstream in(state);
+                    p.second->load(in);
+                  }
+            }
           r >> tag;
           if (tag != checkpoint_end_tag)
             throw InputError("time integration/restart file: '" + restart_file +
@@ -333,44 +352,22 @@ namespace valvefsi
                                    double(dynamics.step_number()),
                                    double(iterations),
                                    load_curve(t)};
-        for (const auto &m : monitors)
-          {
-            const Eigen::VectorXd ub = solver.body_part(s.u, m.body);
-            const Eigen::Vector3d d  = models[m.body]->limit_point(m.vertex, ub) -
-                                      models[m.body]->limit_point(m.vertex, Eigen::VectorXd());
-            row.insert(row.end(), {d[0], d[1], d[2]});
-          }
+        // the running energy sums of the checks, then the postprocessors' columns
         const shell::EnergyAccount e = dynamics.energy();
         kinetic                      = e.kinetic;
-        const double total           = e.total();
         max_kinetic                  = std::max(max_kinetic, kinetic);
         E_ref                        = std::max({E_ref, kinetic, e.strain});
-        max_drift                    = std::max(max_drift, std::abs(total - E0));
-        row.insert(row.end(),
-                   {kinetic, e.strain, e.external_work, e.damping_work, e.stored, total});
-        if (response)
-          row.insert(row.end(),
-                     {double(stats.candidates),
-                      double(stats.active),
-                      double(stats.predicted),
-                      double(stats.corrected),
-                      stats.area,
-                      stats.area_current,
-                      stats.max_penetration,
-                      stats.max_penetration_after,
-                      e.coupling_work});
-        if (contact_setup.free_edge_id >= 0)
-          {
-            last_gaps = analysis::free_edge_gaps(body_models(),
-                                                 solver,
-                                                 s.u,
-                                                 contact_setup.free_edge_id,
-                                                 contact_setup.limit_surface,
-                                                 touch);
-            row.insert(row.end(), last_gaps.begin(), last_gaps.end());
-          }
+        max_drift                    = std::max(max_drift, std::abs(e.total() - E0));
+        const auto state             = pp_state(&e);
+        for (const auto &p : postprocessors)
+          p.second->execute(state, row);
         if (write)
-          csv.add_row(row);
+          {
+            csv.add_row(row);
+            if (!value_checks.empty())
+              for (unsigned int i = 0; i < columns.size(); ++i)
+                history[columns[i]].push_back(row[i]);
+          }
         return row;
       };
       // exact-solution checks sample every step
@@ -506,41 +503,13 @@ namespace valvefsi
             << " (tolerance " << c.tolerance << ") " << (e <= c.tolerance ? "ok" : "FAILED");
           report(l.str(), e <= c.tolerance);
         }
-      if (response)
-        {
-          std::ostringstream l;
-          l << "contact: final active nodes " << stats.active << ", coaptation area "
-            << std::setprecision(6) << stats.area;
-          for (unsigned int b = 0; b < models.size(); ++b)
-            l << ", " << scenes[b].name << " "
-              << (stats.body_area.size() > b ? stats.body_area[b] : 0.);
-          l << " (reference); deformed " << stats.area_current;
-          l << "; deepest penetration before the response " << std::setprecision(3)
-            << max_pen_before / min_thickness << ", after it " << max_pen_after / min_thickness
-            << " of the thickness";
-          report(l.str(), true);
-        }
       {
-        const auto  regions  = analysis::region_strains(body_models(), solver, s.u);
-        const char *names[4] = {"", "commissure (attachment)", "central free edge", "belly"};
-        for (const auto &[key, x] : regions)
-          {
-            std::ostringstream l;
-            l << "region " << scenes[key.first].name << " " << key.second << " ("
-              << (key.second < 4 ? names[key.second] : "") << "): mean major strain "
-              << std::setprecision(4) << x[0] << ", minor " << x[1] << ", area " << x[2];
-            report(l.str(), true);
-          }
+        const shell::EnergyAccount e     = dynamics.energy();
+        const auto                 state = pp_state(&e);
+        for (const auto &p : postprocessors)
+          for (const std::string &line : p.second->summary(state))
+            report(line, true);
       }
-      if (contact_setup.free_edge_id >= 0)
-        {
-          std::ostringstream l;
-          l << "free edges: " << std::setprecision(3) << 100. * last_gaps[0]
-            << " % of the nodes within the touch distance, median gap " << last_gaps[1]
-            << ", max gap " << last_gaps[2] << "; opening (through-gap) median " << last_gaps[3]
-            << ", max " << last_gaps[4];
-          report(l.str(), true);
-        }
       if (area_expected >= 0.)
         {
           const double       area = area_deformed ? stats.area_current : stats.area;
@@ -568,6 +537,16 @@ namespace valvefsi
             << " of its maximum (bound " << rest_tolerance << ") "
             << (r <= rest_tolerance ? "ok" : "FAILED");
           report(l.str(), r <= rest_tolerance);
+        }
+      if (!value_checks.empty())
+        {
+          std::ostringstream lines;
+          for (const auto &f : report_checks(value_checks, history, value_check_start, 1., lines))
+            failures.push_back("check " + f + " FAILED");
+          out << lines.str();
+          std::istringstream in(lines.str());
+          for (std::string line; std::getline(in, line);)
+            summary << line.substr(line.find_first_not_of(' ')) << "\n";
         }
       if (!context.test_mode)
         {

@@ -1,12 +1,14 @@
 // Parameters of the problem "shell dynamics": `subsection time integration` (the bodies, the
 // scheme and its step control, outputs, checkpoints, checks). The shells and the contact declare
 // their own subsections.
+#include <valvefsi/core/checks.h>
 #include <valvefsi/core/csv.h>
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/expression.h>
 #include <valvefsi/core/parameters.h>
 #include <valvefsi/core/problem.h>
 
+#include <valvefsi/analysis/shell_postprocessor.h>
 #include <valvefsi/problems/shell_dynamics.h>
 
 #include <deal.II/base/function_parser.h>
@@ -130,7 +132,32 @@ namespace valvefsi
                           "numbers continue, later ones are replaced; the penetration and energy "
                           "checks include the maxima carried in the checkpoint, the exact "
                           "displacement check covers the restarted part only.");
+        prm.enter_subsection("postprocessors");
+        prm.declare_entry(
+          "list",
+          "automatic",
+          Anything(),
+          "Shell postprocessors, separated by commas, in the order of their monitor.csv "
+          "columns (after time, step, newton_iterations, load_factor); 'automatic': every "
+          "postprocessor the scene has the settings for (monitor displacements, energies, "
+          "contact statistics, region strains, free edge gaps in this order). Available:" +
+            analysis::ShellPostprocessorRegistry::instance().documentation());
+        prm.leave_subsection();
         prm.enter_subsection("checks");
+        prm.declare_entry("values",
+                          "",
+                          Anything(),
+                          "Checks of monitor.csv columns, 'column : expected : tolerance ; ...' "
+                          "(the syntax of fluid/checks/values): the final value, or "
+                          "'max(column)' / 'min(column)' over the rows from 'values start "
+                          "time' on, or 'strouhal(column)': the frequency (Hz) of the column's "
+                          "oscillation. Relative tolerance (absolute if expected = 0). A failed "
+                          "check exits with status 4.");
+        prm.declare_entry("values start time",
+                          "0",
+                          Double(0),
+                          "Start of the window of the max, min and strouhal checks of "
+                          "'values'.");
         prm.declare_entry("exact displacement",
                           "",
                           Anything(),
@@ -228,6 +255,11 @@ namespace valvefsi
           load_curve      = [f](double t) { return f->value(dealii::Point<1>(t)); };
           load_curve_text = prm.get("load curve");
         }
+      prm.enter_subsection("postprocessors");
+      postprocessor_list = split(prm.get("list"), ',');
+      analysis::ShellPostprocessorRegistry::instance().check_names(postprocessor_list,
+                                                                   postprocessor_key);
+      prm.leave_subsection();
       prm.enter_subsection("checks");
       energy_tolerance      = prm.get_double("energy tolerance");
       penetration_tolerance = prm.get_double("max penetration");
@@ -242,7 +274,9 @@ namespace valvefsi
           area_tolerance = parse_double(parts[1], "time integration/checks/final contact area");
           area_deformed  = parts.size() == 3;
         }
-      exact_text = prm.get("exact displacement");
+      exact_text        = prm.get("exact displacement");
+      value_checks      = parse_monitor_checks(prm.get("values"), "time integration/checks/values");
+      value_check_start = prm.get_double("values start time");
       prm.leave_subsection();
       prm.leave_subsection();
 

@@ -2,6 +2,7 @@
 #ifndef valvefsi_problems_shell_dynamics_h
 #define valvefsi_problems_shell_dynamics_h
 
+#include <valvefsi/core/checks.h>
 #include <valvefsi/core/problem.h>
 
 #include <valvefsi/contact/contact_parameters.h>
@@ -28,8 +29,10 @@ namespace valvefsi
     /**
      * Dynamics of one to three shells (thesis 2.2.2): lumped masses and dampers, Newmark's
      * method with Newton iterations, optional contact (detection of 2.3 with a registered
-     * response). Writes per body a .pvd series of limit surfaces, monitor.csv (time, monitor
-     * displacements, energies, contact statistics), summary.txt, and evaluates the checks.
+     * response). Writes per body a .pvd series of limit surfaces, monitor.csv (time, step, Newton
+     * iterations, load factor, then the columns of the shell postprocessors: monitor
+     * displacements, energies, contact statistics, free-edge gaps), the postprocessors' files
+     * (regions.csv), summary.txt, and evaluates the checks.
      */
     class ShellDynamicsProblem : public Problem
     {
@@ -46,7 +49,7 @@ namespace valvefsi
 
     private:
       // first and last item of a checkpoint file (a file cut short lacks the last)
-      static inline const std::string checkpoint_tag     = "valvefsi shell dynamics checkpoint 3";
+      static inline const std::string checkpoint_tag     = "valvefsi shell dynamics checkpoint 4";
       static inline const std::string checkpoint_end_tag = "end of checkpoint";
 
       /// 'exact displacement' check of a monitor point.
@@ -108,6 +111,13 @@ namespace valvefsi
       double area_expected = -1., area_tolerance = 0.;
       bool   area_deformed = false;
       contact::ContactParameters contact_setup;
+      /// 'time integration/checks/values' on the monitor columns (core/checks.h)
+      std::vector<MonitorCheck> value_checks;
+      double                    value_check_start = 0.;
+      /// 'time integration/postprocessors/list': 'automatic' or names
+      /// (analysis/shell_postprocessor.h)
+      std::vector<std::string>        postprocessor_list;
+      static inline const std::string postprocessor_key = "time integration/postprocessors/list";
     };
   } // namespace problems
 } // namespace valvefsi
