@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/plugin_list.h>
 
 #include <valvefsi/analysis/shell_postprocessor.h>
 
@@ -38,25 +39,7 @@ namespace valvefsi
     ShellPostprocessorRegistry::check_names(const std::vector<std::string> &list,
                                             const std::string              &key) const
     {
-      if (list.empty())
-        throw InputError("parameter '" + key + "': give 'automatic' or names");
-      if (list.size() == 1 && list[0] == "automatic")
-        return;
-      for (const auto &name : list)
-        {
-          if (name == "automatic")
-            throw InputError("parameter '" + key + "': 'automatic' stands alone");
-          if (entries.find(name) == entries.end())
-            {
-              std::string known;
-              for (const auto &e : entries)
-                known += (known.empty() ? "" : ", ") + e.first;
-              throw InputError("parameter '" + key + "': no postprocessor '" + name +
-                               "' (known: automatic, " + known + ")");
-            }
-          if (std::count(list.begin(), list.end(), name) > 1)
-            throw InputError("parameter '" + key + "': '" + name + "' is listed twice");
-        }
+      check_plugin_names(list, entries, key);
     }
 
     std::vector<std::pair<std::string, std::unique_ptr<ShellPostprocessor>>>
@@ -64,27 +47,7 @@ namespace valvefsi
                                        const ShellPostprocessorSetup  &setup,
                                        const std::string              &key) const
     {
-      check_names(list, key);
-      std::vector<std::string> chosen;
-      if (list.size() == 1 && list[0] == "automatic")
-        {
-          std::vector<std::pair<unsigned int, std::string>> ordered;
-          for (const auto &e : entries)
-            if (e.second.implied(setup))
-              ordered.emplace_back(e.second.position, e.first);
-          std::sort(ordered.begin(), ordered.end());
-          for (const auto &o : ordered)
-            chosen.push_back(o.second);
-        }
-      else
-        for (const auto &name : list)
-          {
-            const Entry &e = entries.at(name);
-            if (!e.implied(setup))
-              throw InputError("parameter '" + key + "': postprocessor '" + name + "' needs " +
-                               e.needs);
-            chosen.push_back(name);
-          }
+      const auto chosen = choose_plugins(list, entries, setup, key);
       std::vector<std::pair<std::string, std::unique_ptr<ShellPostprocessor>>> result;
       for (const auto &name : chosen)
         {

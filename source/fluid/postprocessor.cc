@@ -1,4 +1,5 @@
 #include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/plugin_list.h>
 
 #include <valvefsi/fluid/postprocessor.h>
 
@@ -52,37 +53,7 @@ namespace valvefsi
     PostprocessorRegistry<dim>::create(const std::vector<std::string> &list,
                                        const FluidParameters          &parameters) const
     {
-      std::vector<std::string> chosen;
-      if (list.size() == 1 && list[0] == "automatic")
-        {
-          std::vector<std::pair<unsigned int, std::string>> ordered;
-          for (const auto &e : entries)
-            if (e.second.implied(parameters))
-              ordered.emplace_back(e.second.position, e.first);
-          std::sort(ordered.begin(), ordered.end());
-          for (const auto &o : ordered)
-            chosen.push_back(o.second);
-        }
-      else
-        for (const auto &name : list)
-          {
-            const auto it = entries.find(name);
-            if (it == entries.end())
-              {
-                std::string known;
-                for (const auto &e : entries)
-                  known += (known.empty() ? "" : ", ") + e.first;
-                throw InputError("parameter 'fluid/postprocessors/list': no postprocessor '" +
-                                 name + "' (known: automatic, " + known + ")");
-              }
-            if (std::count(list.begin(), list.end(), name) > 1)
-              throw InputError("parameter 'fluid/postprocessors/list': '" + name +
-                               "' is listed twice");
-            if (!it->second.implied(parameters))
-              throw InputError("parameter 'fluid/postprocessors/list': postprocessor '" + name +
-                               "' needs " + it->second.needs);
-            chosen.push_back(name);
-          }
+      const auto chosen = choose_plugins(list, entries, parameters, "fluid/postprocessors/list");
       std::vector<std::unique_ptr<Postprocessor<dim>>> result;
       for (const auto &name : chosen)
         result.push_back(entries.at(name).create(parameters));
