@@ -740,12 +740,9 @@ namespace valvefsi
       f.postprocessors.clear();
       for (const auto &name : split(prm.get("list"), ','))
         f.postprocessors.push_back(name);
-      if (f.postprocessors.empty())
-        throw InputError("parameter 'fluid/postprocessors/list': give 'automatic' or names");
-      if (f.postprocessors.size() > 1 &&
-          std::find(f.postprocessors.begin(), f.postprocessors.end(), "automatic") !=
-            f.postprocessors.end())
-        throw InputError("parameter 'fluid/postprocessors/list': 'automatic' stands alone");
+      // names, 'automatic' alone, no repeats (the same rules as the shell postprocessor list)
+      PostprocessorRegistry<2>::instance().check_names(f.postprocessors,
+                                                       "fluid/postprocessors/list");
       prm.leave_subsection();
 
       prm.enter_subsection("checks");

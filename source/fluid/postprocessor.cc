@@ -49,6 +49,14 @@ namespace valvefsi
     }
 
     template <int dim>
+    void
+    PostprocessorRegistry<dim>::check_names(const std::vector<std::string> &list,
+                                            const std::string              &key) const
+    {
+      check_plugin_names(list, entries, key);
+    }
+
+    template <int dim>
     std::vector<std::unique_ptr<Postprocessor<dim>>>
     PostprocessorRegistry<dim>::create(const std::vector<std::string> &list,
                                        const FluidParameters          &parameters) const

@@ -136,6 +136,10 @@ namespace valvefsi
       /// Names and descriptions, for the parameter documentation.
       std::string
       documentation() const;
+      /// Throws InputError (naming @p key) unless @p list is 'automatic' alone or known names,
+      /// each once (at parse time; create() checks the settings they need).
+      void
+      check_names(const std::vector<std::string> &list, const std::string &key) const;
       std::vector<std::string>
       names() const;
 
