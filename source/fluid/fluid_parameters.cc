@@ -344,6 +344,11 @@ namespace valvefsi
                             Anything(),
                             "Boundary ids on which drag and lift (and their coefficients "
                             "c = 2F/(rho U^2 A)) are computed (volume-integral form).");
+          prm.declare_entry("flux boundaries",
+                            "",
+                            Anything(),
+                            "Boundary ids whose volume flux int u.n dA (m^3/s in 3D, m^2/s in "
+                            "2D; n the outward normal) goes into column flux_<id>.");
           prm.declare_entry("reference velocity", "1", Double(0), "U of the force coefficients.");
           prm.declare_entry("reference length",
                             "1",
@@ -673,6 +678,7 @@ namespace valvefsi
       auto &mo = f.monitors;
       prm.enter_subsection("monitors");
       mo.force_boundaries = ids_of(prm.get("force boundaries"), "fluid/monitors/force boundaries");
+      mo.flux_boundaries  = ids_of(prm.get("flux boundaries"), "fluid/monitors/flux boundaries");
       mo.reference_velocity = prm.get_double("reference velocity");
       mo.reference_length   = prm.get_double("reference length");
       if (!(mo.reference_velocity > 0 && mo.reference_length > 0))

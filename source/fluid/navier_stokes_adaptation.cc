@@ -26,11 +26,58 @@ namespace valvefsi
 
     template <int dim>
     void
-    NavierStokes<dim>::adapt_mesh()
+    NavierStokes<dim>::adapt_mesh(
+      const std::function<void(parallel::distributed::Triangulation<dim> &)> &mark)
     {
       TimerOutput::Scope scope(timer_output, "mesh adaptation");
-      const auto        &a = parameters.adaptation;
-      Vector<float>      indicator(triangulation.n_active_cells());
+      const auto        &a           = parameters.adaptation;
+      const bool         initialized = u_n.size() > 0;
+      if (!initialized)
+        {
+          // before setup_and_initialize(): only the caller's flags, nothing to transfer
+          if (mark)
+            mark(triangulation);
+          triangulation.execute_coarsening_and_refinement();
+          return;
+        }
+      if (a.enabled)
+        mark_by_indicator();
+      if (mark)
+        mark(triangulation);
+      if (!a.enabled && !mark)
+        return;
+
+      parallel::distributed::SolutionTransfer<dim, TrilinosWrappers::MPI::Vector> transfer_u(dof_u),
+        transfer_p(dof_p);
+      std::vector<const TrilinosWrappers::MPI::Vector *> in_u = {&u_n, &u_nm1, &u_nm2};
+      std::vector<const TrilinosWrappers::MPI::Vector *> in_p = {&p_n, &phi_n, &phi_nm1};
+      triangulation.prepare_coarsening_and_refinement();
+      transfer_u.prepare_for_coarsening_and_refinement(in_u);
+      transfer_p.prepare_for_coarsening_and_refinement(in_p);
+      triangulation.execute_coarsening_and_refinement();
+
+      setup_dofs();
+      // the constraints of setup_dofs are those of t^n: right for the transferred fields
+      set_time_levels([&](std::vector<TrilinosWrappers::MPI::Vector *> &u,
+                          std::vector<TrilinosWrappers::MPI::Vector *> &p) {
+        transfer_u.interpolate(u);
+        transfer_p.interpolate(p);
+        for (auto *v : u)
+          constraints_u.distribute(*v);
+        // phi with the hanging-node/periodic constraints only: the pinned DoF of a
+        // pure-Neumann pressure moves with the mesh, and forcing the transferred increment to
+        // zero there would put a spike into the next pressure predictors
+        for (auto *q : p)
+          constraints_p.distribute(*q);
+      });
+    }
+
+    template <int dim>
+    void
+    NavierStokes<dim>::mark_by_indicator()
+    {
+      const auto   &a = parameters.adaptation;
+      Vector<float> indicator(triangulation.n_active_cells());
       if (a.indicator == "kelly")
         {
           KellyErrorEstimator<dim>::estimate(mapping,
@@ -73,30 +120,6 @@ namespace valvefsi
             if (cell->level() <= static_cast<int>(a.min_level))
               cell->clear_coarsen_flag();
           }
-
-      parallel::distributed::SolutionTransfer<dim, TrilinosWrappers::MPI::Vector> transfer_u(dof_u),
-        transfer_p(dof_p);
-      std::vector<const TrilinosWrappers::MPI::Vector *> in_u = {&u_n, &u_nm1, &u_nm2};
-      std::vector<const TrilinosWrappers::MPI::Vector *> in_p = {&p_n, &phi_n, &phi_nm1};
-      triangulation.prepare_coarsening_and_refinement();
-      transfer_u.prepare_for_coarsening_and_refinement(in_u);
-      transfer_p.prepare_for_coarsening_and_refinement(in_p);
-      triangulation.execute_coarsening_and_refinement();
-
-      setup_dofs();
-      // the constraints of setup_dofs are those of t^n: right for the transferred fields
-      set_time_levels([&](std::vector<TrilinosWrappers::MPI::Vector *> &u,
-                          std::vector<TrilinosWrappers::MPI::Vector *> &p) {
-        transfer_u.interpolate(u);
-        transfer_p.interpolate(p);
-        for (auto *v : u)
-          constraints_u.distribute(*v);
-        // phi with the hanging-node/periodic constraints only: the pinned DoF of a
-        // pure-Neumann pressure moves with the mesh, and forcing the transferred increment to
-        // zero there would put a spike into the next pressure predictors
-        for (auto *q : p)
-          constraints_p.distribute(*q);
-      });
     }
 
     template <int dim>
@@ -249,7 +272,9 @@ namespace valvefsi
     }
 
 #define VALVEFSI_INSTANTIATE(dim)                                                 \
-  template void NavierStokes<dim>::adapt_mesh();                                  \
+  template void NavierStokes<dim>::adapt_mesh(                                    \
+    const std::function<void(parallel::distributed::Triangulation<dim> &)> &);    \
+  template void NavierStokes<dim>::mark_by_indicator();                           \
   template void NavierStokes<dim>::set_time_levels(                               \
     const std::function<void(std::vector<TrilinosWrappers::MPI::Vector *> &,      \
                              std::vector<TrilinosWrappers::MPI::Vector *> &)> &); \

@@ -11,6 +11,7 @@
 
 #include <valvefsi/fluid/navier_stokes.h>
 #include <valvefsi/fluid/postprocessor.h>
+#include <valvefsi/immersed/immersed_boundaries.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -19,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -46,25 +48,44 @@ namespace valvefsi
 
       /// The files of a checkpoint with prefix p: p, p_fixed.data, p_variable.data, p.info,
       /// p.state (p_variable.data only with variable-size cell data).
-      const std::vector<std::string> checkpoint_suffixes = {"",
-                                                            "_fixed.data",
-                                                            "_variable.data",
-                                                            ".info",
-                                                            ".state"};
+      const std::vector<std::string> checkpoint_suffixes =
+        {"", "_fixed.data", "_variable.data", ".info", ".state", ".immersed"};
 
       template <int dim>
       class Driver : public DriverBase
       {
       public:
-        explicit Driver(FluidParameters p)
+        Driver(FluidParameters                          p,
+               const immersed::ImmersedParameters      &ip,
+               std::unique_ptr<immersed::ForcingScheme> scheme)
           : parameters(std::move(p))
           , solver(parameters, MPI_COMM_WORLD)
           , postprocessors(
               PostprocessorRegistry<dim>::instance().create(parameters.postprocessors, parameters))
         {
+          if (ip.active())
+            {
+              immersed_scheme = ip.scheme;
+              // c_D, c_L of the immersed surfaces unless the force boundaries give them
+              const auto  &m     = parameters.monitors;
+              const double scale = m.force_boundaries.empty()
+                                     ? 2.0 / (parameters.density * m.reference_velocity *
+                                              m.reference_velocity * m.reference_length)
+                                     : 0.0;
+              immersed =
+                std::make_unique<immersed::ImmersedBoundaries<dim>>(ip,
+                                                                    std::move(scheme),
+                                                                    parameters.density,
+                                                                    scale,
+                                                                    parameters.velocity_degree);
+            }
           // a restart builds its mesh from the checkpoint
           if (parameters.time.restart_file.empty())
-            solver.make_grid();
+            {
+              solver.make_grid();
+              if (immersed)
+                immersed->prepare_mesh(solver);
+            }
           require_columns(parameters.checks, monitor_columns(), "fluid/checks/values");
         }
 
@@ -83,6 +104,18 @@ namespace valvefsi
             solver.setup_and_initialize();
           for (auto &p : postprocessors)
             p->initialize(solver);
+          if (immersed)
+            {
+              immersed->initialize(solver);
+              if (restart)
+                {
+                  std::ifstream in(parameters.time.restart_file + ".immersed");
+                  if (!in)
+                    throw InputError("restart file '" + parameters.time.restart_file +
+                                     ".immersed' (the immersed surfaces' state) is missing");
+                  immersed->load(in);
+                }
+            }
           const auto &t = parameters.time;
           out << "valvefsi: fluid, scene '" << context.scene_name << "', dimension " << dim
               << "\n  mesh: " << solver.mesh_description() << ", " << solver.n_cells()
@@ -91,6 +124,11 @@ namespace valvefsi
               << " velocity + " << solver.n_pressure_dofs()
               << " pressure DoFs\n  nu = " << parameters.viscosity << ", dt = " << t.time_step
               << ", end time = " << t.end_time << ", scheme " << t.scheme << std::endl;
+          if (immersed)
+            {
+              out << "  immersed: " << immersed->n_surfaces() << " surface(s), "
+                  << immersed->n_points() << " points, scheme " << immersed_scheme << "\n";
+            }
           if (restart)
             out << "  continued from step " << solver.step_number()
                 << ", t = " << format(solver.time()) << std::endl;
@@ -178,7 +216,7 @@ namespace valvefsi
               StepStatistics stats;
               try
                 {
-                  stats = solver.advance();
+                  stats = immersed ? immersed->advance(solver) : solver.advance();
                 }
               catch (const SolverError &e)
                 {
@@ -210,8 +248,12 @@ namespace valvefsi
               const unsigned int n    = solver.step_number();
               const bool         last = clock.is_last(solver.time(), n);
               steady = t.steady_tolerance > 0 && solver.relative_change() < t.steady_tolerance;
-              if (parameters.adaptation.enabled && n % parameters.adaptation.interval == 0 &&
-                  !last && !steady)
+              const bool indicator_due = parameters.adaptation.enabled &&
+                                         n % parameters.adaptation.interval == 0 && !last &&
+                                         !steady;
+              if (immersed)
+                immersed->adapt_mesh(solver, indicator_due);
+              else if (indicator_due)
                 solver.adapt_mesh();
               if (clock.monitor_due(n) || last || steady)
                 {
@@ -271,6 +313,9 @@ namespace valvefsi
             out << "  wall time " << format(wall(), 4) << " s, " << solver.step_number()
                 << " steps, momentum iterations " << total_momentum << ", pressure iterations "
                 << total_pressure << std::endl;
+          if (immersed && !context.test_mode)
+            out << "  immersed layer: " << format(immersed->wall_time(), 4)
+                << " s of the wall time (location, forcing assembly, evaluation)" << std::endl;
           if (context.timer_output)
             solver.timer().print_summary();
           if (context.is_root)
@@ -304,11 +349,14 @@ namespace valvefsi
           for (const auto &p : postprocessors)
             for (const auto &name : p->columns())
               c.push_back(name);
+          if (immersed)
+            for (const auto &name : immersed->columns())
+              c.push_back(name);
           return c;
         }
 
         std::vector<double>
-        monitor_row() const
+        monitor_row()
         {
           std::vector<double> r = {solver.time(),
                                    double(solver.step_number()),
@@ -320,6 +368,8 @@ namespace valvefsi
           const auto q = integrals ? solver.compute_quantities() : FlowQuantities<dim>();
           for (const auto &p : postprocessors)
             p->execute(solver, q, r);
+          if (immersed)
+            immersed->add_values(solver, r);
           return r;
         }
 
@@ -346,6 +396,12 @@ namespace valvefsi
         {
           const std::string base = context.output_directory + "/checkpoint";
           solver.save_checkpoint(base + "-new");
+          if (immersed && context.is_root)
+            {
+              std::ostringstream state;
+              immersed->save(state);
+              write_file_atomically(base + "-new.immersed", state.str());
+            }
           if (context.is_root)
             for (const auto &suffix : checkpoint_suffixes)
               {
@@ -358,9 +414,11 @@ namespace valvefsi
           MPI_Barrier(MPI_COMM_WORLD);
         }
 
-        FluidParameters                                  parameters;
-        NavierStokes<dim>                                solver;
-        std::vector<std::unique_ptr<Postprocessor<dim>>> postprocessors;
+        FluidParameters                                    parameters;
+        NavierStokes<dim>                                  solver;
+        std::vector<std::unique_ptr<Postprocessor<dim>>>   postprocessors;
+        std::unique_ptr<immersed::ImmersedBoundaries<dim>> immersed;
+        std::string                                        immersed_scheme;
       };
     } // namespace
 
@@ -380,10 +438,19 @@ namespace valvefsi
       {
         const unsigned int dim = prm.get_integer("dimension");
         auto               p   = parse_fluid_parameters(prm, dim);
+        // the immersed layer only when the scene has surfaces
+        const auto                               ip = immersed::parse_immersed_parameters(prm, dim);
+        std::unique_ptr<immersed::ForcingScheme> scheme;
+        if (ip.active())
+          {
+            prm.enter_subsection("immersed");
+            scheme = Registry<immersed::ForcingScheme>::instance().create(prm, "scheme");
+            prm.leave_subsection();
+          }
         if (dim == 2)
-          driver = std::make_unique<Driver<2>>(std::move(p));
+          driver = std::make_unique<Driver<2>>(std::move(p), ip, std::move(scheme));
         else
-          driver = std::make_unique<Driver<3>>(std::move(p));
+          driver = std::make_unique<Driver<3>>(std::move(p), ip, std::move(scheme));
       }
 
       void
@@ -398,7 +465,7 @@ namespace valvefsi
 
     VALVEFSI_REGISTER_PROBLEM(FluidProblem,
                               "fluid",
-                              "Incompressible Navier-Stokes on a body-fitted mesh (subsection "
-                              "fluid).")
+                              "Incompressible Navier-Stokes (subsection fluid), on a body-fitted "
+                              "mesh or with immersed surfaces (subsection immersed).")
   } // namespace fluid
 } // namespace valvefsi

@@ -102,6 +102,7 @@ namespace valvefsi
     struct MonitorParameters
     {
       std::vector<unsigned int>        force_boundaries;
+      std::vector<unsigned int>        flux_boundaries;
       double                           reference_velocity = 1;
       double                           reference_length   = 1; // length (2D) or area (3D)
       std::vector<std::vector<double>> pressure_points;        // p(a) - p(b): exactly two points

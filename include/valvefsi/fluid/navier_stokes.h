@@ -146,9 +146,13 @@ namespace valvefsi
       void
       load_checkpoint(const std::string &prefix);
 
-      /// Adapt the mesh by the chosen indicator, transferring every time level.
+      /// Adapts the mesh, transferring every time level: refinement and coarsening flags from
+      /// the chosen indicator (if 'mesh adaptation/enabled'), then from @p mark (e.g. a band
+      /// around an immersed surface), which may set or clear any flags of locally owned cells.
+      /// Before setup_and_initialize() only @p mark's flags are executed (nothing to transfer).
       void
-      adapt_mesh();
+      adapt_mesh(
+        const std::function<void(dealii::parallel::distributed::Triangulation<dim> &)> &mark = {});
 
       FlowQuantities<dim>
       compute_quantities() const;
@@ -275,6 +279,9 @@ namespace valvefsi
       make_coarse_grid();
       void
       setup_dofs();
+      /// Refinement and coarsening flags of the adaptation indicator (within the level limits).
+      void
+      mark_by_indicator();
       /// Sets u^n, u^{n-1}, u^{n-2} and p^n, phi^n, phi^{n-1} from distributed vectors that
       /// @p fill writes (mesh transfer, checkpoint).
       void

@@ -1,0 +1,128 @@
+// Bad input of the immersed layer: every broken surface or scheme setting is rejected before
+// anything is written, with exit status 2 and a message naming the surface or the parameter.
+#include <filesystem>
+#include <fstream>
+
+#include "scene_tools.h"
+#include "tests.h"
+
+namespace
+{
+  using namespace valvefsi_tests;
+
+  const std::string scene_2d = R"(set dimension = 2
+set problem = fluid
+set output directory = bad_output
+subsection fluid
+  set kinematic viscosity = 0.01
+  subsection mesh
+    set type = hyper rectangle
+    set lower corner = 0, 0
+    set upper corner = 1, 1
+    set initial refinement = 3
+  end
+  subsection time stepping
+    set time step = 0.01
+    set end time = 0.02
+  end
+  subsection boundary conditions
+    set no slip = 0, 1, 2, 3
+  end
+end
+subsection immersed
+  subsection surface 1
+    set type = circle
+    set centre = 0.5, 0.5
+    set radius = 0.2
+  end
+end
+)";
+
+  const std::string scene_3d = R"(set dimension = 3
+set problem = fluid
+set output directory = bad_output
+subsection fluid
+  set kinematic viscosity = 0.01
+  subsection mesh
+    set type = hyper rectangle
+    set lower corner = 0, 0, 0
+    set upper corner = 1, 1, 1
+    set initial refinement = 1
+  end
+  subsection time stepping
+    set time step = 0.01
+    set end time = 0.02
+  end
+  subsection boundary conditions
+    set no slip = 0, 1, 2, 3, 4, 5
+  end
+end
+subsection immersed
+  subsection surface 1
+    set type = file
+    set file = surface.obj
+  end
+end
+)";
+
+  /// Runs @p text, prints the exit status and the error line, checks that nothing was written.
+  void
+  expect_error(const std::string &what, const std::string &text)
+  {
+    std::filesystem::remove_all("bad_output");
+    const int          status = run_scene("bad_immersed", text);
+    std::string        message;
+    std::istringstream log(read("bad_immersed.log"));
+    for (std::string line; std::getline(log, line);)
+      if (line.find("error") != std::string::npos)
+        {
+          message = line;
+          break;
+        }
+    dealii::deallog << what << ": exit " << status << ": " << message.substr(0, 170) << std::endl;
+    VALVEFSI_CHECK(status == 2, what << ": exit status " << status << ", expected 2");
+    VALVEFSI_CHECK(!std::filesystem::exists("bad_output"), what << ": output was written");
+  }
+} // namespace
+
+int
+main()
+{
+  initlog();
+  std::string s = scene_2d;
+  replace(s, "set centre = 0.5, 0.5", "set centre = 1.5, 0.5");
+  expect_error("surface outside the domain", s);
+
+  s = scene_2d;
+  replace(s,
+          "    set type = circle\n    set centre = 0.5, 0.5\n    set radius = 0.2\n",
+          "    set type = polyline\n    set closed = true\n"
+          "    set points = 0.2, 0.2 ; 0.8, 0.8 ; 0.8, 0.2 ; 0.2, 0.8\n");
+  expect_error("self-intersecting polyline", s);
+
+  s = scene_2d;
+  replace(s, "subsection immersed\n", "subsection immersed\n  set scheme = sharp\n");
+  expect_error("unknown scheme", s);
+
+  s = scene_2d;
+  replace(s,
+          "subsection immersed\n",
+          "subsection immersed\n  subsection augmented lagrangian\n    set penalty = 0\n  end\n");
+  expect_error("zero penalty", s);
+
+  s = scene_2d;
+  replace(s, "set type = circle", "set type = sphere");
+  expect_error("3D surface in a 2D scene", s);
+
+  // three triangles on one edge: not a manifold
+  std::ofstream("surface.obj") << "v 0.2 0.5 0.5\nv 0.8 0.5 0.5\nv 0.5 0.8 0.5\nv 0.5 0.2 0.5\n"
+                                  "v 0.5 0.5 0.8\nf 1 2 3\nf 1 2 4\nf 1 2 5\n";
+  expect_error("non-manifold surface file", scene_3d);
+
+  // two triangles crossing each other
+  std::ofstream("surface.obj") << "v 0.2 0.2 0.5\nv 0.8 0.2 0.5\nv 0.5 0.8 0.5\n"
+                                  "v 0.5 0.4 0.2\nv 0.5 0.4 0.8\nv 0.5 0.9 0.5\n"
+                                  "f 1 2 3\nf 4 5 6\n";
+  expect_error("self-intersecting surface file", scene_3d);
+  return 0;
+}
