@@ -41,7 +41,7 @@ namespace valvefsi
     s << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
       << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << d.points.size() << "\" NumberOfCells=\""
-      << d.triangles.size() << "\">\n";
+      << d.triangles.size() + d.segments.size() << "\">\n";
     auto arrays = [&](const auto &fields) {
       for (const auto &[name, components, values] : fields)
         {
@@ -64,12 +64,18 @@ namespace valvefsi
       << "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
     for (const auto &t : d.triangles)
       s << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+    for (const auto &e : d.segments)
+      s << e[0] << ' ' << e[1] << '\n';
     s << "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < d.triangles.size(); ++i)
       s << 3 * (i + 1) << '\n';
+    for (std::size_t i = 0; i < d.segments.size(); ++i)
+      s << 3 * d.triangles.size() + 2 * (i + 1) << '\n';
     s << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < d.triangles.size(); ++i)
       s << "5\n";
+    for (std::size_t i = 0; i < d.segments.size(); ++i)
+      s << "3\n";
     s << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
     write_file_atomically(path, s.str());
   }

@@ -13,6 +13,7 @@
 #include <deal.II/lac/trilinos_solver.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace valvefsi
@@ -206,7 +207,10 @@ namespace valvefsi
           momentum_preconditioner = std::move(jacobi);
         }
       else if (!momentum_preconditioner ||
-               steps_since_amg >= parameters.solver.preconditioner_rebuild_interval)
+               steps_since_amg >= parameters.solver.preconditioner_rebuild_interval ||
+               std::any_of(forcing_terms.begin(), forcing_terms.end(), [](const auto *term) {
+                 return term->matrix_changed();
+               }))
         {
           // ILU and AMG are built from the matrix of this step and reused for the next few
           // steps, whose matrices differ only by the change of the convecting velocity

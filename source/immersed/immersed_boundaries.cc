@@ -1,6 +1,7 @@
 // The immersed-boundary layer: surfaces, point location on the distributed mesh, the forcing
 // terms of the momentum system, forces and the refinement band. doc/theory/immersed.md.
 #include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/output.h>
 
 #include <valvefsi/immersed/immersed_boundaries.h>
 
@@ -15,8 +16,10 @@
 #include <climits>
 #include <cmath>
 #include <iomanip>
+#include <iterator>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 #include <boost/geometry/index/rtree.hpp>
 
@@ -60,16 +63,24 @@ namespace valvefsi
       };
 
       /// The first locally owned cell (in the tree's order) containing @p x, with the
-      /// reference coordinates; an invalid iterator if none.
+      /// reference coordinates; an invalid iterator if none. Candidates are the cells whose
+      /// bounding box contains @p x, or with @p nearest the eight nearest boxes (for points
+      /// on a curved wall, outside the boxes of straight-sided cells).
       template <int dim>
       std::pair<typename Triangulation<dim>::active_cell_iterator, Point<dim>>
       find_owned_cell(const GridTools::Cache<dim> &cache,
                       const Mapping<dim>          &mapping,
                       const Point<dim>            &x,
-                      const double                 tolerance)
+                      const double                 tolerance,
+                      const bool                   nearest = false)
       {
         const auto &tree = cache.get_locally_owned_cell_bounding_boxes_rtree();
-        for (const auto &leaf : tree | bgi::adaptors::queried(bgi::intersects(x)))
+        std::vector<typename std::decay_t<decltype(tree)>::value_type> candidates;
+        if (nearest)
+          tree.query(bgi::nearest(x, 8), std::back_inserter(candidates));
+        else
+          tree.query(bgi::intersects(x), std::back_inserter(candidates));
+        for (const auto &leaf : candidates)
           {
             const auto &cell = leaf.second;
             try
@@ -119,21 +130,27 @@ namespace valvefsi
     {
       const auto    &tria = solver.get_triangulation();
       const MPI_Comm comm = solver.get_communicator();
-      // every vertex of every surface inside the mesh (straight-sided cells: a point within
-      // the curved part of a boundary cell may be taken for outside)
+      // every vertex of every surface inside the mesh, checked on straight-sided cells with a
+      // tolerance of 0.5 in unit-cell coordinates (so that a vertex on a curved wall, just
+      // outside the chord, passes; its quadrature points are located on the curved cells)
       {
         const MappingQ1<dim>        q1;
         const GridTools::Cache<dim> cache(tria, q1);
         for (const auto &surface : surfaces)
           {
-            const auto               &x = surface->vertices();
-            std::vector<unsigned int> found(x.size(), 0);
+            const auto &x = surface->vertices();
+            // the vertices of the elements (not the ghost vertices of a Loop net)
+            std::vector<unsigned int> found(x.size(), 0), used(x.size(), 0);
+            for (const auto &el : surface->reference().elements)
+              for (const unsigned int a : el)
+                used[a] = 1;
             for (std::size_t a = 0; a < x.size(); ++a)
-              found[a] =
-                find_owned_cell(cache, q1, x[a], 1e-6).first.state() == IteratorState::valid;
+              if (used[a])
+                found[a] =
+                  find_owned_cell(cache, q1, x[a], 0.5, true).first.state() == IteratorState::valid;
             Utilities::MPI::max(found, comm, found);
             for (std::size_t a = 0; a < x.size(); ++a)
-              if (!found[a])
+              if (used[a] && !found[a])
                 throw InputError("immersed surface '" + surface->name() + "': vertex " +
                                  std::to_string(a + 1) + " at " + format_point(x[a]) +
                                  " lies outside the fluid mesh");
@@ -351,6 +368,7 @@ namespace valvefsi
     {
       Stopwatch watch(seconds);
       locate(solver);
+      points_moved = true;
     }
 
     template <int dim>
@@ -366,7 +384,8 @@ namespace valvefsi
             surface->move_to(t_new);
             moved = true;
           }
-      time = t_new;
+      time         = t_new;
+      points_moved = moved;
       if (moved)
         locate(solver);
     }
@@ -541,6 +560,51 @@ namespace valvefsi
         solver.adapt_mesh();
       relocate(solver);
       return true;
+    }
+
+    template <int dim>
+    std::vector<std::string>
+    ImmersedBoundaries<dim>::write_output(const std::string &directory,
+                                          const unsigned int index) const
+    {
+      std::vector<std::string> names;
+      for (unsigned int s = 0; s < surfaces.size(); ++s)
+        {
+          const auto &S = *surfaces[s];
+          std::string name =
+            "immersed_" + S.name() + "_" + Utilities::int_to_string(index, 4) + ".vtu";
+          names.push_back(name);
+          SurfaceData data;
+          const auto &x = S.vertices();
+          for (const auto &p : x)
+            data.points.push_back({{p[0], p[1], dim == 3 ? p[dim - 1] : 0.0}});
+          for (const auto &el : S.reference().elements)
+            if constexpr (dim == 2)
+              data.segments.push_back({{int(el[0]), int(el[1])}});
+            else
+              data.triangles.push_back({{int(el[0]), int(el[1]), int(el[2])}});
+          // vertex shares of the surface measure: the nodal forces of a unit traction
+          std::vector<Tensor<1, dim>> unit(S.n_points());
+          for (auto &t : unit)
+            t[0] = 1;
+          const auto          share  = S.nodal_forces(unit);
+          const auto          forces = S.nodal_forces(tractions[s]);
+          std::vector<double> force, traction, velocity;
+          const auto          vertex_velocity = S.vertex_velocities();
+          for (std::size_t a = 0; a < x.size(); ++a)
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                force.push_back(d < dim ? forces[a][d] : 0.0);
+                traction.push_back(d < dim && share[a][0] > 0 ? forces[a][d] / share[a][0] : 0.0);
+                velocity.push_back(d < dim ? vertex_velocity[a][d] : 0.0);
+              }
+          data.point_data.emplace_back("velocity", 3, velocity);
+          data.point_data.emplace_back("nodal_force", 3, force);
+          data.point_data.emplace_back("traction", 3, traction);
+          if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+            write_vtu(directory + "/" + name, data);
+        }
+      return names;
     }
 
     template <int dim>

@@ -121,6 +121,13 @@ namespace valvefsi
                               "sphere, disk: refinements of the icosahedron / hexagon; valve "
                               "and file: uniform midpoint refinements of the net.");
             prm.declare_entry("file", "", Anything(), "file: the surface mesh.");
+            prm.declare_entry("limit surface",
+                              "false",
+                              Bool(),
+                              "3D: treat the triangles (of sphere, disk, cylinder, valve or "
+                              "file) as a Loop subdivision control net, as the shells do, and "
+                              "put the quadrature on its limit surface (a ghost layer completes "
+                              "the patches of boundary vertices).");
             prm.declare_entry("pressure probes",
                               "",
                               Anything(),
@@ -236,7 +243,10 @@ namespace valvefsi
             s.pressure_probes.push_back(point_of(item, key + "pressure probes", dim));
           if (!s.pressure_probes.empty() && s.pressure_probes.size() != 2)
             throw InputError(key + "pressure probes: give exactly two points");
-          s.closed      = prm.get_bool("closed");
+          s.closed        = prm.get_bool("closed");
+          s.limit_surface = prm.get_bool("limit surface");
+          if (s.limit_surface && dim != 3)
+            throw InputError(key + "limit surface: only for the triangle nets of 3D scenes");
           s.elements    = prm.get_integer("elements");
           s.refinements = prm.get_integer("refinements");
           s.scale       = prm.get_double("scale");

@@ -3,6 +3,7 @@
 
 #include <valvefsi/fluid/functions.h>
 #include <valvefsi/immersed/surface.h>
+#include <valvefsi/shell/loop_basis.h>
 #include <valvefsi/shell/mesh_generators.h>
 #include <valvefsi/shell/mesh_io.h>
 
@@ -66,10 +67,28 @@ namespace valvefsi
       from_shell_mesh(const shell::SurfaceMesh &mesh,
                       const Tensor<2, 3>       &R,
                       const Point<3>           &c,
-                      const double              scale)
+                      const double              scale,
+                      const bool                limit_surface)
       {
         SurfaceGeometry<3> g;
-        std::vector<int>   new_index(mesh.n_vertices(), -1);
+        if (limit_surface)
+          {
+            // all vertices in the net's order (ghosts appended), physical triangles as elements
+            auto net = std::make_shared<shell::SurfaceMesh>(mesh);
+            net->add_ghost_layer();
+            for (const auto &x : net->vertices)
+              g.vertices.push_back(c +
+                                   R * Tensor<1, 3>({scale * x[0], scale * x[1], scale * x[2]}));
+            for (unsigned int t = 0; t < net->n_triangles(); ++t)
+              if (!net->ghost_triangle[t])
+                g.elements.push_back({{unsigned(net->triangles[t][0]),
+                                       unsigned(net->triangles[t][1]),
+                                       unsigned(net->triangles[t][2])}});
+            g.closed   = net->boundary_edges.empty();
+            g.loop_net = net;
+            return g;
+          }
+        std::vector<int> new_index(mesh.n_vertices(), -1);
         for (unsigned int t = 0; t < mesh.n_triangles(); ++t)
           {
             if (t < mesh.ghost_triangle.size() && mesh.ghost_triangle[t])
@@ -212,9 +231,17 @@ namespace valvefsi
         for (unsigned int d = 0; d < 3; ++d)
           I[d][d] = 1;
         if (p.type == "sphere")
-          return from_shell_mesh(shell::generators::sphere(p.radius, p.refinements), I, c, 1);
+          return from_shell_mesh(shell::generators::sphere(p.radius, p.refinements),
+                                 I,
+                                 c,
+                                 1,
+                                 p.limit_surface);
         if (p.type == "disk")
-          return from_shell_mesh(shell::generators::disk(p.radius, p.refinements), R, c, 1);
+          return from_shell_mesh(shell::generators::disk(p.radius, p.refinements),
+                                 R,
+                                 c,
+                                 1,
+                                 p.limit_surface);
         if (p.type == "cylinder")
           {
             const unsigned int nc = 6u << p.refinements;
@@ -223,7 +250,7 @@ namespace valvefsi
             auto mesh = shell::generators::cylinder(p.radius, p.length, 0, 360, nc, na);
             for (auto &v : mesh.vertices)
               v[2] -= 0.5 * p.length;
-            return from_shell_mesh(mesh, R, c, 1);
+            return from_shell_mesh(mesh, R, c, 1, p.limit_surface);
           }
         if (p.type == "valve")
           {
@@ -235,12 +262,16 @@ namespace valvefsi
             vg.coaptation_height = p.coaptation_height;
             vg.n_across          = p.n_across;
             vg.n_along           = p.n_along;
-            return from_shell_mesh(shell::generators::bioprosthetic_valve(vg), I, c, 1);
+            return from_shell_mesh(shell::generators::bioprosthetic_valve(vg),
+                                   I,
+                                   c,
+                                   1,
+                                   p.limit_surface);
           }
         if (p.type == "file")
           {
             shell::SurfaceMesh mesh = shell::read_surface_mesh(p.file);
-            return from_shell_mesh(mesh, I, c, p.scale);
+            return from_shell_mesh(mesh, I, c, p.scale, p.limit_surface);
           }
         (void)spacing;
         throw InputError("immersed surface '" + p.name + "': type '" + p.type +
@@ -469,9 +500,24 @@ namespace valvefsi
     void
     Surface<dim>::make_quadrature(const double spacing)
     {
-      point_element.clear();
-      point_barycentric.clear();
-      point_fraction.clear();
+      stencil_start = {0};
+      stencil_vertex.clear();
+      stencil_value.clear();
+      stencil_tangent.clear();
+      reference_weight.clear();
+      const auto close = [&](const double w) {
+        reference_weight.push_back(w);
+        stencil_start.push_back(stencil_vertex.size());
+      };
+      std::vector<std::vector<int>> vertex_to_triangles;
+      std::vector<int>              net_triangle; // physical triangle of each element
+      if (geometry.loop_net)
+        {
+          vertex_to_triangles = shell::vertex_triangles(*geometry.loop_net);
+          for (unsigned int t = 0; t < geometry.loop_net->n_triangles(); ++t)
+            if (!geometry.loop_net->ghost_triangle[t])
+              net_triangle.push_back(t);
+        }
       for (unsigned int e = 0; e < geometry.elements.size(); ++e)
         {
           const auto &el = geometry.elements[e];
@@ -484,9 +530,11 @@ namespace valvefsi
                 for (const double s : {0.5 - g, 0.5 + g})
                   {
                     const double xi = (i + s) / m;
-                    point_element.push_back(e);
-                    point_barycentric.push_back({{1 - xi, xi}});
-                    point_fraction.push_back(0.5 / m);
+                    stencil_vertex.insert(stencil_vertex.end(), {el[0], el[1]});
+                    stencil_value.insert(stencil_value.end(), {1 - xi, xi});
+                    stencil_tangent.push_back({{-1.0}});
+                    stencil_tangent.push_back({{1.0}});
+                    close(0.5 / m);
                   }
             }
           else
@@ -495,7 +543,7 @@ namespace valvefsi
               for (unsigned int k = 0; k < 3; ++k)
                 longest = std::max(longest, x[el[k]].distance(x[el[(k + 1) % 3]]));
               const unsigned int m = std::max(1u, unsigned(std::ceil(longest / spacing)));
-              // m^2 sub-triangles of the reference triangle, 3-point rule (degree 2) on each
+              // m^2 sub-triangles of the parameter triangle (area 1/2), 3-point rule (degree 2)
               const auto add = [&](const std::array<double, 2> &A,
                                    const std::array<double, 2> &B,
                                    const std::array<double, 2> &C) {
@@ -505,9 +553,29 @@ namespace valvefsi
                   {
                     const double s = w[0] * A[0] + w[1] * B[0] + w[2] * C[0];
                     const double t = w[0] * A[1] + w[1] * B[1] + w[2] * C[1];
-                    point_element.push_back(e);
-                    point_barycentric.push_back({{1 - s - t, s, t}});
-                    point_fraction.push_back(1.0 / (3.0 * m * m));
+                    if (geometry.loop_net)
+                      {
+                        const auto shape = shell::loop_shape_functions(*geometry.loop_net,
+                                                                       vertex_to_triangles,
+                                                                       net_triangle[e],
+                                                                       Eigen::Vector2d(s, t));
+                        for (unsigned int k = 0; k < shape.size(); ++k)
+                          {
+                            stencil_vertex.push_back(shape.vertices[k]);
+                            stencil_value.push_back(shape.value[k]);
+                            stencil_tangent.push_back(
+                              {{shape.gradient[k][0], shape.gradient[k][1]}});
+                          }
+                      }
+                    else
+                      {
+                        stencil_vertex.insert(stencil_vertex.end(), {el[0], el[1], el[2]});
+                        stencil_value.insert(stencil_value.end(), {1 - s - t, s, t});
+                        stencil_tangent.push_back({{-1.0, -1.0}});
+                        stencil_tangent.push_back({{1.0, 0.0}});
+                        stencil_tangent.push_back({{0.0, 1.0}});
+                      }
+                    close(0.5 / (3.0 * m * m));
                   }
               };
               for (unsigned int i = 0; i < m; ++i)
@@ -527,39 +595,41 @@ namespace valvefsi
     void
     Surface<dim>::update_points()
     {
-      const unsigned int n = point_element.size();
+      const unsigned int n = reference_weight.size();
       points.resize(n);
       point_normals.resize(n);
       point_weights.resize(n);
       point_velocities.resize(n);
       for (unsigned int q = 0; q < n; ++q)
         {
-          const auto    &el = geometry.elements[point_element[q]];
-          Point<dim>     y;
-          Tensor<1, dim> w;
-          for (unsigned int k = 0; k < dim; ++k)
+          Point<dim>                          y;
+          Tensor<1, dim>                      w;
+          std::array<Tensor<1, dim>, dim - 1> a;
+          for (unsigned int k = stencil_start[q]; k < stencil_start[q + 1]; ++k)
             {
-              y += point_barycentric[q][k] * Tensor<1, dim>(x[el[k]]);
-              w += point_barycentric[q][k] * v[el[k]];
+              const unsigned int vk = stencil_vertex[k];
+              y += stencil_value[k] * Tensor<1, dim>(x[vk]);
+              w += stencil_value[k] * v[vk];
+              for (unsigned int d = 0; d + 1 < dim; ++d)
+                a[d] += stencil_tangent[k][d] * Tensor<1, dim>(x[vk]);
             }
           Tensor<1, dim> n_q;
           double         size;
           if constexpr (dim == 2)
             {
-              const Tensor<1, 2> t = x[el[1]] - x[el[0]];
-              size                 = t.norm();
-              n_q                  = Tensor<1, 2>({t[1], -t[0]}) / size;
+              size = a[0].norm();
+              n_q  = Tensor<1, 2>({a[0][1], -a[0][0]}) / size;
             }
           else
             {
-              const Tensor<1, 3> c = cross_product_3d(x[el[1]] - x[el[0]], x[el[2]] - x[el[0]]);
-              size                 = 0.5 * c.norm();
-              n_q                  = c / c.norm();
+              const Tensor<1, 3> c = cross_product_3d(a[0], a[1]);
+              size                 = c.norm();
+              n_q                  = c / size;
             }
           points[q]           = y;
           point_velocities[q] = w;
           point_normals[q]    = n_q;
-          point_weights[q]    = point_fraction[q] * size;
+          point_weights[q]    = reference_weight[q] * size;
         }
     }
 
@@ -569,11 +639,8 @@ namespace valvefsi
     {
       std::vector<Tensor<1, dim>> f(x.size());
       for (unsigned int q = 0; q < points.size(); ++q)
-        {
-          const auto &el = geometry.elements[point_element[q]];
-          for (unsigned int k = 0; k < dim; ++k)
-            f[el[k]] += point_barycentric[q][k] * point_weights[q] * traction[q];
-        }
+        for (unsigned int k = stencil_start[q]; k < stencil_start[q + 1]; ++k)
+          f[stencil_vertex[k]] += stencil_value[k] * point_weights[q] * traction[q];
       return f;
     }
 

@@ -153,6 +153,13 @@ namespace valvefsi
                                                columns,
                                                keep_until);
           PvdSeries pvd(context.output_directory + "/fluid.pvd", keep_until);
+          std::vector<std::unique_ptr<PvdSeries>> surface_pvd;
+          if (immersed)
+            for (unsigned int s = 0; s < immersed->n_surfaces(); ++s)
+              surface_pvd.push_back(
+                std::make_unique<PvdSeries>(context.output_directory + "/immersed_" +
+                                              immersed->surface(s).name() + ".pvd",
+                                            keep_until));
           // linear-solver work of every step
           std::unique_ptr<CsvMonitor> solver_log;
           if (context.is_root)
@@ -181,6 +188,13 @@ namespace valvefsi
             for (const auto &p : postprocessors)
               if (p->velocity_field() != nullptr)
                 fields.push_back(p->velocity_field());
+            if (immersed)
+              {
+                const auto names = immersed->write_output(context.output_directory, output_index);
+                if (context.is_root)
+                  for (std::size_t s = 0; s < names.size(); ++s)
+                    surface_pvd[s]->add(solver.time(), names[s]);
+              }
             const std::string name =
               solver.write_output(context.output_directory, "fluid", output_index++, fields);
             last_output_time = solver.time();

@@ -27,6 +27,7 @@ namespace valvefsi
   {
     std::vector<std::array<double, 3>> points;
     std::vector<std::array<int, 3>>    triangles;
+    std::vector<std::array<int, 2>>    segments; // line cells (curves of 2D scenes), after them
     /// name, number of components (1 or 3), values (n_points * components)
     std::vector<std::tuple<std::string, int, std::vector<double>>> point_data, cell_data;
   };

@@ -53,6 +53,15 @@ namespace valvefsi
                       dealii::TrilinosWrappers::SparseMatrix &matrix,
                       dealii::TrilinosWrappers::MPI::Vector  &rhs) = 0;
 
+      /// Whether the matrix entries this term adds changed since the previous step (e.g. a
+      /// moving immersed surface): the solver then rebuilds its momentum preconditioner instead
+      /// of reusing it for 'preconditioner rebuild interval' steps. Default: no.
+      virtual bool
+      matrix_changed() const
+      {
+        return false;
+      }
+
       /// Optionally adds to the right-hand side of the pressure-increment Poisson problem
       /// (the solver's rhs is -(a0 / dt) (div u~, q)); entries through the constraints of the
       /// pressure increment are the term's business. Default: nothing.

@@ -88,6 +88,12 @@ namespace valvefsi
                       const fluid::StepContext               &context,
                       dealii::TrilinosWrappers::SparseMatrix &matrix,
                       dealii::TrilinosWrappers::MPI::Vector  &rhs) override;
+      /// True after a step in which a surface moved (its points moved through the cells).
+      bool
+      matrix_changed() const override
+      {
+        return points_moved;
+      }
 
       unsigned int
       n_surfaces() const
@@ -116,6 +122,13 @@ namespace valvefsi
       n_points() const;
       unsigned int
       n_local_points() const;
+
+      /// Writes every surface as immersed_<name>_<index>.vtu (rank 0): vertex velocity, the
+      /// consistent nodal forces of the point tractions and the traction they stand for
+      /// (nodal force over the vertex's share of the surface); returns the file names
+      /// (relative to @p directory).
+      std::vector<std::string>
+      write_output(const std::string &directory, unsigned int index) const;
 
       std::vector<std::string>
       columns() const;
@@ -168,8 +181,9 @@ namespace valvefsi
       double                                     spacing    = 0;
       double                                     offset     = 0; // side pressures
       std::vector<std::array<unsigned int, 2>>   probe_points;   // per surface, if probes
-      double                                     time  = 0;
-      unsigned int                               steps = 0;
+      double                                     time         = 0;
+      unsigned int                               steps        = 0;
+      bool                                       points_moved = false;
       // per surface and point: fluid velocity (trial), traction
       std::vector<std::vector<dealii::Tensor<1, dim>>> point_velocity, tractions;
       std::vector<SurfaceForces<dim>>                  surface_forces;

@@ -45,7 +45,8 @@ namespace valvefsi
       unsigned int                     elements    = 0;     // circle segments (0: from the spacing)
       unsigned int                     refinements = 3;     // sphere, disk, valve, file
       std::string                      file;
-      double                           scale = 1; // file: coordinates times scale, then + centre
+      bool   limit_surface = false; // 3D nets: quadrature on the Loop limit surface
+      double scale         = 1;     // file: coordinates times scale, then + centre
       // valve (shell module's three-leaflet generator): radius, height
       double       valve_height    = 10.9e-3;
       double       free_edge_reach = 0.6, commissure_gap = 1.5, coaptation_height = 0;

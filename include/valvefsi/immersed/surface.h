@@ -4,6 +4,7 @@
 #define valvefsi_immersed_surface_h
 
 #include <valvefsi/immersed/immersed_parameters.h>
+#include <valvefsi/shell/surface_mesh.h>
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
@@ -25,6 +26,10 @@ namespace valvefsi
       std::vector<dealii::Point<dim>>            vertices;
       std::vector<std::array<unsigned int, dim>> elements;
       bool                                       closed = false; // encloses a region
+      /// 3D: the elements are the physical triangles of a Loop subdivision control net (its
+      /// vertices, ghosts included, are @p vertices in the same order): the quadrature lies on
+      /// the limit surface (shell module's basis), not on the triangles.
+      std::shared_ptr<const shell::SurfaceMesh> loop_net;
     };
 
     /// The geometry a surface subsection describes (generators, files; throws InputError).
@@ -72,7 +77,9 @@ namespace valvefsi
       }
 
       /// Builds the quadrature: every element split into pieces no longer than @p spacing, two
-      /// Gauss points per piece (2D) or three points per sub-triangle (3D, degree 2).
+      /// Gauss points per piece (2D) or three points per sub-triangle (3D, degree 2), on the
+      /// elements or, for a Loop net, on its limit surface. Each point keeps the stencil of
+      /// its position and tangents in the vertices.
       void
       make_quadrature(double spacing);
 
@@ -88,6 +95,11 @@ namespace valvefsi
       vertices() const
       {
         return x;
+      }
+      const std::vector<dealii::Tensor<1, dim>> &
+      vertex_velocities() const
+      {
+        return v;
       }
       unsigned int
       n_points() const
@@ -154,13 +166,17 @@ namespace valvefsi
 
       std::vector<dealii::Point<dim>>     x, x_located;
       std::vector<dealii::Tensor<1, dim>> v;
-      // quadrature in element coordinates: element, barycentric weights, fraction of the element
-      std::vector<unsigned int>            point_element;
-      std::vector<std::array<double, dim>> point_barycentric;
-      std::vector<double>                  point_fraction;
-      std::vector<dealii::Point<dim>>      points;
-      std::vector<dealii::Tensor<1, dim>>  point_normals, point_velocities;
-      std::vector<double>                  point_weights;
+      // quadrature: per point a stencil in the vertices for the position and the dim - 1
+      // tangents (entries [stencil_start[q], stencil_start[q + 1])), and the reference weight:
+      // weight = reference weight * |tangent| (2D) or |a1 x a2| (3D)
+      std::vector<unsigned int>                stencil_start;
+      std::vector<unsigned int>                stencil_vertex;
+      std::vector<double>                      stencil_value;
+      std::vector<std::array<double, dim - 1>> stencil_tangent;
+      std::vector<double>                      reference_weight;
+      std::vector<dealii::Point<dim>>          points;
+      std::vector<dealii::Tensor<1, dim>>      point_normals, point_velocities;
+      std::vector<double>                      point_weights;
     };
   } // namespace immersed
 } // namespace valvefsi
