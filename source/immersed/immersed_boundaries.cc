@@ -331,6 +331,20 @@ namespace valvefsi
             }
           // a point on a face between two ranks' cells belongs to the lower rank
           Utilities::MPI::min(owner, comm, owner);
+          // points just outside the mapped boundary (a surface attached to a curved wall): the
+          // nearest cells, with a tolerance of 1 % of the cell
+          bool retry = false;
+          for (std::size_t q = 0; q < x.size(); ++q)
+            if (owner[q] == INT_MAX)
+              {
+                found[q] =
+                  find_owned_cell(solver.grid_cache(), solver.get_mapping(), x[q], 1e-2, true);
+                if (found[q].first.state() == IteratorState::valid)
+                  owner[q] = rank;
+                retry = true;
+              }
+          if (Utilities::MPI::logical_or(retry, comm))
+            Utilities::MPI::min(owner, comm, owner);
           for (std::size_t q = 0; q < x.size(); ++q)
             {
               if (owner[q] == INT_MAX)

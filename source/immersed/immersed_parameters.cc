@@ -105,7 +105,11 @@ namespace valvefsi
                               Double(0),
                               "circle, sphere, disk, cylinder, valve.");
             prm.declare_entry("length", "1", Double(0), "cylinder: length along the axis.");
-            prm.declare_entry("axis", "0, 0, 1", Anything(), "disk: normal; cylinder: axis (3D).");
+            prm.declare_entry(
+              "axis",
+              "0, 0, 1",
+              Anything(),
+              "disk: normal; cylinder, valve: axis (3D; the valve's outflow side points along it).");
             prm.declare_entry("points",
                               "",
                               Anything(),

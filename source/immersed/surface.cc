@@ -263,7 +263,7 @@ namespace valvefsi
             vg.n_across          = p.n_across;
             vg.n_along           = p.n_along;
             return from_shell_mesh(shell::generators::bioprosthetic_valve(vg),
-                                   I,
+                                   R,
                                    c,
                                    1,
                                    p.limit_surface);
