@@ -8,11 +8,12 @@ namespace valvefsi
     : s(settings)
     , start_time(start_time)
     , eps(1e-9 * settings.time_step)
-    , next_output_time(settings.output_time_interval)
+    , next_output(settings.output_time_interval)
+    , next_checkpoint(start_time + settings.checkpoint_time_interval)
   {
     // a restart: the next field output is the first multiple of the interval after the start
-    while (s.output_time_interval > 0 && next_output_time <= start_time + eps)
-      next_output_time += s.output_time_interval;
+    while (s.output_time_interval > 0 && next_output <= start_time + eps)
+      next_output += s.output_time_interval;
   }
 
   bool
@@ -31,10 +32,10 @@ namespace valvefsi
   TimeControl::output_due(const double t, const unsigned int step)
   {
     const bool due = (s.output_interval > 0 && step % s.output_interval == 0) ||
-                     (s.output_time_interval > 0 && t >= next_output_time - eps);
+                     (s.output_time_interval > 0 && t >= next_output - eps);
     if (due)
-      while (next_output_time <= t + eps && s.output_time_interval > 0)
-        next_output_time += s.output_time_interval;
+      while (next_output <= t + eps && s.output_time_interval > 0)
+        next_output += s.output_time_interval;
     return due;
   }
 
@@ -42,6 +43,28 @@ namespace valvefsi
   TimeControl::checkpoint_due(const unsigned int step) const
   {
     return s.checkpoint_interval > 0 && step % s.checkpoint_interval == 0;
+  }
+
+  bool
+  TimeControl::checkpoint_due(const double t, const unsigned int step)
+  {
+    if (checkpoint_due(step))
+      return true;
+    if (!(s.checkpoint_time_interval > 0))
+      return false;
+    const bool due = t >= next_checkpoint - eps || is_last(t, step);
+    if (due)
+      while (next_checkpoint <= t + eps)
+        next_checkpoint += s.checkpoint_time_interval;
+    return due;
+  }
+
+  bool
+  TimeControl::progress_due(const unsigned int step, const double wall_seconds, const bool final)
+  {
+    if (s.progress_interval == 0)
+      return progress_due(wall_seconds, final);
+    return final || step % s.progress_interval == 0;
   }
 
   bool

@@ -5,6 +5,7 @@
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/output.h>
 #include <valvefsi/core/problem.h>
+#include <valvefsi/core/time_control.h>
 
 #include <valvefsi/analysis/shell_postprocessor.h>
 #include <valvefsi/contact/contact_bodies.h>
@@ -225,10 +226,12 @@ namespace valvefsi
         max_pen_before = response->max_penetration_before();
         max_pen_after  = response->max_penetration_after();
       };
-      double next_output = output_interval;
+      // the output mark of the checkpoint (the time of the next surfaces)
+      double saved_next_output = 0.;
 
-      // checkpoint: the state at the end of a step and the running sums of the summary
-      auto save_checkpoint = [&]() {
+      // checkpoint: the state at the end of a step, the time of the next surfaces and the
+      // running sums of the summary
+      auto save_checkpoint = [&](const double next_output) {
         const std::string file = context.output_directory + "/checkpoint.bin";
         {
           std::ofstream    f(file + ".part", std::ios::binary);
@@ -275,7 +278,7 @@ namespace valvefsi
           double                     time = 0.;
           std::uint64_t              n_step, n_frame, n_newton, n_cuts, n_travel, n_revisions;
           std::uint64_t              n_candidates, n_active, n_corrected, n_predicted;
-          r >> tag >> sizes >> time >> n_step >> n_frame >> next_output;
+          r >> tag >> sizes >> time >> n_step >> n_frame >> saved_next_output;
           dynamics.load(r);
           r >> E0 >> E_ref >> max_drift >> max_kinetic >> max_pen_before >> max_pen_after >>
             n_newton >> n_cuts >> n_travel >> n_revisions >> name >> n_candidates >> n_active >>
@@ -328,7 +331,7 @@ namespace valvefsi
           frame        = n_frame;
           total_newton = n_newton;
           if (output_interval > 0.)
-            next_output = std::max(next_output, time + 0.5 * output_interval);
+            saved_next_output = std::max(saved_next_output, time + 0.5 * output_interval);
           out << "  restart from " << restart_file << " at t = " << time << " (step " << n_step
               << ")" << std::endl;
           // frame numbers after those of the kept frames (the stopped run may have written
@@ -342,9 +345,26 @@ namespace valvefsi
                   frame = std::max<unsigned int>(frame, std::stoul(f.substr(dash + 1)) + 1);
               }
         }
-      const double       restart_time    = dynamics.time();
-      const unsigned int restart_step    = dynamics.step_number();
-      double             next_checkpoint = dynamics.time() + checkpoint_interval;
+      // the clock: end after a whole number of steps (to the end time rounded to a multiple of
+      // dt), monitor rows every 'monitor every' steps, surfaces every 'output interval' and
+      // checkpoints every 'checkpoint interval' of simulated time (and after the last step),
+      // progress lines every 'progress every' steps
+      const double       restart_time = dynamics.time();
+      const unsigned int restart_step = dynamics.step_number();
+      const unsigned int n_steps =
+        restart_step + std::max(1., std::round((end_time - restart_time) / dt));
+      TimeControl::Settings time_settings;
+      time_settings.time_step                = dt;
+      time_settings.end_time                 = restart_time + (n_steps - restart_step) * dt;
+      time_settings.max_steps                = n_steps;
+      time_settings.monitor_interval         = monitor_every;
+      time_settings.output_interval          = 0;
+      time_settings.output_time_interval     = output_interval;
+      time_settings.checkpoint_time_interval = checkpoint_interval;
+      time_settings.progress_interval        = progress_every;
+      TimeControl clock(time_settings, restart_time);
+      if (!restart_file.empty())
+        clock.set_next_output_time(saved_next_output);
 
       auto monitor_row = [&](const unsigned int iterations, const bool write = true) {
         const double        t   = dynamics.time();
@@ -400,13 +420,13 @@ namespace valvefsi
       if (pvds.empty() || !resumed(pvds[0]->last_kept_time()))
         write_surfaces(dynamics.time());
 
-      const unsigned int n_steps =
-        restart_step + std::max(1., std::round((end_time - restart_time) / dt));
-      if (std::abs(restart_time + (n_steps - restart_step) * dt - end_time) > 1e-9 * end_time)
+      if (std::abs(time_settings.end_time - end_time) > 1e-9 * end_time)
         out << "  note: end time " << end_time << " is not a multiple of dt; running "
-            << n_steps - restart_step
-            << " steps to t = " << restart_time + (n_steps - restart_step) * dt << std::endl;
-      while (dynamics.step_number() < n_steps)
+            << n_steps - restart_step << " steps to t = " << time_settings.end_time << std::endl;
+      const auto wall = [&]() {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      };
+      while (clock.running(dynamics.time(), dynamics.step_number()))
         {
           unsigned int iterations = 0;
           try
@@ -419,7 +439,7 @@ namespace valvefsi
               take_contact_statistics();
               write_surfaces(dynamics.time());
               if (checkpoint_interval > 0.)
-                save_checkpoint();
+                save_checkpoint(clock.next_output_time());
               throw;
             }
           take_contact_statistics();
@@ -427,9 +447,10 @@ namespace valvefsi
           const double       t    = dynamics.time();
           total_newton += iterations;
           sample_exact();
-          if (step % monitor_every == 0 || step == n_steps)
+          const bool last = clock.is_last(t, step);
+          if (clock.monitor_due(step) || last)
             monitor_row(iterations);
-          if (step % progress_every == 0 || step == n_steps)
+          if (clock.progress_due(step, wall(), last))
             {
               std::ostringstream line;
               line << "  step " << std::setw(6) << step << "  t = " << std::setprecision(6)
@@ -438,23 +459,16 @@ namespace valvefsi
                 line << "  contacts " << stats.active << "  area " << stats.area;
               if (!context.test_mode)
                 {
-                  const double el =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                  const double el = wall();
                   line << "  newton " << iterations << "  wall " << std::setprecision(3) << el
-                       << " s  ETA " << el * (n_steps - step) / (step - restart_step) << " s";
+                       << " s  ETA " << clock.eta(el, t) << " s";
                 }
               out << line.str() << std::endl;
             }
-          if (output_interval > 0. && t >= next_output - 1e-9 * dt)
-            {
-              write_surfaces(t);
-              next_output += output_interval;
-            }
-          if (checkpoint_interval > 0. && (t >= next_checkpoint - 1e-9 * dt || step == n_steps))
-            {
-              save_checkpoint();
-              next_checkpoint += checkpoint_interval;
-            }
+          if (clock.output_due(t, step))
+            write_surfaces(t);
+          if (clock.checkpoint_due(t, step))
+            save_checkpoint(clock.next_output_time());
         }
       if (output_interval == 0. || frame == 0 || pvds.empty())
         write_surfaces(dynamics.time());
@@ -550,8 +564,7 @@ namespace valvefsi
         }
       if (!context.test_mode)
         {
-          const double el =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double el = wall();
           summary << "newton iterations: " << total_newton << "\nstep cuts: " << n.cuts
                   << "\nstep cuts for the travel limit: " << n.travel_cuts
                   << "\nsteps solved again with revised contact pairs: " << n.revisions
