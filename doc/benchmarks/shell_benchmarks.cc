@@ -162,7 +162,7 @@ main(int argc, char **argv)
      {3},
      {{"shell/boundary conditions", "clamped", ""},
       {"shell/boundary conditions", "pinned", "0, 1, 2, 3"},
-      {"shell/checks", "final values", ""}}},
+      {"shell/checks", "values", ""}}},
     {"cantilever rolled to a half circle by an end moment",
      "cantilever_end_moment.prm",
      "exact: tip at z = 2L/pi",
@@ -217,7 +217,7 @@ main(int argc, char **argv)
      cylinder_mesh,
      {12, 18, 24},
      {3},
-     {{"shell/checks", "final values", ""}}},
+     {{"shell/checks", "values", ""}}},
     {"hemisphere with 18 degree hole, P = 400, pushed point B",
      "pinched_hemisphere_nonlinear.prm",
      "u_B = 8.178 (Sze, Liu & Lo 2004; the whole curve: compare_curves.py)",
@@ -227,7 +227,7 @@ main(int argc, char **argv)
      zone_mesh,
      {16, 24, 32},
      {3},
-     {{"shell/checks", "final values", ""}}},
+     {{"shell/checks", "values", ""}}},
   };
 
   std::ostringstream md;

@@ -116,7 +116,8 @@ namespace valvefsi
                 const MonitorHistory            &history,
                 const double                     start_time,
                 const double                     strouhal_scale,
-                std::ostream                    &out)
+                std::ostream                    &out,
+                std::ostream                    *summary)
   {
     const auto format = [](const double v) {
       std::ostringstream s;
@@ -126,14 +127,19 @@ namespace valvefsi
     std::vector<std::string> failures;
     for (const auto &c : checks)
       {
-        const auto r = evaluate_check(c, history, start_time, strouhal_scale);
-        out << "  check " << r.name << ": computed " << format(r.computed) << ", reference "
-            << format(r.expected) << (r.expected != 0 ? ", relative" : ", absolute") << " error "
-            << std::scientific << std::setprecision(3) << r.error << std::defaultfloat
-            << " (tolerance " << r.tolerance << ") " << (r.ok ? "ok" : "FAILED") << "\n";
+        const auto         r = evaluate_check(c, history, start_time, strouhal_scale);
+        std::ostringstream line;
+        line << "check " << r.name << ": computed " << format(r.computed) << ", reference "
+             << format(r.expected) << (r.expected != 0 ? ", relative" : ", absolute") << " error "
+             << std::scientific << std::setprecision(3) << r.error << std::defaultfloat
+             << " (tolerance " << r.tolerance << ") " << (r.ok ? "ok" : "FAILED") << "\n";
+        out << "  " << line.str();
+        if (summary)
+          *summary << line.str();
         if (!r.ok)
           failures.push_back(r.name);
       }
     return failures;
   }
+
 } // namespace valvefsi

@@ -552,16 +552,9 @@ namespace valvefsi
             << (r <= rest_tolerance ? "ok" : "FAILED");
           report(l.str(), r <= rest_tolerance);
         }
-      if (!value_checks.empty())
-        {
-          std::ostringstream lines;
-          for (const auto &f : report_checks(value_checks, history, value_check_start, 1., lines))
-            failures.push_back("check " + f + " FAILED");
-          out << lines.str();
-          std::istringstream in(lines.str());
-          for (std::string line; std::getline(in, line);)
-            summary << line.substr(line.find_first_not_of(' ')) << "\n";
-        }
+      for (const auto &f :
+           report_checks(value_checks, history, value_check_start, 1., out, &summary))
+        failures.push_back("check " + f + " FAILED");
       if (!context.test_mode)
         {
           const double el = wall();

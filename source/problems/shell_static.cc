@@ -1,4 +1,5 @@
 // Problem "shell static": equilibrium of a shell along a load path.
+#include <valvefsi/core/checks.h>
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/output.h>
 #include <valvefsi/core/problem.h>
@@ -51,6 +52,7 @@ namespace valvefsi
                            "displacements; use load control");
         for (const auto &m : scene.monitors)
           monitor_vertices.push_back(model->nearest_vertex(m.position));
+        require_columns(scene.checks, monitor_columns(), "shell/checks/values");
       }
 
       void
@@ -82,12 +84,10 @@ namespace valvefsi
             << ", quadrature points: " << scene.settings.quadrature_points << "\n"
             << "  reference area: " << std::setprecision(8) << model->reference_area() << std::endl;
 
-        std::vector<std::string> columns = {"load_factor", "newton_iterations"};
-        for (const auto &m : scene.monitors)
-          for (const char *c : {"_ux", "_uy", "_uz"})
-            columns.push_back(m.name + c);
-        columns.push_back("strain_energy");
-        CsvMonitor      csv(context.output_directory + "/monitor.csv", columns);
+        const std::vector<std::string> columns = monitor_columns();
+        CsvMonitor                     csv(context.output_directory + "/monitor.csv", columns);
+        // the rows for the checks; their "time" is the load factor
+        MonitorHistory  history;
         PvdSeries       pvd(context.output_directory + "/shell.pvd");
         ShellOutput     writer(*model, scene.output_subdivisions);
         unsigned int    n_written = 0;
@@ -128,6 +128,9 @@ namespace valvefsi
             }
           row.push_back(model->strain_energy(x));
           csv.add_row(row);
+          history["time"].push_back(info.lambda);
+          for (unsigned int i = 0; i < columns.size(); ++i)
+            history[columns[i]].push_back(row[i]);
           if (!context.test_mode)
             {
               const double elapsed =
@@ -167,32 +170,11 @@ namespace valvefsi
                 << "\nunknowns: " << model->n_dofs() << "\nsteps: " << last.step
                 << "\nfinal load factor: " << std::setprecision(10) << last.lambda
                 << "\nstrain energy: " << model->strain_energy(u) << "\n";
+        // the checks of 'values' on the rows (the last row is the final state)
         std::vector<std::string> failures;
-        for (const auto &c : scene.checks)
-          {
-            const unsigned int k =
-              std::find_if(scene.monitors.begin(),
-                           scene.monitors.end(),
-                           [&](const auto &m) { return m.name == c.monitor; }) -
-              scene.monitors.begin();
-            const Eigen::Vector3d x0 = model->limit_point(monitor_vertices[k], Eigen::VectorXd());
-            const Eigen::Vector3d x  = model->limit_point(monitor_vertices[k], u);
-            const double          value = c.component < 3    ? (x - x0)[c.component]
-                                          : c.component == 3 ? (x - x0).norm()
-                                                             : x[c.component - 4];
-            const double          error =
-              std::abs(value - c.expected) / std::max(std::abs(c.expected), 1e-300);
-            std::ostringstream line;
-            line << "check " << c.monitor << " " << c.component_name << ": computed "
-                 << std::setprecision(8) << value << ", reference " << c.expected
-                 << ", relative error " << std::setprecision(3) << std::scientific << error
-                 << std::defaultfloat << " (tolerance " << c.tolerance << ") "
-                 << (error <= c.tolerance ? "ok" : "FAILED");
-            out << "  " << line.str() << std::endl;
-            summary << line.str() << "\n";
-            if (!(error <= c.tolerance))
-              failures.push_back(line.str());
-          }
+        for (const auto &f : report_checks(scene.checks, history, -1e300, 1., out, &summary))
+          failures.push_back("check " + f + " FAILED");
+        out << std::flush;
         if (!context.test_mode)
           {
             const double elapsed =
@@ -207,6 +189,18 @@ namespace valvefsi
       }
 
     private:
+      /// load_factor, newton_iterations, <point>_ux, _uy, _uz per monitor point, strain_energy
+      std::vector<std::string>
+      monitor_columns() const
+      {
+        std::vector<std::string> columns = {"load_factor", "newton_iterations"};
+        for (const auto &m : scene.monitors)
+          for (const char *c : {"_ux", "_uy", "_uz"})
+            columns.push_back(m.name + c);
+        columns.push_back("strain_energy");
+        return columns;
+      }
+
       ShellScene                  scene;
       std::unique_ptr<ShellModel> model;
       std::vector<int>            monitor_vertices;

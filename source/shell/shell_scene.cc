@@ -326,12 +326,21 @@ namespace valvefsi
       prm.enter_subsection("shell");
       declare_body_parameters(prm);
       prm.enter_subsection("checks");
+      prm.declare_entry("values",
+                        "",
+                        Anything(),
+                        "Checks of monitor.csv columns, 'column : expected : tolerance ; ...' (the "
+                        "syntax of fluid/checks/values and time integration/checks/values), e.g. "
+                        "'tip_uz : 6.366 : 0.005': the value after the last load step, or "
+                        "'max(column)' / 'min(column)' over all steps. Relative tolerance "
+                        "(absolute if expected = 0). A failed check exits with status 4. Used by "
+                        "benchmark scenes and tests.");
       prm.declare_entry("final values",
                         "",
                         Anything(),
-                        "'point : component : expected : relative tolerance ; ...' checked at the "
-                        "end of the run (component ux, uy, uz, |u|, x, y or z); the run exits with "
-                        "status 4 if one fails. Used by benchmark scenes and tests.");
+                        "Retired ('point : component : expected : tolerance'); write the checks "
+                        "in 'values' (point tip, component uz: column tip_uz). A scene that sets "
+                        "it is refused with the entry to write instead.");
       prm.leave_subsection();
 
       prm.enter_subsection("static solver");
@@ -533,15 +542,28 @@ namespace valvefsi
         return mesh;
       }
 
-      int
-      component_index(const std::string &name, const std::string &key)
+      /// The message for a scene that still sets the retired 'final values': the entry of
+      /// 'values' that means the same ('point : ux : expected : tol' is 'point_ux : expected :
+      /// tol').
+      std::string
+      retired_final_values(const std::string &text, const std::string &sec)
       {
-        const std::vector<std::string> names = {"ux", "uy", "uz", "|u|", "x", "y", "z"};
-        for (unsigned int i = 0; i < names.size(); ++i)
-          if (names[i] == name)
-            return i;
-        throw InputError("parameter '" + key + "': unknown component '" + name +
-                         "' (use ux, uy, uz, |u|, x, y or z)");
+        std::string converted;
+        for (const auto &item : split(text, ';'))
+          {
+            const auto parts = split(item, ':');
+            if (parts.size() != 4 || (parts[1] != "ux" && parts[1] != "uy" && parts[1] != "uz"))
+              return "parameter '" + sec + "/checks/final values' is retired, and its entry '" +
+                     item + "' has no monitor column (only ux, uy, uz are columns: " +
+                     "<point>_ux ...); write the checks in '" + sec +
+                     "/checks/values' as 'column : expected : tolerance'";
+            converted += (converted.empty() ? "" : " ; ") + parts[0] + "_" + parts[1] + " : " +
+                         parts[2] + " : " + parts[3];
+          }
+        return "parameter '" + sec + "/checks/final values' is retired: the checks are '" + sec +
+               "/checks/values' on the monitor.csv columns ('column : expected : tolerance'); "
+               "write 'set values = " +
+               converted + "'";
       }
     } // namespace
 
@@ -693,26 +715,13 @@ namespace valvefsi
           return scene;
         }
       prm.enter_subsection("checks");
-      for (const auto &item : split(prm.get("final values"), ';'))
-        {
-          const auto        parts = split(item, ':');
-          const std::string key   = (sec + "/checks/final values");
-          if (parts.size() != 4)
-            throw InputError("parameter '" + key + "': entry '" + item +
-                             "' must read 'point : component : expected : tolerance'");
-          Check c;
-          c.monitor        = parts[0];
-          c.component_name = parts[1];
-          c.component      = component_index(parts[1], key);
-          c.expected       = parse_double(parts[2], key);
-          c.tolerance      = parse_double(parts[3], key);
-          if (std::none_of(scene.monitors.begin(), scene.monitors.end(), [&](const auto &m) {
-                return m.name == c.monitor;
-              }))
-            throw InputError("parameter '" + key + "': no monitor point named '" + c.monitor +
-                             "' in shell/monitor/points");
-          scene.checks.push_back(c);
-        }
+      if (!prm.get("final values").empty())
+        throw InputError(retired_final_values(prm.get("final values"), sec));
+      scene.checks = parse_monitor_checks(prm.get("values"), sec + "/checks/values");
+      for (const auto &c : scene.checks)
+        if (c.reduction == "strouhal")
+          throw InputError("parameter '" + sec + "/checks/values': " + c.name() +
+                           " needs a time-dependent problem (the static rows are load steps)");
       prm.leave_subsection();
 
       prm.enter_subsection("static solver");

@@ -59,13 +59,15 @@ namespace valvefsi
                  double                strouhal_scale);
 
   /// Evaluates all checks, writes one line per check ('  check name: computed ..., reference
-  /// ..., relative error ... (tolerance ...) ok|FAILED'), returns the names of the failed ones.
+  /// ..., relative error ... (tolerance ...) ok|FAILED') to @p out and, without the
+  /// indentation, to @p summary (summary.txt) if given; returns the names of the failed ones.
   std::vector<std::string>
   report_checks(const std::vector<MonitorCheck> &checks,
                 const MonitorHistory            &history,
                 double                           start_time,
                 double                           strouhal_scale,
-                std::ostream                    &out);
+                std::ostream                    &out,
+                std::ostream                    *summary = nullptr);
 } // namespace valvefsi
 
 #endif

@@ -2,6 +2,8 @@
 #ifndef valvefsi_shell_shell_scene_h
 #define valvefsi_shell_shell_scene_h
 
+#include <valvefsi/core/checks.h>
+
 #include <valvefsi/shell/shell_model.h>
 #include <valvefsi/shell/static_solver.h>
 
@@ -25,16 +27,6 @@ namespace valvefsi
       Eigen::Vector3d position;
     };
 
-    /// An accuracy check: |value - expected| <= tolerance * |expected| at the end of the run.
-    struct Check
-    {
-      std::string monitor;   // monitor point name
-      int         component; // 0,1,2: ux,uy,uz; 3: |u|; 4: x, 5: y, 6: z (current position)
-      std::string component_name;
-      double      expected;
-      double      tolerance;
-    };
-
     struct ShellScene
     {
       std::string                     name; // its subsection: shell, shell 2, shell 3
@@ -46,9 +38,10 @@ namespace valvefsi
       StaticSolverSettings            solver;
       bool                            verbose_iterations = true;
       std::vector<MonitorPoint>       monitors;
-      std::vector<Check>              checks;
-      unsigned int                    output_every        = 1;
-      unsigned int                    output_subdivisions = 1;
+      /// 'shell/checks/values' on the monitor columns of the static problem (core/checks.h)
+      std::vector<MonitorCheck> checks;
+      unsigned int              output_every        = 1;
+      unsigned int              output_subdivisions = 1;
       // dynamics
       double          density = 0., damping = 0., nodal_damping = 0.;
       Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
