@@ -234,7 +234,8 @@ namespace valvefsi
       if (changed)
         b.update(u);
       // touching nodes after the response
-      std::vector<char> touching(b.reference.size(), 0);
+      std::vector<char> &touching = stats.touching;
+      touching.assign(b.reference.size(), 0);
       for (const auto &p : pairs)
         {
           double          d, w[3];
@@ -246,36 +247,10 @@ namespace valvefsi
           if (d < 0.)
             stats.max_penetration_after = std::max(stats.max_penetration_after, -d);
         }
-      stats.body_area.assign(b.body_name.size(), 0.);
-      for (unsigned int i = 0; i < touching.size(); ++i)
-        if (touching[i])
-          {
-            ++stats.active;
-            stats.body_area[b.surfaces.node_body[i]] += b.area[i];
-          }
-      for (const double a : stats.body_area)
-        stats.area += 0.5 * a;
-      // deformed area: the node's reference area stretched as its control-net triangles are
+      for (const char t : touching)
+        stats.active += t;
       if (stats.active > 0)
-        {
-          std::vector<double> current(touching.size(), 0.), reference(touching.size(), 0.);
-          const auto         &x = b.surfaces.x;
-          const auto         &X = b.reference;
-          for (const auto &t : b.surfaces.triangles)
-            if (touching[t[0]] || touching[t[1]] || touching[t[2]])
-              {
-                const double a = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).norm();
-                const double A = (X[t[1]] - X[t[0]]).cross(X[t[2]] - X[t[0]]).norm();
-                for (const int k : t)
-                  {
-                    current[k] += a;
-                    reference[k] += A;
-                  }
-              }
-          for (unsigned int i = 0; i < touching.size(); ++i)
-            if (touching[i] && reference[i] > 0.)
-              stats.area_current += 0.5 * b.area[i] * current[i] / reference[i];
-        }
+        stats.positions = b.surfaces.x;
       max_penetration_seen[0] = std::max(max_penetration_seen[0], stats.max_penetration);
       max_penetration_seen[1] = std::max(max_penetration_seen[1], stats.max_penetration_after);
       return changed;

@@ -7,6 +7,7 @@
 #include <valvefsi/core/problem.h>
 #include <valvefsi/core/time_control.h>
 
+#include <valvefsi/analysis/coaptation.h>
 #include <valvefsi/analysis/shell_postprocessor.h>
 #include <valvefsi/contact/contact_bodies.h>
 #include <valvefsi/problems/shell_dynamics.h>
@@ -81,18 +82,19 @@ namespace valvefsi
 
       contact::ContactResponse *response         = contact_setup.response.get();
       contact::ContactSettings &contact_settings = contact_setup.settings;
+      // the contact surfaces (their areas for the coaptation measure)
+      contact::ContactBodies cb;
       if (response)
         {
           double                   mean_edge = 0.;
           std::vector<std::string> names;
           for (const auto &sc : scenes)
             names.push_back(sc.name);
-          const contact::ContactBodies cb =
-            contact::make_contact_bodies(body_models(),
-                                         names,
-                                         solver,
-                                         contact_setup.limit_surface,
-                                         mean_edge);
+          cb = contact::make_contact_bodies(body_models(),
+                                            names,
+                                            solver,
+                                            contact_setup.limit_surface,
+                                            mean_edge);
           if (contact_settings.search_distance == 0.)
             contact_settings.search_distance = 0.5 * mean_edge;
           if (contact_settings.touch_distance == 0.)
@@ -165,16 +167,19 @@ namespace valvefsi
         analysis::ShellPostprocessorRegistry::instance().create(postprocessor_list,
                                                                 setup,
                                                                 postprocessor_key);
-      // the contact statistics of the last step and the deepest penetrations so far
-      ContactStatistics stats;
-      double            max_pen_after = 0., max_pen_before = 0.;
-      auto              pp_state = [&](const shell::EnergyAccount *e) {
+      // the contact statistics and coaptation area of the last step and the deepest
+      // penetrations so far
+      ContactStatistics        stats;
+      analysis::CoaptationArea coaptation;
+      double                   max_pen_after = 0., max_pen_before = 0.;
+      auto                     pp_state = [&](const shell::EnergyAccount *e) {
         return analysis::ShellPostprocessorState{dynamics,
                                                  load_curve(dynamics.time()),
                                                  e,
                                                  response ? &stats : nullptr,
                                                  max_pen_before,
-                                                 max_pen_after};
+                                                 max_pen_after,
+                                                 response ? &coaptation : nullptr};
       };
       auto write_surfaces = [&](const double time) {
         for (const auto &p : postprocessors)
@@ -223,6 +228,7 @@ namespace valvefsi
         if (!response)
           return;
         stats          = response->statistics();
+        coaptation     = analysis::coaptation_area(cb, stats);
         max_pen_before = response->max_penetration_before();
         max_pen_after  = response->max_penetration_after();
       };
@@ -244,9 +250,9 @@ namespace valvefsi
             << std::uint64_t(total_newton) << std::uint64_t(n.cuts) << std::uint64_t(n.travel_cuts)
             << std::uint64_t(n.revisions) << contact_setup.response_name
             << std::uint64_t(stats.candidates) << std::uint64_t(stats.active)
-            << std::uint64_t(stats.corrected) << std::uint64_t(stats.predicted) << stats.area
-            << stats.area_current << stats.max_penetration << stats.max_penetration_after
-            << stats.energy_change << stats.body_area;
+            << std::uint64_t(stats.corrected) << std::uint64_t(stats.predicted)
+            << coaptation.reference << coaptation.current << stats.max_penetration
+            << stats.max_penetration_after << stats.energy_change << coaptation.body;
           // the response's part as one block, so that a restart with another response can
           // take the watched sides and skip the rest
           std::ostringstream part;
@@ -282,9 +288,9 @@ namespace valvefsi
           dynamics.load(r);
           r >> E0 >> E_ref >> max_drift >> max_kinetic >> max_pen_before >> max_pen_after >>
             n_newton >> n_cuts >> n_travel >> n_revisions >> name >> n_candidates >> n_active >>
-            n_corrected >> n_predicted >> stats.area >> stats.area_current >>
+            n_corrected >> n_predicted >> coaptation.reference >> coaptation.current >>
             stats.max_penetration >> stats.max_penetration_after >> stats.energy_change >>
-            stats.body_area;
+            coaptation.body;
           stats.candidates          = n_candidates;
           stats.active              = n_active;
           stats.corrected           = n_corrected;
@@ -456,7 +462,7 @@ namespace valvefsi
               line << "  step " << std::setw(6) << step << "  t = " << std::setprecision(6)
                    << std::setw(10) << t << "  E_kin = " << std::setprecision(5) << kinetic;
               if (response)
-                line << "  contacts " << stats.active << "  area " << stats.area;
+                line << "  contacts " << stats.active << "  area " << coaptation.reference;
               if (!context.test_mode)
                 {
                   const double el = wall();
@@ -526,7 +532,7 @@ namespace valvefsi
       }
       if (area_expected >= 0.)
         {
-          const double       area = area_deformed ? stats.area_current : stats.area;
+          const double       area = area_deformed ? coaptation.current : coaptation.reference;
           const double       e    = std::abs(area - area_expected) / area_expected;
           std::ostringstream l;
           l << "check " << (area_deformed ? "deformed " : "")

@@ -6,6 +6,7 @@
 #ifndef valvefsi_analysis_shell_postprocessor_h
 #define valvefsi_analysis_shell_postprocessor_h
 
+#include <valvefsi/analysis/coaptation.h>
 #include <valvefsi/contact/response.h>
 #include <valvefsi/shell/shell_dynamics.h>
 
@@ -60,6 +61,8 @@ namespace valvefsi
       const contact::ContactStatistics *contact                = nullptr;
       double                            max_penetration_before = 0.;
       double                            max_penetration_after  = 0.;
+      /// The coaptation area of the last step (analysis/coaptation.h; nullptr without contact).
+      const CoaptationArea *coaptation = nullptr;
     };
 
     /**

@@ -29,7 +29,8 @@ namespace valvefsi
       /// outer: a node contacts a triangle from the side its normal points to (the thesis);
       /// both: from the side where the node was at the start of the step (two-sided shells).
       bool two_sided = true;
-      /// A node counts as touching (statistics, coaptation area) within this distance.
+      /// A node counts as touching (statistics, analysis::coaptation_area) within this
+      /// distance.
       double touch_distance = 0.;
       double restitution    = 0.; // e
       /// shift: triangle vertices receive the change of the normal velocity of B (conserves
@@ -41,17 +42,19 @@ namespace valvefsi
     /// Contact statistics of one step.
     struct ContactStatistics
     {
-      unsigned int        candidates      = 0;  // pairs returned by the detection
-      unsigned int        active          = 0;  // nodes in contact (penetrating or touching)
-      unsigned int        corrected       = 0;  // nodes projected (restitution) this step
-      double              area            = 0.; // coaptation area: half the area of touching nodes
-      double              area_current    = 0.; // the same with the deformed (current) areas
-      double              max_penetration = 0.; // deepest penetration before the response (>= 0)
-      double              max_penetration_after = 0.; // after it
-      unsigned int        held = 0; // resting contacts held for the next step (restitution)
-      double              energy_change = 0.; // kinetic energy change by the response
-      unsigned int        predicted     = 0;  // impacts exchanged before the step
-      std::vector<double> body_area;          // touching area per body
+      unsigned int candidates            = 0;  // pairs returned by the detection
+      unsigned int active                = 0;  // nodes in contact (penetrating or touching)
+      unsigned int corrected             = 0;  // nodes projected (restitution) this step
+      double       max_penetration       = 0.; // deepest penetration before the response (>= 0)
+      double       max_penetration_after = 0.; // after it
+      unsigned int held          = 0;  // resting contacts held for the next step (restitution)
+      double       energy_change = 0.; // kinetic energy change by the response
+      unsigned int predicted     = 0;  // impacts exchanged before the step
+      /// Per node of the contact surfaces: within the touch distance of a watched triangle
+      /// after the response (the coaptation, analysis/coaptation.h).
+      std::vector<char> touching;
+      /// The node positions after the response (only if a node touches).
+      std::vector<Eigen::Vector3d> positions;
     };
 
     /**

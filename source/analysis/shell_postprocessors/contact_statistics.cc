@@ -1,5 +1,6 @@
 // Shell postprocessor "contact statistics": the statistics of the contact response after the
-// last step, and the contact line of the summary.
+// last step with its coaptation area (analysis/coaptation.h), and the contact line of the
+// summary.
 #include <valvefsi/analysis/shell_postprocessor.h>
 
 #include <iomanip>
@@ -45,8 +46,8 @@ namespace valvefsi
                     double(stats.active),
                     double(stats.predicted),
                     double(stats.corrected),
-                    stats.area,
-                    stats.area_current,
+                    state.coaptation->reference,
+                    state.coaptation->current,
                     stats.max_penetration,
                     stats.max_penetration_after,
                     state.energy->coupling_work});
@@ -55,13 +56,13 @@ namespace valvefsi
       summary(const ShellPostprocessorState &state) override
       {
         const contact::ContactStatistics &stats = *state.contact;
+        const CoaptationArea             &area  = *state.coaptation;
         std::ostringstream                l;
         l << "contact: final active nodes " << stats.active << ", coaptation area "
-          << std::setprecision(6) << stats.area;
+          << std::setprecision(6) << area.reference;
         for (unsigned int b = 0; b < body_names.size(); ++b)
-          l << ", " << body_names[b] << " "
-            << (stats.body_area.size() > b ? stats.body_area[b] : 0.);
-        l << " (reference); deformed " << stats.area_current;
+          l << ", " << body_names[b] << " " << (area.body.size() > b ? area.body[b] : 0.);
+        l << " (reference); deformed " << area.current;
         l << "; deepest penetration before the response " << std::setprecision(3)
           << state.max_penetration_before / min_thickness << ", after it "
           << state.max_penetration_after / min_thickness << " of the thickness";
