@@ -5,7 +5,9 @@
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/output.h>
 #include <valvefsi/core/problem.h>
+#include <valvefsi/core/time_control.h>
 
+#include <valvefsi/analysis/coaptation.h>
 #include <valvefsi/analysis/shell_postprocessor.h>
 #include <valvefsi/contact/contact_bodies.h>
 #include <valvefsi/problems/shell_dynamics.h>
@@ -80,18 +82,19 @@ namespace valvefsi
 
       contact::ContactResponse *response         = contact_setup.response.get();
       contact::ContactSettings &contact_settings = contact_setup.settings;
+      // the contact surfaces (their areas for the coaptation measure)
+      contact::ContactBodies cb;
       if (response)
         {
           double                   mean_edge = 0.;
           std::vector<std::string> names;
           for (const auto &sc : scenes)
             names.push_back(sc.name);
-          const contact::ContactBodies cb =
-            contact::make_contact_bodies(body_models(),
-                                         names,
-                                         solver,
-                                         contact_setup.limit_surface,
-                                         mean_edge);
+          cb = contact::make_contact_bodies(body_models(),
+                                            names,
+                                            solver,
+                                            contact_setup.limit_surface,
+                                            mean_edge);
           if (contact_settings.search_distance == 0.)
             contact_settings.search_distance = 0.5 * mean_edge;
           if (contact_settings.touch_distance == 0.)
@@ -164,16 +167,19 @@ namespace valvefsi
         analysis::ShellPostprocessorRegistry::instance().create(postprocessor_list,
                                                                 setup,
                                                                 postprocessor_key);
-      // the contact statistics of the last step and the deepest penetrations so far
-      ContactStatistics stats;
-      double            max_pen_after = 0., max_pen_before = 0.;
-      auto              pp_state = [&](const shell::EnergyAccount *e) {
+      // the contact statistics and coaptation area of the last step and the deepest
+      // penetrations so far
+      ContactStatistics        stats;
+      analysis::CoaptationArea coaptation;
+      double                   max_pen_after = 0., max_pen_before = 0.;
+      auto                     pp_state = [&](const shell::EnergyAccount *e) {
         return analysis::ShellPostprocessorState{dynamics,
                                                  load_curve(dynamics.time()),
                                                  e,
                                                  response ? &stats : nullptr,
                                                  max_pen_before,
-                                                 max_pen_after};
+                                                 max_pen_after,
+                                                 response ? &coaptation : nullptr};
       };
       auto write_surfaces = [&](const double time) {
         for (const auto &p : postprocessors)
@@ -222,13 +228,16 @@ namespace valvefsi
         if (!response)
           return;
         stats          = response->statistics();
+        coaptation     = analysis::coaptation_area(cb, stats);
         max_pen_before = response->max_penetration_before();
         max_pen_after  = response->max_penetration_after();
       };
-      double next_output = output_interval;
+      // the output mark of the checkpoint (the time of the next surfaces)
+      double saved_next_output = 0.;
 
-      // checkpoint: the state at the end of a step and the running sums of the summary
-      auto save_checkpoint = [&]() {
+      // checkpoint: the state at the end of a step, the time of the next surfaces and the
+      // running sums of the summary
+      auto save_checkpoint = [&](const double next_output) {
         const std::string file = context.output_directory + "/checkpoint.bin";
         {
           std::ofstream    f(file + ".part", std::ios::binary);
@@ -241,9 +250,9 @@ namespace valvefsi
             << std::uint64_t(total_newton) << std::uint64_t(n.cuts) << std::uint64_t(n.travel_cuts)
             << std::uint64_t(n.revisions) << contact_setup.response_name
             << std::uint64_t(stats.candidates) << std::uint64_t(stats.active)
-            << std::uint64_t(stats.corrected) << std::uint64_t(stats.predicted) << stats.area
-            << stats.area_current << stats.max_penetration << stats.max_penetration_after
-            << stats.energy_change << stats.body_area;
+            << std::uint64_t(stats.corrected) << std::uint64_t(stats.predicted)
+            << coaptation.reference << coaptation.current << stats.max_penetration
+            << stats.max_penetration_after << stats.energy_change << coaptation.body;
           // the response's part as one block, so that a restart with another response can
           // take the watched sides and skip the rest
           std::ostringstream part;
@@ -275,13 +284,13 @@ namespace valvefsi
           double                     time = 0.;
           std::uint64_t              n_step, n_frame, n_newton, n_cuts, n_travel, n_revisions;
           std::uint64_t              n_candidates, n_active, n_corrected, n_predicted;
-          r >> tag >> sizes >> time >> n_step >> n_frame >> next_output;
+          r >> tag >> sizes >> time >> n_step >> n_frame >> saved_next_output;
           dynamics.load(r);
           r >> E0 >> E_ref >> max_drift >> max_kinetic >> max_pen_before >> max_pen_after >>
             n_newton >> n_cuts >> n_travel >> n_revisions >> name >> n_candidates >> n_active >>
-            n_corrected >> n_predicted >> stats.area >> stats.area_current >>
+            n_corrected >> n_predicted >> coaptation.reference >> coaptation.current >>
             stats.max_penetration >> stats.max_penetration_after >> stats.energy_change >>
-            stats.body_area;
+            coaptation.body;
           stats.candidates          = n_candidates;
           stats.active              = n_active;
           stats.corrected           = n_corrected;
@@ -328,7 +337,7 @@ namespace valvefsi
           frame        = n_frame;
           total_newton = n_newton;
           if (output_interval > 0.)
-            next_output = std::max(next_output, time + 0.5 * output_interval);
+            saved_next_output = std::max(saved_next_output, time + 0.5 * output_interval);
           out << "  restart from " << restart_file << " at t = " << time << " (step " << n_step
               << ")" << std::endl;
           // frame numbers after those of the kept frames (the stopped run may have written
@@ -342,9 +351,26 @@ namespace valvefsi
                   frame = std::max<unsigned int>(frame, std::stoul(f.substr(dash + 1)) + 1);
               }
         }
-      const double       restart_time    = dynamics.time();
-      const unsigned int restart_step    = dynamics.step_number();
-      double             next_checkpoint = dynamics.time() + checkpoint_interval;
+      // the clock: end after a whole number of steps (to the end time rounded to a multiple of
+      // dt), monitor rows every 'monitor every' steps, surfaces every 'output interval' and
+      // checkpoints every 'checkpoint interval' of simulated time (and after the last step),
+      // progress lines every 'progress every' steps
+      const double       restart_time = dynamics.time();
+      const unsigned int restart_step = dynamics.step_number();
+      const unsigned int n_steps =
+        restart_step + std::max(1., std::round((end_time - restart_time) / dt));
+      TimeControl::Settings time_settings;
+      time_settings.time_step                = dt;
+      time_settings.end_time                 = restart_time + (n_steps - restart_step) * dt;
+      time_settings.max_steps                = n_steps;
+      time_settings.monitor_interval         = monitor_every;
+      time_settings.output_interval          = 0;
+      time_settings.output_time_interval     = output_interval;
+      time_settings.checkpoint_time_interval = checkpoint_interval;
+      time_settings.progress_interval        = progress_every;
+      TimeControl clock(time_settings, restart_time);
+      if (!restart_file.empty())
+        clock.set_next_output_time(saved_next_output);
 
       auto monitor_row = [&](const unsigned int iterations, const bool write = true) {
         const double        t   = dynamics.time();
@@ -400,13 +426,13 @@ namespace valvefsi
       if (pvds.empty() || !resumed(pvds[0]->last_kept_time()))
         write_surfaces(dynamics.time());
 
-      const unsigned int n_steps =
-        restart_step + std::max(1., std::round((end_time - restart_time) / dt));
-      if (std::abs(restart_time + (n_steps - restart_step) * dt - end_time) > 1e-9 * end_time)
+      if (std::abs(time_settings.end_time - end_time) > 1e-9 * end_time)
         out << "  note: end time " << end_time << " is not a multiple of dt; running "
-            << n_steps - restart_step
-            << " steps to t = " << restart_time + (n_steps - restart_step) * dt << std::endl;
-      while (dynamics.step_number() < n_steps)
+            << n_steps - restart_step << " steps to t = " << time_settings.end_time << std::endl;
+      const auto wall = [&]() {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      };
+      while (clock.running(dynamics.time(), dynamics.step_number()))
         {
           unsigned int iterations = 0;
           try
@@ -419,7 +445,7 @@ namespace valvefsi
               take_contact_statistics();
               write_surfaces(dynamics.time());
               if (checkpoint_interval > 0.)
-                save_checkpoint();
+                save_checkpoint(clock.next_output_time());
               throw;
             }
           take_contact_statistics();
@@ -427,34 +453,28 @@ namespace valvefsi
           const double       t    = dynamics.time();
           total_newton += iterations;
           sample_exact();
-          if (step % monitor_every == 0 || step == n_steps)
+          const bool last = clock.is_last(t, step);
+          if (clock.monitor_due(step) || last)
             monitor_row(iterations);
-          if (step % progress_every == 0 || step == n_steps)
+          if (clock.progress_due(step, wall(), last))
             {
               std::ostringstream line;
               line << "  step " << std::setw(6) << step << "  t = " << std::setprecision(6)
                    << std::setw(10) << t << "  E_kin = " << std::setprecision(5) << kinetic;
               if (response)
-                line << "  contacts " << stats.active << "  area " << stats.area;
+                line << "  contacts " << stats.active << "  area " << coaptation.reference;
               if (!context.test_mode)
                 {
-                  const double el =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                  const double el = wall();
                   line << "  newton " << iterations << "  wall " << std::setprecision(3) << el
-                       << " s  ETA " << el * (n_steps - step) / (step - restart_step) << " s";
+                       << " s  ETA " << clock.eta(el, t) << " s";
                 }
               out << line.str() << std::endl;
             }
-          if (output_interval > 0. && t >= next_output - 1e-9 * dt)
-            {
-              write_surfaces(t);
-              next_output += output_interval;
-            }
-          if (checkpoint_interval > 0. && (t >= next_checkpoint - 1e-9 * dt || step == n_steps))
-            {
-              save_checkpoint();
-              next_checkpoint += checkpoint_interval;
-            }
+          if (clock.output_due(t, step))
+            write_surfaces(t);
+          if (clock.checkpoint_due(t, step))
+            save_checkpoint(clock.next_output_time());
         }
       if (output_interval == 0. || frame == 0 || pvds.empty())
         write_surfaces(dynamics.time());
@@ -512,7 +532,7 @@ namespace valvefsi
       }
       if (area_expected >= 0.)
         {
-          const double       area = area_deformed ? stats.area_current : stats.area;
+          const double       area = area_deformed ? coaptation.current : coaptation.reference;
           const double       e    = std::abs(area - area_expected) / area_expected;
           std::ostringstream l;
           l << "check " << (area_deformed ? "deformed " : "")
@@ -538,20 +558,12 @@ namespace valvefsi
             << (r <= rest_tolerance ? "ok" : "FAILED");
           report(l.str(), r <= rest_tolerance);
         }
-      if (!value_checks.empty())
-        {
-          std::ostringstream lines;
-          for (const auto &f : report_checks(value_checks, history, value_check_start, 1., lines))
-            failures.push_back("check " + f + " FAILED");
-          out << lines.str();
-          std::istringstream in(lines.str());
-          for (std::string line; std::getline(in, line);)
-            summary << line.substr(line.find_first_not_of(' ')) << "\n";
-        }
+      for (const auto &f :
+           report_checks(value_checks, history, value_check_start, 1., out, &summary))
+        failures.push_back("check " + f + " FAILED");
       if (!context.test_mode)
         {
-          const double el =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double el = wall();
           summary << "newton iterations: " << total_newton << "\nstep cuts: " << n.cuts
                   << "\nstep cuts for the travel limit: " << n.travel_cuts
                   << "\nsteps solved again with revised contact pairs: " << n.revisions
