@@ -26,6 +26,15 @@ namespace valvefsi
     return pieces;
   }
 
+  std::vector<double>
+  parse_numbers(const std::string &text, const std::string &key)
+  {
+    std::vector<double> v;
+    for (const auto &piece : split(text, ','))
+      v.push_back(parse_double(piece, key));
+    return v;
+  }
+
   double
   parse_double(const std::string &text, const std::string &key)
   {

@@ -27,15 +27,6 @@ namespace valvefsi
 
       constexpr unsigned int n_velocity_boundaries = 4;
 
-      std::vector<double>
-      parse_numbers(const std::string &text, const std::string &key)
-      {
-        std::vector<double> v;
-        for (const auto &piece : split(text, ','))
-          v.push_back(parse_double(piece, key));
-        return v;
-      }
-
       std::vector<unsigned int>
       ids_of(const std::string &text, const std::string &key)
       {

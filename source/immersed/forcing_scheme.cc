@@ -3,6 +3,8 @@
 
 #include <valvefsi/immersed/forcing_scheme.h>
 
+#include <deal.II/base/parameter_handler.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <istream>
@@ -13,6 +15,26 @@ namespace valvefsi
 {
   namespace immersed
   {
+    void
+    ForcingScheme::declare_penalty(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry("penalty",
+                        "100",
+                        dealii::Patterns::Double(),
+                        "beta [m/s] (kinematic: force per area and slip velocity over the "
+                        "density); a slip u - w of t / beta remains under a traction t.");
+    }
+
+    double
+    ForcingScheme::read_penalty(dealii::ParameterHandler &prm, const std::string &scheme)
+    {
+      const double beta = prm.get_double("penalty");
+      if (!(beta > 0))
+        throw InputError("immersed/" + scheme + "/penalty must be > 0 (is " + prm.get("penalty") +
+                         ")");
+      return beta;
+    }
+
     void
     ForcingScheme::save(std::ostream &out) const
     {

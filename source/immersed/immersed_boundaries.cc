@@ -32,18 +32,6 @@ namespace valvefsi
 
     namespace
     {
-      template <int dim>
-      std::string
-      format_point(const Point<dim> &p)
-      {
-        std::ostringstream s;
-        s << "(";
-        for (unsigned int d = 0; d < dim; ++d)
-          s << (d ? ", " : "") << p[d];
-        s << ")";
-        return s.str();
-      }
-
       /// Wall-clock accumulator for the layer's cost.
       class Stopwatch
       {

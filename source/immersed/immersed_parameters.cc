@@ -25,18 +25,9 @@ namespace valvefsi
       using dealii::Patterns::Selection;
 
       std::vector<double>
-      numbers(const std::string &text, const std::string &key)
-      {
-        std::vector<double> v;
-        for (const auto &piece : split(text, ','))
-          v.push_back(parse_double(piece, key));
-        return v;
-      }
-
-      std::vector<double>
       point_of(const std::string &text, const std::string &key, const unsigned int dim)
       {
-        const auto v = numbers(text, key);
+        const auto v = parse_numbers(text, key);
         if (v.size() != dim)
           throw InputError(key + ": '" + text + "' needs " + std::to_string(dim) + " coordinates");
         return v;

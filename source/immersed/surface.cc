@@ -21,17 +21,6 @@ namespace valvefsi
 
     namespace
     {
-      template <int dim>
-      std::string
-      format_point(const Point<dim> &p)
-      {
-        std::ostringstream s;
-        s << "(";
-        for (unsigned int d = 0; d < dim; ++d)
-          s << (d ? ", " : "") << p[d];
-        s << ")";
-        return s.str();
-      }
 
       /// Rotation of e_z onto the unit vector @p a.
       Tensor<2, 3>
@@ -278,6 +267,18 @@ namespace valvefsi
                          "' is not a 3D surface");
       }
     } // namespace
+
+    template <int dim>
+    std::string
+    format_point(const Point<dim> &p)
+    {
+      std::ostringstream s;
+      s << "(";
+      for (unsigned int d = 0; d < dim; ++d)
+        s << (d ? ", " : "") << p[d];
+      s << ")";
+      return s.str();
+    }
 
     template <int dim>
     SurfaceGeometry<dim>
@@ -722,6 +723,10 @@ namespace valvefsi
       return d;
     }
 
+    template std::string
+    format_point(const Point<2> &);
+    template std::string
+    format_point(const Point<3> &);
     template SurfaceGeometry<2>
     make_geometry(const SurfaceParameters &, double);
     template SurfaceGeometry<3>

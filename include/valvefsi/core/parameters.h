@@ -18,6 +18,10 @@ namespace valvefsi
   Eigen::Vector3d
   parse_vector(const std::string &text, const std::string &key);
 
+  /// "a, b, c" -> numbers; @p key names the parameter in the error message.
+  std::vector<double>
+  parse_numbers(const std::string &text, const std::string &key);
+
   /// A number with the parameter named in the error message.
   double
   parse_double(const std::string &text, const std::string &key);

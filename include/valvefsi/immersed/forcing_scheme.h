@@ -22,6 +22,13 @@ namespace valvefsi
     class ForcingScheme
     {
     public:
+      /// Declares 'penalty' (beta) in a scheme's subsection, and reads it (> 0, else an
+      /// InputError naming @p scheme).
+      static void
+      declare_penalty(dealii::ParameterHandler &prm);
+      static double
+      read_penalty(dealii::ParameterHandler &prm, const std::string &scheme);
+
       virtual ~ForcingScheme() = default;
 
       /// Sizes the multipliers: one per quadrature point of each surface (zero initially).

@@ -32,6 +32,11 @@ namespace valvefsi
       std::shared_ptr<const shell::SurfaceMesh> loop_net;
     };
 
+    /// "(x, y, z)" for messages.
+    template <int dim>
+    std::string
+    format_point(const dealii::Point<dim> &p);
+
     /// The geometry a surface subsection describes (generators, files; throws InputError).
     /// @p spacing is the target element size of generated curves.
     template <int dim>

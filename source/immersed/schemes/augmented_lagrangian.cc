@@ -18,11 +18,7 @@ namespace valvefsi
       static void
       declare_parameters(dealii::ParameterHandler &prm)
       {
-        prm.declare_entry("penalty",
-                          "100",
-                          dealii::Patterns::Double(),
-                          "beta [m/s] (kinematic: force per area and slip velocity over the "
-                          "density); a slip u - w of t / beta remains under a traction t.");
+        declare_penalty(prm);
         prm.declare_entry("stabilisation",
                           "0",
                           dealii::Patterns::Double(0),
@@ -36,13 +32,10 @@ namespace valvefsi
       }
 
       explicit AugmentedLagrangian(dealii::ParameterHandler &prm)
-        : beta(prm.get_double("penalty"))
+        : beta(read_penalty(prm, "augmented lagrangian"))
         , r(prm.get_double("stabilisation"))
         , gamma(prm.get_double("grad-div"))
       {
-        if (!(beta > 0))
-          throw InputError("immersed/augmented lagrangian/penalty must be > 0 (is " +
-                           prm.get("penalty") + ")");
         if (!(gamma >= 0))
           throw InputError("immersed/augmented lagrangian/grad-div must be >= 0");
       }

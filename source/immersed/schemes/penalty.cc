@@ -16,19 +16,12 @@ namespace valvefsi
       static void
       declare_parameters(dealii::ParameterHandler &prm)
       {
-        prm.declare_entry("penalty",
-                          "100",
-                          dealii::Patterns::Double(),
-                          "beta [m/s] (kinematic: force per area and slip velocity over the "
-                          "density).");
+        declare_penalty(prm);
       }
 
       explicit Penalty(dealii::ParameterHandler &prm)
-        : beta(prm.get_double("penalty"))
-      {
-        if (!(beta > 0))
-          throw InputError("immersed/penalty/penalty must be > 0 (is " + prm.get("penalty") + ")");
-      }
+        : beta(read_penalty(prm, "penalty"))
+      {}
 
       double
       penalty() const override
