@@ -148,7 +148,8 @@ namespace valvefsi
       for (const auto &cell : tria.active_cell_iterators())
         if (cell->is_locally_owned())
           level = std::min<unsigned int>(level, cell->level());
-      base_level = Utilities::MPI::min(level, comm);
+      base_level    = Utilities::MPI::min(level, comm);
+      mesh_prepared = true;
       for (unsigned int round = base_level; round < parameters.refinement.level; ++round)
         solver.adapt_mesh(
           [&](parallel::distributed::Triangulation<dim> &t) { mark_band(t, false); });
@@ -228,6 +229,15 @@ namespace valvefsi
     {
       Stopwatch   watch(seconds);
       const auto &tria = solver.get_triangulation();
+      if (!mesh_prepared)
+        {
+          // a restart: the band cannot coarsen below the coarsest level of the loaded mesh
+          unsigned int level = UINT_MAX;
+          for (const auto &cell : tria.active_cell_iterators())
+            if (cell->is_locally_owned())
+              level = std::min<unsigned int>(level, cell->level());
+          base_level = Utilities::MPI::min(level, solver.get_communicator());
+        }
       // the spacing: a fraction of the smallest cell (per velocity degree) near the surfaces
       {
         double h_min = 1e300;

@@ -184,6 +184,7 @@ namespace valvefsi
       double                                     time         = 0;
       unsigned int                               steps        = 0;
       bool                                       points_moved = false;
+      bool mesh_prepared = false; // prepare_mesh() was called (no restart)
       // per surface and point: fluid velocity (trial), traction
       std::vector<std::vector<dealii::Tensor<1, dim>>> point_velocity, tractions;
       std::vector<SurfaceForces<dim>>                  surface_forces;
