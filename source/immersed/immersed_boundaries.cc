@@ -16,8 +16,8 @@
 #include <climits>
 #include <cmath>
 #include <iomanip>
-#include <iterator>
 #include <map>
+#include <numeric>
 #include <sstream>
 #include <type_traits>
 
@@ -62,25 +62,46 @@ namespace valvefsi
                       const double                 tolerance,
                       const bool                   nearest = false)
       {
+        using Result     = std::pair<typename Triangulation<dim>::active_cell_iterator, Point<dim>>;
         const auto &tree = cache.get_locally_owned_cell_bounding_boxes_rtree();
-        std::vector<typename std::decay_t<decltype(tree)>::value_type> candidates;
+        Result      result;
+        const auto  inside = [&](const auto &leaf) {
+          try
+            {
+              const Point<dim> xi = mapping.transform_real_to_unit_cell(leaf.second, x);
+              if (GeometryInfo<dim>::is_inside_unit_cell(xi, tolerance))
+                {
+                  result = {leaf.second, xi};
+                  return true;
+                }
+            }
+          catch (const typename Mapping<dim>::ExcTransformationFailed &)
+            {}
+          return false;
+        };
         if (nearest)
-          tree.query(bgi::nearest(x, 8), std::back_inserter(candidates));
-        else
-          tree.query(bgi::intersects(x), std::back_inserter(candidates));
-        for (const auto &leaf : candidates)
           {
-            const auto &cell = leaf.second;
-            try
-              {
-                const Point<dim> xi = mapping.transform_real_to_unit_cell(cell, x);
-                if (GeometryInfo<dim>::is_inside_unit_cell(xi, tolerance))
-                  return {cell, xi};
-              }
-            catch (const typename Mapping<dim>::ExcTransformationFailed &)
-              {}
+            for (const auto &leaf : tree | bgi::adaptors::queried(bgi::nearest(x, 8)))
+              if (inside(leaf))
+                return result;
           }
+        else
+          for (const auto &leaf : tree | bgi::adaptors::queried(bgi::intersects(x)))
+            if (inside(leaf))
+              return result;
         return {typename Triangulation<dim>::active_cell_iterator(), Point<dim>()};
+      }
+
+      /// The coarsest level of the active cells of @p tria (collective).
+      template <int dim>
+      unsigned int
+      coarsest_level(const parallel::distributed::Triangulation<dim> &tria)
+      {
+        unsigned int level = UINT_MAX;
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned())
+            level = std::min<unsigned int>(level, cell->level());
+        return Utilities::MPI::min(level, tria.get_communicator());
       }
     } // namespace
 
@@ -144,11 +165,7 @@ namespace valvefsi
                                  " lies outside the fluid mesh");
           }
       }
-      unsigned int level = UINT_MAX;
-      for (const auto &cell : tria.active_cell_iterators())
-        if (cell->is_locally_owned())
-          level = std::min<unsigned int>(level, cell->level());
-      base_level    = Utilities::MPI::min(level, comm);
+      base_level    = coarsest_level(solver.get_triangulation());
       mesh_prepared = true;
       for (unsigned int round = base_level; round < parameters.refinement.level; ++round)
         solver.adapt_mesh(
@@ -229,15 +246,9 @@ namespace valvefsi
     {
       Stopwatch   watch(seconds);
       const auto &tria = solver.get_triangulation();
+      // a restart: the band cannot coarsen below the coarsest level of the loaded mesh
       if (!mesh_prepared)
-        {
-          // a restart: the band cannot coarsen below the coarsest level of the loaded mesh
-          unsigned int level = UINT_MAX;
-          for (const auto &cell : tria.active_cell_iterators())
-            if (cell->is_locally_owned())
-              level = std::min<unsigned int>(level, cell->level());
-          base_level = Utilities::MPI::min(level, solver.get_communicator());
-        }
+        base_level = coarsest_level(solver.get_triangulation());
       // the spacing: a fraction of the smallest cell (per velocity degree) near the surfaces
       {
         double h_min = 1e300;
@@ -314,6 +325,9 @@ namespace valvefsi
       const MPI_Comm     comm = solver.get_communicator();
       const int          rank = Utilities::MPI::this_mpi_process(comm);
       located.clear();
+      component.resize(n);
+      for (unsigned int k = 0; k < n; ++k)
+        component[k] = fe.system_to_component_index(k).first;
       std::map<std::pair<int, int>, unsigned int> index_of_cell;
       for (unsigned int s = 0; s < surfaces.size(); ++s)
         {
@@ -409,14 +423,11 @@ namespace valvefsi
                                              TrilinosWrappers::SparseMatrix &matrix,
                                              TrilinosWrappers::MPI::Vector  &rhs)
     {
-      Stopwatch                 watch(seconds);
-      const auto               &fe    = solver.velocity_dof_handler().get_fe();
-      const unsigned int        n     = fe.n_dofs_per_cell();
-      const double              beta  = scheme->penalty();
-      const double              gamma = scheme->grad_div();
-      std::vector<unsigned int> component(n);
-      for (unsigned int k = 0; k < n; ++k)
-        component[k] = fe.system_to_component_index(k).first;
+      Stopwatch                            watch(seconds);
+      const auto                          &fe    = solver.velocity_dof_handler().get_fe();
+      const unsigned int                   n     = fe.n_dofs_per_cell();
+      const double                         beta  = scheme->penalty();
+      const double                         gamma = scheme->grad_div();
       FullMatrix<double>                   cell_matrix(n, n);
       Vector<double>                       cell_rhs(n);
       std::vector<types::global_dof_index> dofs(n);
@@ -491,8 +502,7 @@ namespace valvefsi
               const auto [s, q] = cp.points[p];
               const double *N   = &cp.shape[p * n];
               for (unsigned int i = 0; i < n; ++i)
-                values[dim * (offset[s] + q) + fe.system_to_component_index(i).first] +=
-                  N[i] * local(i);
+                values[dim * (offset[s] + q) + component[i]] += N[i] * local(i);
             }
         }
       Utilities::MPI::sum(values, solver.get_communicator(), values);
@@ -673,19 +683,30 @@ namespace valvefsi
     ImmersedBoundaries<dim>::side_pressures(const fluid::NavierStokes<dim> &solver,
                                             const unsigned int              s)
     {
+      std::vector<unsigned int> all(surfaces[s]->n_points());
+      std::iota(all.begin(), all.end(), 0u);
+      return side_pressures(solver, s, all);
+    }
+
+    template <int dim>
+    std::vector<std::array<double, 2>>
+    ImmersedBoundaries<dim>::side_pressures(const fluid::NavierStokes<dim>  &solver,
+                                            const unsigned int               s,
+                                            const std::vector<unsigned int> &points)
+    {
       const auto             &S = *surfaces[s];
       std::vector<Point<dim>> probes;
-      for (unsigned int q = 0; q < S.n_points(); ++q)
+      for (const unsigned int q : points)
         for (const double k : {1.0, 2.0, -1.0, -2.0})
           probes.push_back(S.quadrature_points()[q] + k * offset * S.normals()[q]);
       const auto                         values = solver.point_values(probes);
-      std::vector<std::array<double, 2>> p(S.n_points());
-      for (unsigned int q = 0; q < S.n_points(); ++q)
+      std::vector<std::array<double, 2>> p(points.size());
+      for (std::size_t i = 0; i < points.size(); ++i)
         {
           double v[4];
           for (unsigned int k = 0; k < 4; ++k)
-            v[k] = values[4 * q + k][dim];
-          p[q] = {{2 * v[0] - v[1], 2 * v[2] - v[3]}};
+            v[k] = values[4 * i + k][dim];
+          p[i] = {{2 * v[0] - v[1], 2 * v[2] - v[3]}};
         }
       return p;
     }
@@ -711,14 +732,9 @@ namespace valvefsi
           row.push_back(f.max_normal_slip);
           if (!parameters.surfaces[s].pressure_probes.empty())
             {
-              // the pressures at the two probes only, one-sided
-              const auto             &S = *surfaces[s];
-              std::vector<Point<dim>> probes;
-              for (const unsigned int q : probe_points[s])
-                for (const double k : {1.0, 2.0})
-                  probes.push_back(S.quadrature_points()[q] + k * offset * S.normals()[q]);
-              const auto v = solver.point_values(probes);
-              row.push_back((2 * v[0][dim] - v[1][dim]) - (2 * v[2][dim] - v[3][dim]));
+              // the normal-side pressures at the two probe points
+              const auto p = side_pressures(solver, s, {probe_points[s][0], probe_points[s][1]});
+              row.push_back(p[0][0] - p[1][0]);
             }
           total += f.force;
         }

@@ -163,6 +163,11 @@ namespace valvefsi
 
       void
       locate(const fluid::NavierStokes<dim> &solver);
+      /// side_pressures() at the points @p points of surface @p s only.
+      std::vector<std::array<double, 2>>
+      side_pressures(const fluid::NavierStokes<dim>  &solver,
+                     unsigned int                     s,
+                     const std::vector<unsigned int> &points);
       void
       mark_band(dealii::parallel::distributed::Triangulation<dim> &tria,
                 bool                                               coarsen_outside) const;
@@ -177,13 +182,14 @@ namespace valvefsi
       std::vector<std::unique_ptr<Surface<dim>>> surfaces;
       std::vector<dealii::Point<dim>>            centres;
       std::vector<CellPoints>                    located;
-      unsigned int                               base_level = 0;
-      double                                     spacing    = 0;
-      double                                     offset     = 0; // side pressures
-      std::vector<std::array<unsigned int, 2>>   probe_points;   // per surface, if probes
-      double                                     time         = 0;
-      unsigned int                               steps        = 0;
-      bool                                       points_moved = false;
+      std::vector<unsigned int> component; // vector component of each velocity shape function
+      unsigned int              base_level = 0;
+      double                    spacing    = 0;
+      double                    offset     = 0;              // side pressures
+      std::vector<std::array<unsigned int, 2>> probe_points; // per surface, if probes
+      double                                   time         = 0;
+      unsigned int                             steps        = 0;
+      bool                                     points_moved = false;
       bool mesh_prepared = false; // prepare_mesh() was called (no restart)
       // per surface and point: fluid velocity (trial), traction
       std::vector<std::vector<dealii::Tensor<1, dim>>> point_velocity, tractions;
