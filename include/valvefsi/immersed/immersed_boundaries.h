@@ -105,6 +105,11 @@ namespace valvefsi
       {
         return *surfaces[s];
       }
+      const Surface<dim> &
+      surface(const unsigned int s) const
+      {
+        return *surfaces[s];
+      }
       const SurfaceForces<dim> &
       forces(const unsigned int s) const
       {

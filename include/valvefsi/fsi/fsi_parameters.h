@@ -1,0 +1,57 @@
+// Parameters of the partitioned coupling (subsection `fsi`): the coupling scheme and its
+// tolerances, the structure, and the rigid hinged bodies.
+#ifndef valvefsi_fsi_fsi_parameters_h
+#define valvefsi_fsi_fsi_parameters_h
+
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace valvefsi
+{
+  namespace fsi
+  {
+    /// A body turning about a hinge axis (one rotational degree of freedom).
+    struct RigidBodyParameters
+    {
+      std::string         surface;                      // name of the immersed surface it moves
+      std::vector<double> hinge;                        // a point of the axis
+      std::vector<double> axis          = {0., 0., 1.}; // unit axis (2D: z)
+      double              inertia       = 0;            // kg m^2 (2D: kg m^2 per unit span)
+      double              initial_angle = 0;            // rad: the angle of the surface as given
+      double              initial_rate  = 0;            // rad/s
+      double              min_angle = -1e300, max_angle = 1e300;      // rad: the stops
+      double              stiffness = 0, rest_angle = 0, damping = 0; // of the hinge
+    };
+
+    struct FsiParameters
+    {
+      std::string  scheme             = "aitken";
+      double       tolerance          = 1e-6; // |r|_inf, in the units of the interface state
+      double       relative_tolerance = 0;    // |r_k|_2 <= this |r_0|_2 (0: off)
+      unsigned int max_iterations     = 50;
+      /// Stop with exit 3 when a step misses the tolerance (else: accept and warn).
+      bool                             stop_unconverged = true;
+      std::string                      structure        = "rigid bodies";
+      std::vector<RigidBodyParameters> rigid_bodies;
+    };
+
+    constexpr unsigned int max_rigid_bodies = 4;
+
+    void
+    declare_fsi_parameters(dealii::ParameterHandler &prm);
+
+    /// Reads and checks subsection `fsi`; @p surface_names are the immersed surfaces of the
+    /// scene (a body naming another one is an InputError).
+    FsiParameters
+    parse_fsi_parameters(dealii::ParameterHandler       &prm,
+                         unsigned int                    dimension,
+                         const std::vector<std::string> &surface_names);
+  } // namespace fsi
+} // namespace valvefsi
+
+#endif

@@ -1,0 +1,74 @@
+// The structure side of a partitioned FSI step: a component that drives immersed surfaces and
+// answers the fluid's tractions with a new interface state. Rigid hinged bodies
+// (fsi/rigid_bodies.h) implement it; a shell structure will.
+#ifndef valvefsi_fsi_structure_h
+#define valvefsi_fsi_structure_h
+
+#include <valvefsi/immersed/immersed_boundaries.h>
+
+#include <Eigen/Dense>
+
+#include <iosfwd>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace valvefsi
+{
+  namespace fsi
+  {
+    /// Energies of a structure (physical units; per unit span in 2D).
+    struct StructureEnergy
+    {
+      double kinetic = 0, strain = 0;
+      double fluid_work  = 0; // trapezoidal sum of the work of the fluid's tractions since t0
+      double dissipation = 0; // dampers and inelastic stops since t0
+    };
+
+    template <int dim>
+    class Structure
+    {
+    public:
+      virtual ~Structure() = default;
+      /// Finds the immersed surfaces it drives (InputError if one is missing or has a
+      /// prescribed motion) and puts them at the state of time @p t0.
+      virtual void
+      initialize(immersed::ImmersedBoundaries<dim> &surfaces, double t0) = 0;
+      /// Begin a step of size @p dt from the accepted state.
+      virtual void
+      prepare_step(double dt) = 0;
+      /// The interface state predicted for the end of the prepared step.
+      virtual Eigen::VectorXd
+      predictor() const = 0;
+      /// Puts the interface state @p x on the immersed surfaces (positions and velocities).
+      virtual void
+      apply(const Eigen::VectorXd &x, immersed::ImmersedBoundaries<dim> &surfaces) const = 0;
+      /// Solves the prepared step with the tractions the fluid last exerted on the surfaces;
+      /// returns the resulting interface state. Repeatable, commits nothing; throws
+      /// SolverError if the structure cannot be solved.
+      virtual Eigen::VectorXd
+      solve(const immersed::ImmersedBoundaries<dim> &surfaces) = 0;
+      /// Commits the state of the last solve.
+      virtual void
+      accept_step() = 0;
+      /// Puts the surfaces at the accepted state (after accept_step(), initialize(), load()).
+      virtual void
+      place(immersed::ImmersedBoundaries<dim> &surfaces) const = 0;
+      /// A short description of the bodies for the screen.
+      virtual std::string
+      description() const = 0;
+      virtual std::vector<std::string>
+      columns() const = 0;
+      virtual void
+      add_values(std::vector<double> &row) const = 0;
+      virtual StructureEnergy
+      energy() const = 0;
+      virtual void
+      save(std::ostream &out) const = 0;
+      virtual void
+      load(std::istream &in) = 0;
+    };
+  } // namespace fsi
+} // namespace valvefsi
+
+#endif

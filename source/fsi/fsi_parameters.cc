@@ -1,0 +1,194 @@
+// Declaration and parsing of subsection `fsi`.
+#include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/parameters.h>
+#include <valvefsi/core/problem.h>
+#include <valvefsi/core/registry.h>
+
+#include <valvefsi/fsi/coupling_scheme.h>
+#include <valvefsi/fsi/fsi_parameters.h>
+
+#include <deal.II/base/numbers.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace valvefsi
+{
+  namespace fsi
+  {
+    using dealii::Patterns::Anything;
+    using dealii::Patterns::Bool;
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    using dealii::Patterns::Selection;
+
+    void
+    declare_fsi_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("fsi");
+      {
+        Registry<CouplingScheme>::instance().declare(prm,
+                                                     "coupling scheme",
+                                                     "aitken",
+                                                     "acceleration of the coupling iteration");
+        prm.declare_entry("tolerance",
+                          "1e-6",
+                          Double(0),
+                          "A step has converged when the largest component of the interface "
+                          "residual x~ - x is below this (rigid bodies: radians of the angle "
+                          "and of dt times the angular velocity).");
+        prm.declare_entry("relative tolerance",
+                          "0",
+                          Double(0, 1),
+                          "... or when |x~ - x| has dropped below this fraction of its value in "
+                          "the first iteration of the step (0: off).");
+        prm.declare_entry("maximum iterations",
+                          "50",
+                          Integer(1, 1000),
+                          "Coupling iterations per step.");
+        prm.declare_entry("stop if not converged",
+                          "true",
+                          Bool(),
+                          "A step that misses the tolerance in the maximum number of "
+                          "iterations stops the run with exit 3 (a checkpoint of the last "
+                          "accepted step is written if checkpoints are on); false: accept it "
+                          "and count it in the monitor column coupling_unconverged.");
+        prm.declare_entry("structure",
+                          "rigid bodies",
+                          Selection("rigid bodies"),
+                          "The structure model: rigid bodies turning about hinges "
+                          "(subsections 'rigid body i').");
+        for (unsigned int i = 1; i <= max_rigid_bodies; ++i)
+          {
+            prm.enter_subsection("rigid body " + std::to_string(i));
+            prm.declare_entry("surface",
+                              "",
+                              Anything(),
+                              "Name of the immersed surface this body moves (empty: no body). "
+                              "The surface as given is the body at its initial angle.");
+            prm.declare_entry("hinge", "", Anything(), "A point of the hinge axis.");
+            prm.declare_entry("axis", "0, 0, 1", Anything(), "Hinge axis (3D; 2D: z).");
+            prm.declare_entry("moment of inertia",
+                              "0",
+                              Double(0),
+                              "I about the hinge axis [kg m^2; 2D: kg m^2 per unit span]. The "
+                              "thesis' reduced inertia is I / (rho_f D^5) in 3D.");
+            prm.declare_entry("initial angle",
+                              "0",
+                              Double(),
+                              "Angle [deg] of the surface as given (the stops and the rest "
+                              "angle are measured on the same scale, positive about the axis).");
+            prm.declare_entry("initial angular velocity", "0", Double(), "[rad/s].");
+            prm.declare_entry("minimum angle",
+                              "-1e6",
+                              Double(),
+                              "Stop [deg]: the body comes to rest there (inelastic).");
+            prm.declare_entry("maximum angle", "1e6", Double(), "Stop [deg].");
+            prm.declare_entry("stiffness",
+                              "0",
+                              Double(0),
+                              "Torsion spring of the hinge [N m/rad; 2D: per unit span].");
+            prm.declare_entry("rest angle", "0", Double(), "Angle [deg] of the relaxed spring.");
+            prm.declare_entry("damping",
+                              "0",
+                              Double(0),
+                              "Rotational damper of the hinge [N m s/rad; 2D: per unit span].");
+            prm.leave_subsection();
+          }
+      }
+      prm.leave_subsection();
+    }
+
+    FsiParameters
+    parse_fsi_parameters(dealii::ParameterHandler       &prm,
+                         const unsigned int              dim,
+                         const std::vector<std::string> &surface_names)
+    {
+      const double  degree = dealii::numbers::PI / 180.0;
+      FsiParameters p;
+      prm.enter_subsection("fsi");
+      p.scheme             = prm.get("coupling scheme");
+      p.tolerance          = prm.get_double("tolerance");
+      p.relative_tolerance = prm.get_double("relative tolerance");
+      p.max_iterations     = prm.get_integer("maximum iterations");
+      p.stop_unconverged   = prm.get_bool("stop if not converged");
+      p.structure          = prm.get("structure");
+      if (!(p.tolerance > 0) && !(p.relative_tolerance > 0))
+        throw InputError("fsi/tolerance and fsi/relative tolerance are both 0: the coupling "
+                         "iteration would never stop");
+      for (unsigned int i = 1; i <= max_rigid_bodies; ++i)
+        {
+          const std::string key = "fsi/rigid body " + std::to_string(i) + "/";
+          prm.enter_subsection("rigid body " + std::to_string(i));
+          RigidBodyParameters b;
+          b.surface = prm.get("surface");
+          if (b.surface.empty())
+            {
+              prm.leave_subsection();
+              continue;
+            }
+          if (std::find(surface_names.begin(), surface_names.end(), b.surface) ==
+              surface_names.end())
+            {
+              std::string list;
+              for (const auto &n : surface_names)
+                list += (list.empty() ? "" : ", ") + n;
+              throw InputError(key + "surface: no immersed surface is named '" + b.surface +
+                               "' (the scene has: " + (list.empty() ? "none" : list) + ")");
+            }
+          for (const auto &other : p.rigid_bodies)
+            if (other.surface == b.surface)
+              throw InputError(key + "surface: '" + b.surface + "' is moved by two bodies");
+          const std::string hinge = prm.get("hinge");
+          if (hinge.empty())
+            throw InputError(key + "hinge: give a point of the hinge axis");
+          b.hinge = parse_numbers(hinge, key + "hinge");
+          if (b.hinge.size() != dim)
+            throw InputError(key + "hinge: '" + hinge + "' needs " + std::to_string(dim) +
+                             " coordinates");
+          if (dim == 3)
+            {
+              b.axis = parse_numbers(prm.get("axis"), key + "axis");
+              if (b.axis.size() != 3)
+                throw InputError(key + "axis: '" + prm.get("axis") + "' needs 3 coordinates");
+              const double n =
+                std::sqrt(b.axis[0] * b.axis[0] + b.axis[1] * b.axis[1] + b.axis[2] * b.axis[2]);
+              if (!(n > 0))
+                throw InputError(key + "axis must not be zero");
+              for (auto &a : b.axis)
+                a /= n;
+            }
+          b.inertia = prm.get_double("moment of inertia");
+          if (!(b.inertia > 0))
+            throw InputError(key + "moment of inertia must be > 0 (got " +
+                             prm.get("moment of inertia") + ")");
+          b.initial_angle = prm.get_double("initial angle") * degree;
+          b.initial_rate  = prm.get_double("initial angular velocity");
+          b.min_angle     = prm.get_double("minimum angle") * degree;
+          b.max_angle     = prm.get_double("maximum angle") * degree;
+          if (!(b.min_angle < b.max_angle))
+            throw InputError(key + "minimum angle must be below the maximum angle");
+          if (b.initial_angle < b.min_angle || b.initial_angle > b.max_angle)
+            throw InputError(key + "initial angle " + prm.get("initial angle") +
+                             " lies outside the stops [" + prm.get("minimum angle") + ", " +
+                             prm.get("maximum angle") + "]");
+          b.stiffness  = prm.get_double("stiffness");
+          b.rest_angle = prm.get_double("rest angle") * degree;
+          b.damping    = prm.get_double("damping");
+          prm.leave_subsection();
+          p.rigid_bodies.push_back(std::move(b));
+        }
+      prm.leave_subsection();
+      if (p.structure == "rigid bodies" && p.rigid_bodies.empty())
+        throw InputError("fsi: the structure is 'rigid bodies' but no 'fsi/rigid body i' names "
+                         "a surface");
+      return p;
+    }
+
+    namespace
+    {
+      const bool registered = ModuleParameters::add("fsi", declare_fsi_parameters);
+    }
+  } // namespace fsi
+} // namespace valvefsi

@@ -1,0 +1,216 @@
+// The coupling iteration of a partitioned FSI step.
+#include <valvefsi/core/exceptions.h>
+
+#include <valvefsi/fsi/partitioned_coupling.h>
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+namespace valvefsi
+{
+  namespace fsi
+  {
+    namespace
+    {
+      class Timer
+      {
+      public:
+        explicit Timer(double &sum)
+          : sum(sum)
+          , start(std::chrono::steady_clock::now())
+        {}
+        ~Timer()
+        {
+          sum += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        }
+
+      private:
+        double                                            &sum;
+        std::chrono::time_point<std::chrono::steady_clock> start;
+      };
+
+      std::string
+      format(const double v)
+      {
+        std::ostringstream s;
+        s << std::setprecision(4) << v;
+        return s.str();
+      }
+    } // namespace
+
+    template <int dim>
+    PartitionedCoupling<dim>::PartitionedCoupling(const FsiParameters            &p,
+                                                  std::unique_ptr<CouplingScheme> c,
+                                                  std::unique_ptr<Structure<dim>> s)
+      : parameters(p)
+      , scheme(std::move(c))
+      , structure(std::move(s))
+    {}
+
+    template <int dim>
+    void
+    PartitionedCoupling<dim>::initialize(fluid::NavierStokes<dim>          &solver,
+                                         immersed::ImmersedBoundaries<dim> &surfaces,
+                                         std::istream                      *restart_state)
+    {
+      if (restart_state != nullptr)
+        {
+          auto &in = *restart_state;
+          in >> stats.total_iterations >> stats.steps >> stats.unconverged >> stats.iterations >>
+            stats.residual >> stats.first_residual >> stats.relaxation;
+          if (!in)
+            throw InputError("fsi: the coupling state in the checkpoint cannot be read");
+          scheme->load(in);
+          structure->load(in);
+        }
+      structure->initialize(surfaces, solver.time());
+      surfaces.relocate(solver);
+    }
+
+    template <int dim>
+    fluid::StepStatistics
+    PartitionedCoupling<dim>::advance(fluid::NavierStokes<dim>          &solver,
+                                      immersed::ImmersedBoundaries<dim> &surfaces)
+    {
+      fluid::StepStatistics sum;
+      surfaces.prepare_step(solver);
+      structure->prepare_step(solver.time_step());
+      solver.prepare_step();
+      scheme->begin_step();
+      Eigen::VectorXd x         = structure->predictor(), x_tilde;
+      bool            converged = false;
+      unsigned int    k         = 0;
+      double          r0 = 0, r_inf = 0;
+      while (true)
+        {
+          ++k;
+          {
+            Timer timer(stats.fluid_seconds);
+            structure->apply(x, surfaces);
+            surfaces.relocate(solver);
+            const auto s = solver.solve_step();
+            sum.momentum_iterations += s.momentum_iterations;
+            sum.pressure_iterations += s.pressure_iterations;
+            sum.projection_iterations += s.projection_iterations;
+            sum.momentum_residual = s.momentum_residual;
+            sum.pressure_residual = s.pressure_residual;
+            sum.amg_rebuilt       = sum.amg_rebuilt || s.amg_rebuilt;
+            surfaces.evaluate(solver);
+          }
+          {
+            Timer timer(stats.structure_seconds);
+            x_tilde = structure->solve(surfaces);
+          }
+          const Eigen::VectorXd r = x_tilde - x;
+          r_inf                   = r.size() > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
+          if (!std::isfinite(r_inf))
+            throw SolverError("fsi: the interface residual is not finite in coupling iteration " +
+                              std::to_string(k) + " of the step to t = " +
+                              std::to_string(solver.time() + solver.time_step()));
+          if (k == 1)
+            {
+              r0                   = r.norm();
+              stats.first_residual = r_inf;
+            }
+          converged =
+            !scheme->iterates() || r_inf <= parameters.tolerance ||
+            (parameters.relative_tolerance > 0 && r.norm() <= parameters.relative_tolerance * r0);
+          if (converged || k >= parameters.max_iterations)
+            break;
+          x = scheme->next(x, x_tilde);
+        }
+      stats.iterations = k;
+      stats.residual   = r_inf;
+      stats.relaxation = scheme->last_relaxation();
+      stats.total_iterations += k;
+      if (!converged)
+        {
+          if (parameters.stop_unconverged)
+            throw SolverError(
+              "fsi: the coupling of the step to t = " +
+              std::to_string(solver.time() + solver.time_step()) + " did not converge in " +
+              std::to_string(k) + " iterations (interface residual " + format(r_inf) + ", first " +
+              format(stats.first_residual) + ", tolerance " + format(parameters.tolerance) +
+              "); try a smaller time step, a smaller relaxation or another "
+              "coupling scheme");
+          ++stats.unconverged;
+        }
+      solver.accept_step();
+      surfaces.accept_step();
+      structure->accept_step();
+      scheme->end_step();
+      // the surfaces follow the accepted structure state (located again in the next step)
+      structure->place(surfaces);
+      ++stats.steps;
+      return sum;
+    }
+
+    template <int dim>
+    std::vector<std::string>
+    PartitionedCoupling<dim>::columns() const
+    {
+      std::vector<std::string> c = {"coupling_iterations",
+                                    "coupling_residual",
+                                    "coupling_first_residual",
+                                    "coupling_relaxation",
+                                    "coupling_unconverged"};
+      for (const auto &name : structure->columns())
+        c.push_back(name);
+      for (const char *name : {"structure_kinetic_energy",
+                               "structure_strain_energy",
+                               "structure_fluid_work",
+                               "structure_dissipation"})
+        c.push_back(name);
+      return c;
+    }
+
+    template <int dim>
+    void
+    PartitionedCoupling<dim>::add_values(std::vector<double> &row) const
+    {
+      row.push_back(stats.iterations);
+      row.push_back(stats.residual);
+      row.push_back(stats.first_residual);
+      row.push_back(stats.relaxation);
+      row.push_back(stats.unconverged);
+      structure->add_values(row);
+      const auto e = structure->energy();
+      row.push_back(e.kinetic);
+      row.push_back(e.strain);
+      row.push_back(e.fluid_work);
+      row.push_back(e.dissipation);
+    }
+
+    template <int dim>
+    void
+    PartitionedCoupling<dim>::save(std::ostream &out) const
+    {
+      out << std::setprecision(std::numeric_limits<double>::max_digits10) << stats.total_iterations
+          << " " << stats.steps << " " << stats.unconverged << " " << stats.iterations << " "
+          << stats.residual << " " << stats.first_residual << " " << stats.relaxation << "\n";
+      scheme->save(out);
+      structure->save(out);
+    }
+
+    template <int dim>
+    std::string
+    PartitionedCoupling<dim>::description() const
+    {
+      std::ostringstream s;
+      s << "coupling " << parameters.scheme << ", tolerance " << parameters.tolerance;
+      if (parameters.relative_tolerance > 0)
+        s << " (or " << parameters.relative_tolerance << " of the first residual)";
+      s << ", at most " << parameters.max_iterations
+        << " iterations\n  structure: " << structure->description();
+      return s.str();
+    }
+
+    template class PartitionedCoupling<2>;
+    template class PartitionedCoupling<3>;
+  } // namespace fsi
+} // namespace valvefsi

@@ -1,0 +1,193 @@
+// Scheme "iqn-ils": interface quasi-Newton with an approximation of the inverse Jacobian from a
+// least-squares model (Degroote, Bathe & Vierendeels 2009). With the differences of residuals
+// V = [r_k - r_{k-1}, ...] and of images W = [x~_k - x~_{k-1}, ...] of this step and of the last
+// q accepted steps, the next iterate is x_{k+1} = x~_k + W c with c minimising |V c + r_k|; the
+// columns are orthogonalised newest first (modified Gram-Schmidt) and a column whose remaining
+// part is below 'filter' times its norm is dropped (QR filtering, Haelterman et al. 2016). With
+// no columns yet, x_{k+1} = x_k + omega_0 r_k.
+#include <valvefsi/core/exceptions.h>
+
+#include <valvefsi/fsi/coupling_scheme.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <deque>
+#include <iomanip>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <vector>
+
+namespace valvefsi
+{
+  namespace fsi
+  {
+    class InterfaceQuasiNewton : public CouplingScheme
+    {
+    public:
+      static void
+      declare_parameters(dealii::ParameterHandler &prm)
+      {
+        prm.declare_entry("initial relaxation",
+                          "0.5",
+                          dealii::Patterns::Double(),
+                          "omega_0 in (0, 1] of an iteration without secant information.");
+        prm.declare_entry("reused steps",
+                          "8",
+                          dealii::Patterns::Integer(0, 100),
+                          "q: the secant pairs of this many past steps enter the model.");
+        prm.declare_entry("filter",
+                          "1e-3",
+                          dealii::Patterns::Double(0, 1),
+                          "A column of V is dropped if the part of it orthogonal to the newer "
+                          "ones is below this fraction of its norm.");
+      }
+      explicit InterfaceQuasiNewton(dealii::ParameterHandler &prm)
+        : omega_0(prm.get_double("initial relaxation"))
+        , reused(prm.get_integer("reused steps"))
+        , filter(prm.get_double("filter"))
+      {
+        if (!(omega_0 > 0 && omega_0 <= 1))
+          throw InputError("fsi/iqn-ils/initial relaxation = " + prm.get("initial relaxation") +
+                           " is out of range: it must lie in (0, 1]");
+      }
+      void
+      begin_step() override
+      {
+        current.clear();
+        r_old.resize(0);
+        xt_old.resize(0);
+      }
+      Eigen::VectorXd
+      next(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde) override
+      {
+        const Eigen::VectorXd r = x_tilde - x;
+        if (r_old.size() == r.size())
+          current.push_back({r - r_old, x_tilde - xt_old});
+        r_old  = r;
+        xt_old = x_tilde;
+        // columns newest first: this step's, then the past steps' newest first
+        std::vector<const Pair *> columns;
+        for (auto it = current.rbegin(); it != current.rend(); ++it)
+          columns.push_back(&*it);
+        for (auto step = past.rbegin(); step != past.rend(); ++step)
+          for (auto it = step->rbegin(); it != step->rend(); ++it)
+            if (it->dr.size() == r.size())
+              columns.push_back(&*it);
+        // modified Gram-Schmidt with filtering: Q (orthonormal), R (upper), kept columns
+        std::vector<Eigen::VectorXd>     Q;
+        std::vector<const Pair *>        kept;
+        std::vector<std::vector<double>> R; // R[j][i], i <= j
+        for (const Pair *p : columns)
+          {
+            Eigen::VectorXd     v    = p->dr;
+            const double        norm = v.norm();
+            std::vector<double> rj(Q.size() + 1, 0.0);
+            for (std::size_t i = 0; i < Q.size(); ++i)
+              {
+                rj[i] = Q[i].dot(v);
+                v -= rj[i] * Q[i];
+              }
+            const double rest = v.norm();
+            if (!(norm > 0) || rest < filter * norm)
+              continue;
+            rj.back() = rest;
+            Q.push_back(v / rest);
+            R.push_back(std::move(rj));
+            kept.push_back(p);
+          }
+        if (kept.empty())
+          {
+            omega = omega_0;
+            return x + omega_0 * r;
+          }
+        // R c = -Q^T r by back substitution
+        const std::size_t   m = kept.size();
+        std::vector<double> c(m);
+        for (std::size_t i = 0; i < m; ++i)
+          c[i] = -Q[i].dot(r);
+        for (std::size_t ii = m; ii-- > 0;)
+          {
+            for (std::size_t j = ii + 1; j < m; ++j)
+              c[ii] -= R[j][ii] * c[j];
+            c[ii] /= R[ii][ii];
+          }
+        Eigen::VectorXd result = x_tilde;
+        for (std::size_t j = 0; j < m; ++j)
+          result += c[j] * kept[j]->dx;
+        omega = 1;
+        return result;
+      }
+      void
+      end_step() override
+      {
+        if (reused == 0)
+          return;
+        past.push_back(std::move(current));
+        current.clear();
+        while (past.size() > reused)
+          past.pop_front();
+      }
+      void
+      save(std::ostream &out) const override
+      {
+        out << std::setprecision(std::numeric_limits<double>::max_digits10) << omega << " "
+            << past.size() << "\n";
+        for (const auto &step : past)
+          {
+            out << step.size() << "\n";
+            for (const auto &p : step)
+              {
+                out << p.dr.size();
+                for (Eigen::Index i = 0; i < p.dr.size(); ++i)
+                  out << " " << p.dr[i] << " " << p.dx[i];
+                out << "\n";
+              }
+          }
+      }
+      void
+      load(std::istream &in) override
+      {
+        std::size_t n_steps = 0;
+        if (!(in >> omega >> n_steps))
+          throw InputError("iqn-ils state in the checkpoint cannot be read");
+        past.assign(n_steps, {});
+        for (auto &step : past)
+          {
+            std::size_t n = 0;
+            in >> n;
+            step.resize(n);
+            for (auto &p : step)
+              {
+                Eigen::Index size = 0;
+                in >> size;
+                p.dr.resize(size);
+                p.dx.resize(size);
+                for (Eigen::Index i = 0; i < size; ++i)
+                  in >> p.dr[i] >> p.dx[i];
+              }
+          }
+        if (!in)
+          throw InputError("iqn-ils state in the checkpoint cannot be read");
+      }
+
+    private:
+      struct Pair
+      {
+        Eigen::VectorXd dr, dx; // differences of residuals and of images
+      };
+      const double                  omega_0;
+      const unsigned int            reused;
+      const double                  filter;
+      std::vector<Pair>             current;
+      std::deque<std::vector<Pair>> past;
+      Eigen::VectorXd               r_old, xt_old;
+    };
+
+    VALVEFSI_REGISTER(CouplingScheme,
+                      InterfaceQuasiNewton,
+                      "iqn-ils",
+                      "interface quasi-Newton with inverse least squares (Degroote et al. "
+                      "2009), reusing the secant pairs of past steps.")
+  } // namespace fsi
+} // namespace valvefsi

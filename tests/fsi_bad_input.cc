@@ -1,0 +1,124 @@
+// Bad input of the FSI problem: every broken coupling or structure setting is rejected before
+// anything is written, with exit status 2 and a message naming the parameter or the surface.
+#include <filesystem>
+
+#include "scene_tools.h"
+#include "tests.h"
+
+namespace
+{
+  using namespace valvefsi_tests;
+
+  const std::string scene = R"(set dimension = 2
+set problem = fsi
+set output directory = bad_output
+subsection fluid
+  set kinematic viscosity = 0.01
+  subsection mesh
+    set type = hyper rectangle
+    set lower corner = 0, 0
+    set upper corner = 2, 1
+    set initial refinement = 3
+  end
+  subsection time stepping
+    set time step = 0.01
+    set end time = 0.02
+  end
+  subsection boundary conditions
+    set no slip = 0, 1, 2, 3
+  end
+end
+subsection immersed
+  subsection surface 1
+    set type = line
+    set name = leaflet
+    set points = 1, 0.9 ; 1, 0.3
+  end
+end
+subsection fsi
+  set coupling scheme = aitken
+  subsection rigid body 1
+    set surface = leaflet
+    set hinge = 1, 0.9
+    set moment of inertia = 0.01
+    set initial angle = -90
+    set minimum angle = -90
+    set maximum angle = -20
+  end
+end
+)";
+
+  void
+  expect_error(const std::string &what, const std::string &text)
+  {
+    std::filesystem::remove_all("bad_output");
+    const int          status = run_scene("bad_fsi", text);
+    std::string        message;
+    std::istringstream log(read("bad_fsi.log"));
+    for (std::string line; std::getline(log, line);)
+      if (line.find("error") != std::string::npos)
+        {
+          message = line;
+          break;
+        }
+    dealii::deallog << what << ": exit " << status << ": " << message.substr(0, 170) << std::endl;
+    VALVEFSI_CHECK(status == 2, what << ": exit status " << status << ", expected 2");
+    VALVEFSI_CHECK(!std::filesystem::exists("bad_output"), what << ": output was written");
+  }
+} // namespace
+
+int
+main()
+{
+  initlog();
+  std::string s = scene;
+  replace(s, "set points = 1, 0.9 ; 1, 0.3", "set points = 1, 0.9 ; 1, -0.3");
+  expect_error("structure outside the fluid domain", s);
+
+  s = scene;
+  replace(s, "set coupling scheme = aitken", "set coupling scheme = newton");
+  expect_error("unknown coupling scheme", s);
+
+  s = scene;
+  replace(s,
+          "set coupling scheme = aitken\n",
+          "set coupling scheme = constant relaxation\n"
+          "  subsection constant relaxation\n    set relaxation = 1.5\n  end\n");
+  expect_error("relaxation out of range", s);
+
+  s = scene;
+  replace(s,
+          "set coupling scheme = aitken\n",
+          "set coupling scheme = aitken\n  subsection aitken\n    set initial relaxation = 0\n"
+          "  end\n");
+  expect_error("Aitken's initial relaxation zero", s);
+
+  s = scene;
+  replace(s, "set surface = leaflet", "set surface = leaflets");
+  expect_error("body names no surface", s);
+
+  s = scene;
+  replace(s, "set moment of inertia = 0.01", "set moment of inertia = 0");
+  expect_error("zero moment of inertia", s);
+
+  s = scene;
+  replace(s, "set initial angle = -90", "set initial angle = -100");
+  expect_error("initial angle beyond a stop", s);
+
+  s = scene;
+  replace(s,
+          "set points = 1, 0.9 ; 1, 0.3\n",
+          "set points = 1, 0.9 ; 1, 0.3\n"
+          "    subsection motion\n"
+          "      set rotation angle = t\n    end\n");
+  expect_error("surface both prescribed and moved by a body", s);
+
+  s = scene;
+  replace(s, "set hinge = 1, 0.9", "set hinge = 1, 0.9, 0");
+  expect_error("hinge with three coordinates in 2D", s);
+
+  s = scene;
+  replace(s, "set coupling scheme = aitken", "set coupling scheme = aitken\n  set tolerance = 0");
+  expect_error("zero tolerance", s);
+  return 0;
+}

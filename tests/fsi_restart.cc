@@ -1,0 +1,125 @@
+// Checkpoint and restart of a coupled run: the hinged leaflet (coarse) with IQN-ILS coupling
+// (its secant pairs of past steps are part of the state), run to t = 0.6 without a stop, and
+// run to t = 0.3 with a checkpoint at step 30, then continued to t = 0.6 from it. monitor.csv
+// (angle, angular velocity, torque, coupling iterations and residuals every step) and
+// solver_log.csv of the continued run must equal those of the run without a stop byte for
+// byte. A checkpoint without its coupled state (checkpoint.coupled) is refused with exit 2.
+// The band is refined once at the start: after a band adaptation a run continued from a
+// checkpoint agrees with the uninterrupted one to round-off only (about 1e-13 relative), as
+// the loaded mesh numbers its cells, and so the DoFs, differently from the adapted one.
+#include <algorithm>
+#include <filesystem>
+
+#include "scene_tools.h"
+
+namespace
+{
+  const char *scene = R"(set dimension = 2
+set problem   = fsi
+set test mode = true
+set output directory = OUTPUT
+subsection fluid
+  set kinematic viscosity = 0.01
+  subsection mesh
+    set type               = hyper rectangle
+    set lower corner       = 0, 0
+    set upper corner       = 4, 1
+    set subdivisions       = 16, 4
+    set initial refinement = 1
+  end
+  subsection time stepping
+    set time step = 0.01
+    set end time  = END
+    CHECKPOINT
+  end
+  subsection boundary conditions
+    set no slip       = 2, 3
+    set traction free = 1
+    subsection velocity 1
+      set boundary ids = 0
+      set function     = 4*y*(1-y)*min(t/0.5, 1); 0
+    end
+  end
+  subsection monitors
+    set interval = 1
+  end
+end
+subsection immersed
+  subsection augmented lagrangian
+    set penalty  = 100
+    set grad-div = 0.1
+  end
+  subsection refinement
+    set level    = 3
+    set band     = 3
+  end
+  subsection surface 1
+    set type   = line
+    set name   = leaflet
+    set points = 1.0, 0.95 ; 1.0, 0.15
+  end
+end
+subsection fsi
+  set coupling scheme = iqn-ils
+  set tolerance       = 1e-7
+  subsection rigid body 1
+    set surface           = leaflet
+    set hinge             = 1.0, 0.95
+    set moment of inertia = 0.003
+    set initial angle     = -90
+    set minimum angle     = -90
+    set maximum angle     = -20
+  end
+end
+)";
+
+  using valvefsi_tests::read;
+  using valvefsi_tests::replace;
+
+  int
+  run(const std::string &name,
+      const std::string &output,
+      const std::string &end,
+      const std::string &checkpoint)
+  {
+    std::string text = scene;
+    replace(text, "OUTPUT", output);
+    replace(text, "END", end);
+    replace(text, "CHECKPOINT", checkpoint);
+    return valvefsi_tests::run_scene(name, text);
+  }
+} // namespace
+
+int
+main()
+{
+  initlog();
+  for (const auto &d : {"full", "stopped"})
+    std::filesystem::remove_all(d);
+  const int s_full = run("full", "full", "0.6", "");
+  const int s_half = run("stopped", "stopped", "0.3", "set checkpoint interval = 30");
+  VALVEFSI_CHECK(s_full == 0 && s_half == 0, "runs failed: exit " << s_full << " and " << s_half);
+  VALVEFSI_CHECK(std::filesystem::exists("stopped/checkpoint.coupled"),
+                 "no coupled state in the checkpoint");
+  const int s_rest = run("continued", "stopped", "0.6", "set restart file = stopped/checkpoint");
+  VALVEFSI_CHECK(s_rest == 0, "the continued run failed: exit " << s_rest);
+  const auto monitor_full = read("full/monitor.csv"), monitor = read("stopped/monitor.csv");
+  const auto log_full = read("full/solver_log.csv"), log = read("stopped/solver_log.csv");
+  const auto rows = std::count(monitor_full.begin(), monitor_full.end(), '\n') - 1;
+  dealii::deallog << "stopped at t = 0.3 (step 30), continued to t = 0.6: monitor.csv "
+                  << (monitor == monitor_full ? "equals" : "differs from")
+                  << " the run without a stop (" << rows << " rows), solver_log.csv "
+                  << (log == log_full ? "equal" : "differs") << std::endl;
+  VALVEFSI_CHECK(rows == 61 && monitor == monitor_full && log == log_full,
+                 "the continued run differs from the run without a stop");
+
+  std::filesystem::remove("stopped/checkpoint.coupled");
+  const int status = run("no_state", "stopped", "0.6", "set restart file = stopped/checkpoint");
+  const std::string text = read("no_state.log");
+  dealii::deallog << "checkpoint without checkpoint.coupled: exit " << status
+                  << ", message names it: "
+                  << (text.find("checkpoint.coupled") != std::string::npos ? "yes" : "no")
+                  << std::endl;
+  VALVEFSI_CHECK(status == 2 && text.find("checkpoint.coupled") != std::string::npos,
+                 "a missing coupled state is bad input");
+}
