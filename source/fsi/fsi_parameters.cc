@@ -56,9 +56,31 @@ namespace valvefsi
                           "and count it in the monitor column coupling_unconverged.");
         prm.declare_entry("structure",
                           "rigid bodies",
-                          Selection("rigid bodies"),
+                          Selection("rigid bodies|shell"),
                           "The structure model: rigid bodies turning about hinges "
-                          "(subsections 'rigid body i').");
+                          "(subsections 'rigid body i') or a Kirchhoff-Love shell (subsection "
+                          "'shell' of the scene, time integration in 'fsi/shell').");
+        prm.enter_subsection("shell");
+        prm.declare_entry("surface",
+                          "",
+                          Anything(),
+                          "Name of the immersed surface of type shell that the shell moves.");
+        prm.declare_entry("time integration",
+                          "newmark",
+                          Selection("newmark|generalized-alpha"),
+                          "Newmark (beta, gamma) or generalized-alpha (spectral radius).");
+        prm.declare_entry("beta", "0.25", Double(0), "Newmark beta.");
+        prm.declare_entry("gamma", "0.5", Double(0), "Newmark gamma.");
+        prm.declare_entry("spectral radius",
+                          "0.8",
+                          Double(0, 1),
+                          "rho_infinity of generalized-alpha (damping of the highest modes).");
+        prm.declare_entry("max newton iterations", "20", Integer(1), "Per structure solve.");
+        prm.declare_entry("newton tolerance",
+                          "1e-8",
+                          Double(0),
+                          "|R| below this times the largest force term.");
+        prm.leave_subsection();
         for (unsigned int i = 1; i <= max_rigid_bodies; ++i)
           {
             prm.enter_subsection("rigid body " + std::to_string(i));
@@ -103,7 +125,8 @@ namespace valvefsi
     FsiParameters
     parse_fsi_parameters(dealii::ParameterHandler       &prm,
                          const unsigned int              dim,
-                         const std::vector<std::string> &surface_names)
+                         const std::vector<std::string> &surface_names,
+                         const std::vector<std::string> &surface_types)
     {
       const double  degree = dealii::numbers::PI / 180.0;
       FsiParameters p;
@@ -179,7 +202,35 @@ namespace valvefsi
           prm.leave_subsection();
           p.rigid_bodies.push_back(std::move(b));
         }
+      prm.enter_subsection("shell");
+      {
+        auto &sh             = p.shell;
+        sh.surface           = prm.get("surface");
+        sh.generalized_alpha = prm.get("time integration") == "generalized-alpha";
+        sh.spectral_radius   = prm.get_double("spectral radius");
+        sh.beta              = prm.get_double("beta");
+        sh.gamma             = prm.get_double("gamma");
+        sh.max_iterations    = prm.get_integer("max newton iterations");
+        sh.tolerance         = prm.get_double("newton tolerance");
+      }
       prm.leave_subsection();
+      prm.leave_subsection();
+      if (p.structure == "shell")
+        {
+          if (dim != 3)
+            throw InputError("fsi/structure = shell: shells are surfaces of a 3D scene");
+          if (!p.rigid_bodies.empty())
+            throw InputError("fsi/structure = shell, but 'fsi/rigid body 1' names a surface: "
+                             "one structure model per scene");
+          const auto it = std::find(surface_names.begin(), surface_names.end(), p.shell.surface);
+          if (p.shell.surface.empty() || it == surface_names.end())
+            throw InputError("fsi/shell/surface: '" + p.shell.surface +
+                             "' is not an immersed surface of the scene");
+          if (surface_types[it - surface_names.begin()] != "shell")
+            throw InputError("fsi/shell/surface: immersed surface '" + p.shell.surface +
+                             "' has type '" + surface_types[it - surface_names.begin()] +
+                             "'; a shell moves a surface of type shell");
+        }
       if (p.structure == "rigid bodies" && p.rigid_bodies.empty())
         throw InputError("fsi: the structure is 'rigid bodies' but no 'fsi/rigid body i' names "
                          "a surface");

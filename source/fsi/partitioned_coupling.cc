@@ -123,6 +123,7 @@ namespace valvefsi
           if (converged || k >= parameters.max_iterations)
             break;
           x = scheme->next(x, x_tilde);
+          structure->project(x);
         }
       stats.iterations = k;
       stats.residual   = r_inf;

@@ -147,8 +147,7 @@ namespace valvefsi
 
     template <int dim>
     void
-    RigidBodies<dim>::apply(const Eigen::VectorXd             &x,
-                            immersed::ImmersedBoundaries<dim> &surfaces) const
+    RigidBodies<dim>::apply(const Eigen::VectorXd &x, immersed::ImmersedBoundaries<dim> &surfaces)
     {
       AssertDimension(x.size(), 2 * bodies.size());
       std::vector<State> s(bodies.size());
@@ -158,6 +157,18 @@ namespace valvefsi
           s[b].omega = x[2 * b + 1] / dt;
         }
       place(s, surfaces);
+    }
+
+    template <int dim>
+    void
+    RigidBodies<dim>::project(Eigen::VectorXd &x) const
+    {
+      for (std::size_t b = 0; b < bodies.size(); ++b)
+        if (x[2 * b] >= bodies[b].max_angle || x[2 * b] <= bodies[b].min_angle)
+          {
+            x[2 * b]     = std::clamp(x[2 * b], bodies[b].min_angle, bodies[b].max_angle);
+            x[2 * b + 1] = 0;
+          }
     }
 
     template <int dim>

@@ -6,6 +6,7 @@
 
 #include <valvefsi/immersed/forcing_scheme.h>
 #include <valvefsi/immersed/immersed_parameters.h>
+#include <valvefsi/shell/shell_scene.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -77,11 +78,16 @@ namespace valvefsi
             prm.declare_entry("type",
                               "none",
                               Selection(
-                                "none|circle|line|polyline|sphere|disk|cylinder|valve|file"),
+                                "none|circle|line|polyline|sphere|disk|cylinder|valve|file|shell"),
                               "2D: circle, line (open segment), polyline; 3D: sphere, disk "
                               "(zero thickness), cylinder (open tube, zero thickness), valve "
                               "(the shell module's three-leaflet generator, axis z), file "
-                              "(STL, OBJ, gmsh .msh or VTK triangles).");
+                              "(STL, OBJ, gmsh .msh or VTK triangles), shell (the limit surface "
+                              "of a shell body of the scene, moved by problem fsi).");
+            prm.declare_entry("shell body",
+                              "shell",
+                              Selection("shell|shell 2|shell 3"),
+                              "shell: the subsection of the shell body (its mesh).");
             prm.declare_entry("name",
                               "",
                               Anything(),
@@ -203,10 +209,12 @@ namespace valvefsi
           const bool planar = s.type == "circle" || s.type == "line" || s.type == "polyline";
           if (planar && dim != 2)
             throw InputError(key + "type: '" + s.type + "' is a curve of a 2D scene");
-          if (!planar && s.type != "file" && dim != 3)
+          if (!planar && s.type != "file" && s.type != "shell" && dim != 3)
             throw InputError(key + "type: '" + s.type + "' is a surface of a 3D scene");
           if (s.type == "file" && dim != 3)
             throw InputError(key + "type: surface files are triangle meshes of a 3D scene");
+          if (s.type == "shell" && dim != 3)
+            throw InputError(key + "type: shells are surfaces of a 3D scene");
           s.name = prm.get("name");
           if (s.name.empty())
             s.name = "surface" + std::to_string(i);
@@ -289,10 +297,23 @@ namespace valvefsi
           const std::string c = prm.get("rotation centre");
           m.centre = c.empty() ? s.centre : point_of(c, key + "motion/rotation centre", dim);
           prm.leave_subsection();
+          if (s.type == "shell")
+            {
+              s.shell_body    = prm.get("shell body");
+              s.limit_surface = true;
+              if (!m.empty())
+                throw InputError(key + "motion: a shell surface moves with its shell (problem "
+                                       "fsi), not by a prescribed motion");
+            }
           prm.leave_subsection();
           p.surfaces.push_back(std::move(s));
         }
       prm.leave_subsection();
+      // the control nets of shell surfaces, as the shell module builds them
+      for (auto &s : p.surfaces)
+        if (s.type == "shell")
+          s.shell_net = std::make_shared<const shell::SurfaceMesh>(
+            shell::parse_shell_body(prm, scene_directory(), s.shell_body).mesh);
       return p;
     }
 

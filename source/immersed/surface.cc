@@ -213,6 +213,23 @@ namespace valvefsi
       SurfaceGeometry<3>
       make_surface(const SurfaceParameters &p, const double spacing)
       {
+        if (p.type == "shell")
+          {
+            // the shell's net as it is, ghosts included: the vertices are the shell's unknowns
+            Assert(p.shell_net, ExcInternalError());
+            SurfaceGeometry<3> g;
+            const auto        &net = *p.shell_net;
+            for (const auto &x : net.vertices)
+              g.vertices.emplace_back(x[0], x[1], x[2]);
+            for (unsigned int t = 0; t < net.n_triangles(); ++t)
+              if (!net.ghost_triangle[t])
+                g.elements.push_back({{unsigned(net.triangles[t][0]),
+                                       unsigned(net.triangles[t][1]),
+                                       unsigned(net.triangles[t][2])}});
+            g.closed   = net.boundary_edges.empty();
+            g.loop_net = p.shell_net;
+            return g;
+          }
         const Point<3>     c = to_point<3>(p.centre);
         const Tensor<1, 3> axis({p.axis[0], p.axis[1], p.axis[2]});
         const Tensor<2, 3> R = rotation_from_z(axis);

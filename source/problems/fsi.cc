@@ -9,8 +9,12 @@
 #include <valvefsi/fsi/fsi_parameters.h>
 #include <valvefsi/fsi/partitioned_coupling.h>
 #include <valvefsi/fsi/rigid_bodies.h>
+#include <valvefsi/fsi/shell_structure.h>
 #include <valvefsi/immersed/immersed_parameters.h>
 #include <valvefsi/problems/fluid_driver.h>
+#include <valvefsi/shell/shell_scene.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <iomanip>
 #include <ostream>
@@ -52,14 +56,17 @@ namespace valvefsi
           coupling->add_values(row);
         }
         std::vector<std::pair<std::string, std::string>>
-        write_output(const std::string &, unsigned int) const override
+        write_output(const std::string &directory, const unsigned int index) const override
         {
-          return {}; // the rigid bodies are the immersed surfaces' output
+          return coupling->get_structure().write_output(directory,
+                                                        index,
+                                                        dealii::Utilities::MPI::this_mpi_process(
+                                                          MPI_COMM_WORLD) == 0);
         }
         std::vector<std::string>
         output_series() const override
         {
-          return {};
+          return coupling->get_structure().output_series();
         }
         void
         save(std::ostream &out) const override
@@ -96,10 +103,13 @@ namespace valvefsi
         if (!ip.active())
           throw InputError("problem fsi: the scene has no immersed surface (subsection "
                            "immersed/surface i) for a structure to move");
-        std::vector<std::string> names;
+        std::vector<std::string> names, types;
         for (const auto &s : ip.surfaces)
-          names.push_back(s.name);
-        const auto fp = fsi::parse_fsi_parameters(prm, dim, names);
+          {
+            names.push_back(s.name);
+            types.push_back(s.type);
+          }
+        auto fp = fsi::parse_fsi_parameters(prm, dim, names, types);
         prm.enter_subsection("fsi");
         auto scheme = Registry<fsi::CouplingScheme>::instance().create(prm, "coupling scheme");
         prm.leave_subsection();
@@ -109,8 +119,22 @@ namespace valvefsi
               throw InputError("fsi: immersed surface '" + s.name +
                                "' is moved by a rigid body and has a prescribed motion "
                                "(immersed/surface i/motion): give it one or the other");
-        auto structure = std::make_unique<fsi::RigidBodies<dim>>(fp.rigid_bodies);
-        auto coupling  = std::make_unique<fsi::PartitionedCoupling<dim>>(fp,
+        std::unique_ptr<fsi::Structure<dim>> structure;
+        if (fp.structure == "shell")
+          {
+            if constexpr (dim == 3)
+              {
+                for (const auto &s : ip.surfaces)
+                  if (s.name == fp.shell.surface)
+                    fp.shell.body = s.shell_body;
+                structure = std::make_unique<fsi::ShellStructure>(
+                  fp.shell,
+                  shell::parse_shell_body(prm, scene_directory(), fp.shell.body));
+              }
+          }
+        else
+          structure = std::make_unique<fsi::RigidBodies<dim>>(fp.rigid_bodies);
+        auto coupling = std::make_unique<fsi::PartitionedCoupling<dim>>(fp,
                                                                         std::move(scheme),
                                                                         std::move(structure));
         return make_fluid_driver<dim>("fsi",

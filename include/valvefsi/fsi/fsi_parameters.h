@@ -28,6 +28,19 @@ namespace valvefsi
       double              stiffness = 0, rest_angle = 0, damping = 0; // of the hinge
     };
 
+    /// A shell moved by the flow: the body of subsection 'shell', the immersed surface of type
+    /// shell that stands for it, and its time integration.
+    struct ShellCouplingParameters
+    {
+      std::string  surface;                     // immersed surface of type shell
+      std::string  body              = "shell"; // its shell subsection
+      bool         generalized_alpha = false;
+      double       spectral_radius   = 0.8;  // generalized-alpha rho_infinity
+      double       beta = 0.25, gamma = 0.5; // Newmark
+      unsigned int max_iterations = 20;      // Newton
+      double       tolerance      = 1e-8;    // Newton, relative
+    };
+
     struct FsiParameters
     {
       std::string  scheme             = "aitken";
@@ -38,6 +51,7 @@ namespace valvefsi
       bool                             stop_unconverged = true;
       std::string                      structure        = "rigid bodies";
       std::vector<RigidBodyParameters> rigid_bodies;
+      ShellCouplingParameters          shell;
     };
 
     constexpr unsigned int max_rigid_bodies = 4;
@@ -45,12 +59,13 @@ namespace valvefsi
     void
     declare_fsi_parameters(dealii::ParameterHandler &prm);
 
-    /// Reads and checks subsection `fsi`; @p surface_names are the immersed surfaces of the
-    /// scene (a body naming another one is an InputError).
+    /// Reads and checks subsection `fsi`; @p surface_names and @p surface_types are the
+    /// immersed surfaces of the scene (a body naming another one is an InputError).
     FsiParameters
     parse_fsi_parameters(dealii::ParameterHandler       &prm,
                          unsigned int                    dimension,
-                         const std::vector<std::string> &surface_names);
+                         const std::vector<std::string> &surface_names,
+                         const std::vector<std::string> &surface_types);
   } // namespace fsi
 } // namespace valvefsi
 

@@ -36,7 +36,10 @@ namespace valvefsi
       Eigen::VectorXd
       predictor() const override;
       void
-      apply(const Eigen::VectorXd &x, immersed::ImmersedBoundaries<dim> &surfaces) const override;
+      apply(const Eigen::VectorXd &x, immersed::ImmersedBoundaries<dim> &surfaces) override;
+      /// Angles clamped to the stops; a body on a stop is at rest.
+      void
+      project(Eigen::VectorXd &x) const override;
       Eigen::VectorXd
       solve(const immersed::ImmersedBoundaries<dim> &surfaces) override;
       void

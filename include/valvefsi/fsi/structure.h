@@ -42,7 +42,14 @@ namespace valvefsi
       predictor() const = 0;
       /// Puts the interface state @p x on the immersed surfaces (positions and velocities).
       virtual void
-      apply(const Eigen::VectorXd &x, immersed::ImmersedBoundaries<dim> &surfaces) const = 0;
+      apply(const Eigen::VectorXd &x, immersed::ImmersedBoundaries<dim> &surfaces) = 0;
+      /// Maps an iterate the coupling scheme proposed onto the states the structure can take
+      /// (rigid bodies: angles within the stops, at rest on a stop); default: none.
+      virtual void
+      project(Eigen::VectorXd &x) const
+      {
+        (void)x;
+      }
       /// Solves the prepared step with the tractions the fluid last exerted on the surfaces;
       /// returns the resulting interface state. Repeatable, commits nothing; throws
       /// SolverError if the structure cannot be solved.
@@ -67,6 +74,21 @@ namespace valvefsi
       save(std::ostream &out) const = 0;
       virtual void
       load(std::istream &in) = 0;
+      /// Writes the structure's own fields of output @p index (rank 0 if @p is_root); returns
+      /// (series, file) pairs for the .pvd series of output_series().
+      virtual std::vector<std::pair<std::string, std::string>>
+      write_output(const std::string &directory, unsigned int index, bool is_root) const
+      {
+        (void)directory;
+        (void)index;
+        (void)is_root;
+        return {};
+      }
+      virtual std::vector<std::string>
+      output_series() const
+      {
+        return {};
+      }
     };
   } // namespace fsi
 } // namespace valvefsi

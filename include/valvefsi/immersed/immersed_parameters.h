@@ -5,6 +5,7 @@
 
 #include <valvefsi/fluid/fluid_parameters.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,14 @@ namespace dealii
 {
   class ParameterHandler;
 }
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    class SurfaceMesh;
+  }
+} // namespace valvefsi
 
 namespace valvefsi
 {
@@ -55,6 +64,10 @@ namespace valvefsi
       // at the surface points nearest to them (the DFG dp of an immersed cylinder)
       std::vector<std::vector<double>> pressure_probes;
       MotionParameters                 motion;
+      // shell: the control net (with its ghost layer) of the shell body 'shell body', in the
+      // vertex order of the shell model that moves it
+      std::string                               shell_body;
+      std::shared_ptr<const shell::SurfaceMesh> shell_net;
     };
 
     struct RefinementParameters

@@ -1,0 +1,263 @@
+// A shell moved by the flow: Newmark / generalized-alpha steps of shell::ShellDynamics with the
+// consistent nodal forces of the fluid's point tractions.
+#include <valvefsi/core/checkpoint.h>
+#include <valvefsi/core/exceptions.h>
+
+#include <valvefsi/fsi/shell_structure.h>
+#include <valvefsi/shell/shell_dynamics.h>
+#include <valvefsi/shell/shell_model.h>
+#include <valvefsi/shell/shell_output.h>
+#include <valvefsi/shell/shell_scene.h>
+
+#include <cmath>
+#include <filesystem>
+#include <istream>
+#include <ostream>
+#include <sstream>
+
+namespace valvefsi
+{
+  namespace fsi
+  {
+    using namespace dealii;
+
+    ShellStructure::ShellStructure(const ShellCouplingParameters &p, const shell::ShellScene &sc)
+      : parameters(p)
+      , scene(std::make_unique<shell::ShellScene>(sc))
+    {
+      if (!(scene->density > 0))
+        throw InputError(scene->name + "/density: a shell in the flow needs a density > 0");
+      model = std::make_unique<shell::ShellModel>(scene->mesh, scene->material, scene->settings);
+      const auto           &mesh = model->get_mesh();
+      const Eigen::VectorXd area = model->lumped_vertex_areas();
+      Eigen::VectorXd       m    = scene->density * scene->settings.thickness * area;
+      Eigen::VectorXd       c    = scene->damping * area;
+      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+        if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
+          c[v] += scene->nodal_damping;
+      mass = m.sum();
+      shell::ShellDynamicsSettings settings;
+      auto                        &nm = settings.newmark;
+      if (p.generalized_alpha)
+        {
+          const double rho = p.spectral_radius;
+          nm.alpha_m       = (2. * rho - 1.) / (rho + 1.);
+          nm.alpha_f       = rho / (rho + 1.);
+          nm.gamma         = 0.5 - nm.alpha_m + nm.alpha_f;
+          nm.beta          = 0.25 * std::pow(1. - nm.alpha_m + nm.alpha_f, 2);
+        }
+      else
+        {
+          nm.beta  = p.beta;
+          nm.gamma = p.gamma;
+        }
+      nm.max_iterations = p.max_iterations;
+      nm.tolerance      = p.tolerance;
+      settings.max_cuts = 0; // the coupling owns the step
+      dynamics =
+        std::make_unique<shell::ShellDynamics>(std::vector<shell::ShellModel *>{model.get()},
+                                               std::vector<Eigen::VectorXd>{m},
+                                               std::vector<Eigen::VectorXd>{c},
+                                               settings,
+                                               [](double) { return 1.0; });
+      writer = std::make_unique<shell::ShellOutput>(*model, scene->output_subdivisions);
+      for (const auto &point : scene->monitors)
+        monitors.emplace_back(point.name, model->nearest_vertex(point.position));
+      // the initial state: at rest, prescribed values at their load-factor-1 values
+      shell::DynamicState s0;
+      s0.u.setZero(model->n_dofs());
+      s0.v.setZero(model->n_dofs());
+      if (scene->initial_displacement)
+        s0.u = model->l2_projection(scene->initial_displacement);
+      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+        s0.v.segment<3>(3 * v) = scene->initial_velocity;
+      for (const auto &[dof, value] : model->constrained_dofs())
+        {
+          s0.u[dof] = value;
+          s0.v[dof] = 0.;
+        }
+      dynamics->initialize(s0, 0.);
+    }
+
+    ShellStructure::~ShellStructure() = default;
+
+    void
+    ShellStructure::initialize(immersed::ImmersedBoundaries<3> &surfaces, const double)
+    {
+      surface_index = surfaces.n_surfaces();
+      for (unsigned int s = 0; s < surfaces.n_surfaces(); ++s)
+        if (surfaces.surface(s).name() == parameters.surface)
+          surface_index = s;
+      if (surface_index == surfaces.n_surfaces())
+        throw InputError("fsi/shell/surface: no immersed surface is named '" + parameters.surface +
+                         "'");
+      if (surfaces.surface(surface_index).reference().vertices.size() !=
+          model->get_mesh().n_vertices())
+        throw InputError(
+          "fsi/shell/surface: immersed surface '" + parameters.surface + "' has " +
+          std::to_string(surfaces.surface(surface_index).reference().vertices.size()) +
+          " vertices, the shell " + std::to_string(model->get_mesh().n_vertices()));
+      place(surfaces);
+    }
+
+    void
+    ShellStructure::set_surface(const Eigen::VectorXd           &u,
+                                const Eigen::VectorXd           &v,
+                                immersed::ImmersedBoundaries<3> &surfaces) const
+    {
+      auto                     &surface = surfaces.surface(surface_index);
+      const auto               &X       = surface.reference().vertices;
+      std::vector<Point<3>>     x(X.size());
+      std::vector<Tensor<1, 3>> w(X.size());
+      for (std::size_t k = 0; k < X.size(); ++k)
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            x[k][d] = X[k][d] + u[3 * k + d];
+            w[k][d] = v[3 * k + d];
+          }
+      surface.set_configuration(x, w);
+    }
+
+    void
+    ShellStructure::place(immersed::ImmersedBoundaries<3> &surfaces) const
+    {
+      set_surface(dynamics->displacement(), dynamics->velocity(), surfaces);
+    }
+
+    void
+    ShellStructure::prepare_step(const double dt)
+    {
+      dynamics->prepare_step(dt);
+    }
+
+    Eigen::VectorXd
+    ShellStructure::predictor() const
+    {
+      return dynamics->extrapolated_displacement();
+    }
+
+    void
+    ShellStructure::apply(const Eigen::VectorXd &x, immersed::ImmersedBoundaries<3> &surfaces)
+    {
+      dynamics->set_displacement(x);
+      set_surface(dynamics->displacement(), dynamics->velocity(), surfaces);
+    }
+
+    Eigen::VectorXd
+    ShellStructure::solve(const immersed::ImmersedBoundaries<3> &surfaces)
+    {
+      const auto     &S = surfaces.surface(surface_index);
+      const auto      F = S.nodal_forces(surfaces.point_tractions(surface_index));
+      Eigen::VectorXd f(model->n_dofs());
+      for (std::size_t k = 0; k < F.size(); ++k)
+        for (unsigned int d = 0; d < 3; ++d)
+          f[3 * k + d] = F[k][d];
+      if (!dynamics->solve_step(&f))
+        throw SolverError(
+          "fsi: the Newton iteration of shell '" + scene->name +
+          "' did not converge in the step to t = " + std::to_string(dynamics->time()) +
+          " (residual " + std::to_string(dynamics->last_report().residual) + ")");
+      newton_iterations += dynamics->last_report().iterations;
+      ++solves;
+      return dynamics->displacement();
+    }
+
+    void
+    ShellStructure::accept_step()
+    {
+      dynamics->accept_step();
+    }
+
+    std::string
+    ShellStructure::description() const
+    {
+      std::ostringstream s;
+      const auto        &mesh = model->get_mesh();
+      s << "shell '" << scene->name << "' on surface " << parameters.surface << ": "
+        << scene->mesh_description << ", " << mesh.n_physical_vertices() << " vertices (+"
+        << mesh.n_vertices() - mesh.n_physical_vertices() << " ghost), "
+        << mesh.n_physical_triangles() << " elements, " << scene->material_name
+        << ", h = " << scene->settings.thickness << ", mass " << mass << ", "
+        << (parameters.generalized_alpha ? "generalized-alpha" : "newmark");
+      return s.str();
+    }
+
+    std::vector<std::string>
+    ShellStructure::columns() const
+    {
+      std::vector<std::string> c = {"shell_newton_iterations"};
+      for (const auto &m : monitors)
+        for (const char *axis : {"_ux", "_uy", "_uz"})
+          c.push_back(m.first + axis);
+      return c;
+    }
+
+    void
+    ShellStructure::add_values(std::vector<double> &row) const
+    {
+      row.push_back(dynamics->last_report().iterations);
+      for (const auto &m : monitors)
+        {
+          const Eigen::Vector3d d = model->limit_point(m.second, dynamics->displacement()) -
+                                    model->limit_point(m.second, Eigen::VectorXd());
+          for (unsigned int k = 0; k < 3; ++k)
+            row.push_back(d[k]);
+        }
+    }
+
+    StructureEnergy
+    ShellStructure::energy() const
+    {
+      const auto      e = dynamics->energy();
+      StructureEnergy r;
+      r.kinetic     = e.kinetic;
+      r.strain      = e.strain;
+      r.fluid_work  = e.external_force_work;
+      r.dissipation = e.damping_work;
+      return r;
+    }
+
+    void
+    ShellStructure::save(std::ostream &out) const
+    {
+      out << "shell " << dynamics->time() << " " << dynamics->step_number() << "\n";
+      CheckpointWriter w(out);
+      dynamics->save(w);
+      dynamics->save_external_forces(w);
+    }
+
+    void
+    ShellStructure::load(std::istream &in)
+    {
+      std::string  tag;
+      double       t = 0;
+      unsigned int n = 0;
+      in >> tag >> t >> n;
+      if (!in || tag != "shell")
+        throw InputError("fsi: the shell state in the checkpoint cannot be read");
+      in.get(); // the newline before the binary part
+      CheckpointReader r(in, "checkpoint.coupled");
+      dynamics->load(r);
+      dynamics->load_external_forces(r);
+      dynamics->set_time_and_step(t, n);
+    }
+
+    std::vector<std::pair<std::string, std::string>>
+    ShellStructure::write_output(const std::string &directory,
+                                 const unsigned int index,
+                                 const bool         is_root) const
+    {
+      std::ostringstream name;
+      name << "shell_" << parameters.surface << "_" << index << ".vtu";
+      if (is_root)
+        writer->write(directory + "/" + name.str(), dynamics->displacement());
+      return {{"shell_" + parameters.surface, name.str()}};
+    }
+
+    std::vector<std::string>
+    ShellStructure::output_series() const
+    {
+      return {"shell_" + parameters.surface};
+    }
+  } // namespace fsi
+} // namespace valvefsi
