@@ -165,7 +165,8 @@ namespace valvefsi
       for (const char *name : {"structure_kinetic_energy",
                                "structure_strain_energy",
                                "structure_fluid_work",
-                               "structure_dissipation"})
+                               "structure_dissipation",
+                               "structure_energy_balance"})
         c.push_back(name);
       return c;
     }
@@ -185,6 +186,7 @@ namespace valvefsi
       row.push_back(e.strain);
       row.push_back(e.fluid_work);
       row.push_back(e.dissipation);
+      row.push_back(e.balance);
     }
 
     template <int dim>

@@ -24,6 +24,8 @@ namespace valvefsi
       : bodies(b)
       , state(b.size())
       , trial(b.size())
+      , latched(b.size(), false)
+      , latched_angle(b.size(), 0.)
     {
       for (std::size_t i = 0; i < bodies.size(); ++i)
         {
@@ -127,6 +129,7 @@ namespace valvefsi
     {
       dt    = h;
       trial = state;
+      latched.assign(bodies.size(), false);
     }
 
     template <int dim>
@@ -222,11 +225,18 @@ namespace valvefsi
           s1.omega   = rhs / lhs;
           s1.theta   = s0.theta + 0.5 * dt * (s0.omega + s1.omega);
           s1.at_stop = false;
-          if (s1.theta >= p.max_angle || s1.theta <= p.min_angle)
+          // a body that reached a stop in an earlier iteration of this step stays there until
+          // the step is done: with the impact, the coupled problem has no smooth fixed point
+          // (the iterates would alternate between at rest on the stop and bouncing back)
+          if (latched[b] || s1.theta >= p.max_angle || s1.theta <= p.min_angle)
             {
-              s1.theta   = std::clamp(s1.theta, p.min_angle, p.max_angle);
-              s1.omega   = 0;
-              s1.at_stop = true;
+              if (latched[b])
+                s1.theta = latched_angle[b];
+              s1.theta         = std::clamp(s1.theta, p.min_angle, p.max_angle);
+              s1.omega         = 0;
+              s1.at_stop       = true;
+              latched[b]       = true;
+              latched_angle[b] = s1.theta;
             }
           if (!std::isfinite(s1.theta) || !std::isfinite(s1.omega))
             throw SolverError("fsi: rigid body of surface '" + p.surface +
@@ -302,8 +312,14 @@ namespace valvefsi
           const double d = state[b].theta - bodies[b].rest_angle;
           e.strain += 0.5 * bodies[b].stiffness * d * d;
         }
-      e.fluid_work  = fluid_work;
-      e.dissipation = dissipation;
+      e.fluid_work   = fluid_work;
+      e.dissipation  = dissipation;
+      double initial = 0;
+      for (const auto &b : bodies)
+        initial +=
+          0.5 * b.inertia * b.initial_rate * b.initial_rate +
+          0.5 * b.stiffness * (b.initial_angle - b.rest_angle) * (b.initial_angle - b.rest_angle);
+      e.balance = e.kinetic + e.strain + e.dissipation - e.fluid_work - initial;
       return e;
     }
 

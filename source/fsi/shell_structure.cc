@@ -77,6 +77,7 @@ namespace valvefsi
           s0.v[dof] = 0.;
         }
       dynamics->initialize(s0, 0.);
+      initial_energy = dynamics->energy().total();
     }
 
     ShellStructure::~ShellStructure() = default;
@@ -214,6 +215,7 @@ namespace valvefsi
       r.strain      = e.strain;
       r.fluid_work  = e.external_force_work;
       r.dissipation = e.damping_work;
+      r.balance     = e.total() - initial_energy;
       return r;
     }
 

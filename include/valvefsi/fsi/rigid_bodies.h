@@ -105,6 +105,8 @@ namespace valvefsi
       std::vector<RigidBodyParameters> bodies;
       std::vector<unsigned int>        surface_index;
       std::vector<State>               state, trial;
+      std::vector<bool>                latched;       // reached a stop in this step
+      std::vector<double>              latched_angle; // ... that stop
       double                           dt         = 0;
       double                           fluid_work = 0, dissipation = 0;
       double                           trial_work = 0, trial_dissipation = 0;

@@ -79,7 +79,7 @@ namespace valvefsi
       std::vector<std::pair<std::string, int>> monitors; // name, vertex
       unsigned int                             surface_index     = 0;
       unsigned int                             newton_iterations = 0, solves = 0;
-      double                                   mass = 0;
+      double                                   mass = 0, initial_energy = 0;
     };
   } // namespace fsi
 } // namespace valvefsi

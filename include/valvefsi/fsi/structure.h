@@ -23,6 +23,10 @@ namespace valvefsi
       double kinetic = 0, strain = 0;
       double fluid_work  = 0; // trapezoidal sum of the work of the fluid's tractions since t0
       double dissipation = 0; // dampers and inelastic stops since t0
+      /// Energy balance: kinetic + strain + dissipated - work of the fluid - work of the
+      /// structure's own loads, minus its initial value (zero up to the time integrator's
+      /// drift).
+      double balance = 0;
     };
 
     template <int dim>
