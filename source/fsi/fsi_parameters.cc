@@ -54,6 +54,13 @@ namespace valvefsi
                           "iterations stops the run with exit 3 (a checkpoint of the last "
                           "accepted step is written if checkpoints are on); false: accept it "
                           "and count it in the monitor column coupling_unconverged.");
+        prm.declare_entry("rebuild preconditioner in every iteration",
+                          "false",
+                          Bool(),
+                          "false: the fluid's momentum preconditioner (ILU or AMG) is built in "
+                          "the first coupling iteration of a step and reused in the others, "
+                          "whose surfaces moved little (the matrix is assembled in every "
+                          "iteration).");
         prm.declare_entry("structure",
                           "rigid bodies",
                           Selection("rigid bodies|shell"),
@@ -131,12 +138,13 @@ namespace valvefsi
       const double  degree = dealii::numbers::PI / 180.0;
       FsiParameters p;
       prm.enter_subsection("fsi");
-      p.scheme             = prm.get("coupling scheme");
-      p.tolerance          = prm.get_double("tolerance");
-      p.relative_tolerance = prm.get_double("relative tolerance");
-      p.max_iterations     = prm.get_integer("maximum iterations");
-      p.stop_unconverged   = prm.get_bool("stop if not converged");
-      p.structure          = prm.get("structure");
+      p.scheme                  = prm.get("coupling scheme");
+      p.tolerance               = prm.get_double("tolerance");
+      p.relative_tolerance      = prm.get_double("relative tolerance");
+      p.max_iterations          = prm.get_integer("maximum iterations");
+      p.stop_unconverged        = prm.get_bool("stop if not converged");
+      p.rebuild_every_iteration = prm.get_bool("rebuild preconditioner in every iteration");
+      p.structure               = prm.get("structure");
       if (!(p.tolerance > 0) && !(p.relative_tolerance > 0))
         throw InputError("fsi/tolerance and fsi/relative tolerance are both 0: the coupling "
                          "iteration would never stop");

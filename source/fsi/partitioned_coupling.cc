@@ -92,7 +92,7 @@ namespace valvefsi
           {
             Timer timer(stats.fluid_seconds);
             structure->apply(x, surfaces);
-            surfaces.relocate(solver);
+            surfaces.relocate(solver, k == 1 || parameters.rebuild_every_iteration);
             const auto s = solver.solve_step();
             sum.momentum_iterations += s.momentum_iterations;
             sum.pressure_iterations += s.pressure_iterations;

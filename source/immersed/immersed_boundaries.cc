@@ -390,11 +390,12 @@ namespace valvefsi
 
     template <int dim>
     void
-    ImmersedBoundaries<dim>::relocate(const fluid::NavierStokes<dim> &solver)
+    ImmersedBoundaries<dim>::relocate(const fluid::NavierStokes<dim> &solver,
+                                      const bool                      rebuild_preconditioner)
     {
       Stopwatch watch(seconds);
       locate(solver);
-      points_moved = true;
+      points_moved = rebuild_preconditioner;
     }
 
     template <int dim>

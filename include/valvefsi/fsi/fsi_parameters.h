@@ -48,8 +48,11 @@ namespace valvefsi
       double       relative_tolerance = 0;    // |r_k|_2 <= this |r_0|_2 (0: off)
       unsigned int max_iterations     = 50;
       /// Stop with exit 3 when a step misses the tolerance (else: accept and warn).
-      bool                             stop_unconverged = true;
-      std::string                      structure        = "rigid bodies";
+      bool stop_unconverged = true;
+      /// Rebuild the fluid's momentum preconditioner in every coupling iteration (else in the
+      /// first of each step only; the matrix itself is assembled in every iteration).
+      bool                             rebuild_every_iteration = false;
+      std::string                      structure               = "rigid bodies";
       std::vector<RigidBodyParameters> rigid_bodies;
       ShellCouplingParameters          shell;
     };

@@ -78,9 +78,11 @@ namespace valvefsi
       /// Returns true if the mesh was adapted.
       bool
       adapt_mesh(fluid::NavierStokes<dim> &solver, bool indicator_due);
-      /// Relocates the points after the caller changed the mesh.
+      /// Relocates the points after the caller changed the mesh or moved surfaces; with
+      /// @p rebuild_preconditioner false the next fluid solve keeps the momentum
+      /// preconditioner (a coupling iteration after the first, whose surfaces moved little).
       void
-      relocate(const fluid::NavierStokes<dim> &solver);
+      relocate(const fluid::NavierStokes<dim> &solver, bool rebuild_preconditioner = true);
 
       // ForcingTerm
       void
