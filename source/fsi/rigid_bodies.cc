@@ -228,15 +228,20 @@ namespace valvefsi
           // a body that reached a stop in an earlier iteration of this step stays there until
           // the step is done: with the impact, the coupled problem has no smooth fixed point
           // (the iterates would alternate between at rest on the stop and bouncing back)
+          // (an impact: a body resting on a stop at the start of the step is not latched, so
+          // that it can leave it)
           if (latched[b] || s1.theta >= p.max_angle || s1.theta <= p.min_angle)
             {
               if (latched[b])
                 s1.theta = latched_angle[b];
-              s1.theta         = std::clamp(s1.theta, p.min_angle, p.max_angle);
-              s1.omega         = 0;
-              s1.at_stop       = true;
-              latched[b]       = true;
-              latched_angle[b] = s1.theta;
+              s1.theta   = std::clamp(s1.theta, p.min_angle, p.max_angle);
+              s1.omega   = 0;
+              s1.at_stop = true;
+              if (s0.theta > p.min_angle && s0.theta < p.max_angle)
+                {
+                  latched[b]       = true;
+                  latched_angle[b] = s1.theta;
+                }
             }
           if (!std::isfinite(s1.theta) || !std::isfinite(s1.omega))
             throw SolverError("fsi: rigid body of surface '" + p.surface +

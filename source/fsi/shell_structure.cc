@@ -3,6 +3,8 @@
 #include <valvefsi/core/checkpoint.h>
 #include <valvefsi/core/exceptions.h>
 
+#include <valvefsi/contact/contact_bodies.h>
+#include <valvefsi/contact/contact_parameters.h>
 #include <valvefsi/fsi/shell_structure.h>
 #include <valvefsi/shell/shell_dynamics.h>
 #include <valvefsi/shell/shell_model.h>
@@ -21,9 +23,12 @@ namespace valvefsi
   {
     using namespace dealii;
 
-    ShellStructure::ShellStructure(const ShellCouplingParameters &p, const shell::ShellScene &sc)
+    ShellStructure::ShellStructure(const ShellCouplingParameters &p,
+                                   const shell::ShellScene       &sc,
+                                   contact::ContactParameters     contact)
       : parameters(p)
       , scene(std::make_unique<shell::ShellScene>(sc))
+      , contact_setup(std::make_unique<contact::ContactParameters>(std::move(contact)))
     {
       if (!(scene->density > 0))
         throw InputError(scene->name + "/density: a shell in the flow needs a density > 0");
@@ -61,6 +66,24 @@ namespace valvefsi
                                                settings,
                                                [](double) { return 1.0; });
       writer = std::make_unique<shell::ShellOutput>(*model, scene->output_subdivisions);
+      // contact within the net (the three leaflets of a valve are one body)
+      if (auto *response = contact_setup->response.get())
+        {
+          double mean_edge = 0.;
+          contact_bodies   = std::make_unique<contact::ContactBodies>(
+            contact::make_contact_bodies({model.get()},
+                                         {scene->name},
+                                         dynamics->solver(),
+                                         contact_setup->limit_surface,
+                                         mean_edge));
+          auto &cs = contact_setup->settings;
+          if (cs.search_distance == 0.)
+            cs.search_distance = 0.5 * mean_edge;
+          if (cs.touch_distance == 0.)
+            cs.touch_distance = 0.02 * mean_edge;
+          response->initialize(*contact_bodies, cs);
+          dynamics->set_coupling(response);
+        }
       for (const auto &point : scene->monitors)
         monitors.emplace_back(point.name, model->nearest_vertex(point.position));
       // the initial state: at rest, prescribed values at their load-factor-1 values
@@ -187,6 +210,9 @@ namespace valvefsi
     ShellStructure::columns() const
     {
       std::vector<std::string> c = {"shell_newton_iterations"};
+      if (contact_setup->response)
+        for (const char *name : {"contact_active", "contact_max_penetration"})
+          c.push_back(name);
       for (const auto &m : monitors)
         for (const char *axis : {"_ux", "_uy", "_uz"})
           c.push_back(m.first + axis);
@@ -197,6 +223,11 @@ namespace valvefsi
     ShellStructure::add_values(std::vector<double> &row) const
     {
       row.push_back(dynamics->last_report().iterations);
+      if (const auto *response = contact_setup->response.get())
+        {
+          row.push_back(response->statistics().active);
+          row.push_back(response->statistics().max_penetration);
+        }
       for (const auto &m : monitors)
         {
           const Eigen::Vector3d d = model->limit_point(m.second, dynamics->displacement()) -
@@ -226,6 +257,8 @@ namespace valvefsi
       CheckpointWriter w(out);
       dynamics->save(w);
       dynamics->save_external_forces(w);
+      if (const auto *response = contact_setup->response.get())
+        response->save(w);
     }
 
     void
@@ -241,6 +274,8 @@ namespace valvefsi
       CheckpointReader r(in, "checkpoint.coupled");
       dynamics->load(r);
       dynamics->load_external_forces(r);
+      if (auto *response = contact_setup->response.get())
+        response->load(r, true);
       dynamics->set_time_and_step(t, n);
     }
 

@@ -4,6 +4,7 @@
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/problem.h>
 
+#include <valvefsi/contact/contact_parameters.h>
 #include <valvefsi/fluid/fluid_parameters.h>
 #include <valvefsi/fsi/coupling_scheme.h>
 #include <valvefsi/fsi/fsi_parameters.h>
@@ -129,7 +130,8 @@ namespace valvefsi
                     fp.shell.body = s.shell_body;
                 structure = std::make_unique<fsi::ShellStructure>(
                   fp.shell,
-                  shell::parse_shell_body(prm, scene_directory(), fp.shell.body));
+                  shell::parse_shell_body(prm, scene_directory(), fp.shell.body),
+                  contact::parse_parameters(prm));
               }
           }
         else

@@ -100,6 +100,12 @@ namespace valvefsi
                           "0",
                           Integer(0, 8),
                           "Uniform midpoint refinements of the generated or read net.");
+        prm.declare_entry("axis",
+                          "0, 0, 1",
+                          Anything(),
+                          "The net is turned about the origin (after refinement, before the "
+                          "shift) so that its z axis points along this direction, e.g. 1, 0, 0 "
+                          "for a valve in a pipe along x; fibre directions turn with it.");
         prm.declare_entry("translation",
                           "0, 0, 0",
                           Anything(),
@@ -520,6 +526,26 @@ namespace valvefsi
           }
         if (prm.get_integer("refinements") > 0)
           d << ", refined " << prm.get("refinements") << " times";
+        {
+          Eigen::Vector3d a = parse_vector(prm.get("axis"), sec + "/mesh/axis");
+          if (!(a.norm() > 0.))
+            throw InputError(sec + "/mesh/axis must not be zero");
+          a.normalize();
+          const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+          if ((a - z).norm() > 1e-14)
+            {
+              // the rotation taking z to a (Rodrigues; a half turn about x for a = -z)
+              const Eigen::Matrix3d R =
+                (a + z).norm() < 1e-14
+                  ? Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
+                  : Eigen::Matrix3d(Eigen::Quaterniond::FromTwoVectors(z, a));
+              for (auto &x : mesh.vertices)
+                x = R * x;
+              for (auto &f : mesh.fiber_direction)
+                f = R * f;
+              d << ", axis (" << a[0] << ", " << a[1] << ", " << a[2] << ")";
+            }
+        }
         const Eigen::Vector3d shift =
           parse_vector(prm.get("translation"), sec + "/mesh/translation");
         if (shift.norm() > 0.)

@@ -18,6 +18,12 @@ namespace valvefsi
     struct ShellScene;
   } // namespace shell
 
+  namespace contact
+  {
+    struct ContactParameters;
+    struct ContactBodies;
+  } // namespace contact
+
   namespace fsi
   {
     /**
@@ -31,7 +37,10 @@ namespace valvefsi
     class ShellStructure : public Structure<3>
     {
     public:
-      ShellStructure(const ShellCouplingParameters &parameters, const shell::ShellScene &scene);
+      /// @p contact: subsection contact of the scene (response none: no contact search).
+      ShellStructure(const ShellCouplingParameters &parameters,
+                     const shell::ShellScene       &scene,
+                     contact::ContactParameters     contact);
       ~ShellStructure() override;
 
       void
@@ -71,15 +80,17 @@ namespace valvefsi
                   const Eigen::VectorXd           &v,
                   immersed::ImmersedBoundaries<3> &surfaces) const;
 
-      ShellCouplingParameters                  parameters;
-      std::unique_ptr<shell::ShellScene>       scene;
-      std::unique_ptr<shell::ShellModel>       model;
-      std::unique_ptr<shell::ShellDynamics>    dynamics;
-      std::unique_ptr<shell::ShellOutput>      writer;
-      std::vector<std::pair<std::string, int>> monitors; // name, vertex
-      unsigned int                             surface_index     = 0;
-      unsigned int                             newton_iterations = 0, solves = 0;
-      double                                   mass = 0, initial_energy = 0;
+      ShellCouplingParameters                     parameters;
+      std::unique_ptr<shell::ShellScene>          scene;
+      std::unique_ptr<shell::ShellModel>          model;
+      std::unique_ptr<shell::ShellDynamics>       dynamics;
+      std::unique_ptr<shell::ShellOutput>         writer;
+      std::unique_ptr<contact::ContactParameters> contact_setup;
+      std::unique_ptr<contact::ContactBodies>     contact_bodies;
+      std::vector<std::pair<std::string, int>>    monitors; // name, vertex
+      unsigned int                                surface_index     = 0;
+      unsigned int                                newton_iterations = 0, solves = 0;
+      double                                      mass = 0, initial_energy = 0;
     };
   } // namespace fsi
 } // namespace valvefsi
