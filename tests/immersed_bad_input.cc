@@ -69,19 +69,7 @@ end
   void
   expect_error(const std::string &what, const std::string &text)
   {
-    std::filesystem::remove_all("bad_output");
-    const int          status = run_scene("bad_immersed", text);
-    std::string        message;
-    std::istringstream log(read("bad_immersed.log"));
-    for (std::string line; std::getline(log, line);)
-      if (line.find("error") != std::string::npos)
-        {
-          message = line;
-          break;
-        }
-    dealii::deallog << what << ": exit " << status << ": " << message.substr(0, 170) << std::endl;
-    VALVEFSI_CHECK(status == 2, what << ": exit status " << status << ", expected 2");
-    VALVEFSI_CHECK(!std::filesystem::exists("bad_output"), what << ": output was written");
+    expect_bad_input(what, text, "bad_immersed");
   }
 } // namespace
 

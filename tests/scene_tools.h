@@ -4,6 +4,7 @@
 #define valvefsi_tests_scene_tools_h
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -41,6 +42,27 @@ namespace valvefsi_tests
       launcher + std::string(VALVEFSI_EXECUTABLE) + " " + name + ".prm > " + name + ".log 2>&1";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  /// Runs the scene @p text (as <name>.prm, output directory 'bad_output') that must be refused
+  /// as bad input: prints @p what, the exit status and the first error line, and checks exit
+  /// status 2 and that nothing was written.
+  inline void
+  expect_bad_input(const std::string &what, const std::string &text, const std::string &name)
+  {
+    std::filesystem::remove_all("bad_output");
+    const int          status = run_scene(name, text);
+    std::string        message;
+    std::istringstream log(read(name + ".log"));
+    for (std::string line; std::getline(log, line);)
+      if (line.find("error") != std::string::npos)
+        {
+          message = line;
+          break;
+        }
+    dealii::deallog << what << ": exit " << status << ": " << message.substr(0, 170) << std::endl;
+    VALVEFSI_CHECK(status == 2, what << ": exit status " << status << ", expected 2");
+    VALVEFSI_CHECK(!std::filesystem::exists("bad_output"), what << ": output was written");
   }
 } // namespace valvefsi_tests
 

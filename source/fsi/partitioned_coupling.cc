@@ -3,6 +3,8 @@
 
 #include <valvefsi/fsi/partitioned_coupling.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -15,6 +17,8 @@ namespace valvefsi
 {
   namespace fsi
   {
+    using namespace dealii;
+
     namespace
     {
       class Timer
@@ -63,8 +67,15 @@ namespace valvefsi
           auto &in = *restart_state;
           in >> stats.total_iterations >> stats.steps >> stats.unconverged >> stats.iterations >>
             stats.residual >> stats.first_residual >> stats.relaxation;
+          std::string name;
+          in >> std::ws;
+          std::getline(in, name);
           if (!in)
             throw InputError("fsi: the coupling state in the checkpoint cannot be read");
+          if (name != parameters.scheme)
+            throw InputError("fsi: the checkpoint was written with coupling scheme '" + name +
+                             "', the scene uses '" + parameters.scheme +
+                             "': continue with the same scheme");
           scheme->load(in);
           structure->load(in);
         }
@@ -85,68 +96,82 @@ namespace valvefsi
       Eigen::VectorXd x         = structure->predictor(), x_tilde;
       bool            converged = false;
       unsigned int    k         = 0;
-      double          r0 = 0, r_inf = 0;
-      while (true)
+      double          r0 = 0, r_inf = 0, first = 0;
+      const MPI_Comm  comm = solver.get_communicator();
+      try
         {
-          ++k;
-          {
-            Timer timer(stats.fluid_seconds);
-            structure->apply(x, surfaces);
-            surfaces.relocate(solver, k == 1 || parameters.rebuild_every_iteration);
-            const auto s = solver.solve_step();
-            sum.momentum_iterations += s.momentum_iterations;
-            sum.pressure_iterations += s.pressure_iterations;
-            sum.projection_iterations += s.projection_iterations;
-            sum.momentum_residual = s.momentum_residual;
-            sum.pressure_residual = s.pressure_residual;
-            sum.amg_rebuilt       = sum.amg_rebuilt || s.amg_rebuilt;
-            surfaces.evaluate(solver);
-          }
-          {
-            Timer timer(stats.structure_seconds);
-            x_tilde = structure->solve(surfaces);
-          }
-          const Eigen::VectorXd r = x_tilde - x;
-          r_inf                   = r.size() > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
-          if (!std::isfinite(r_inf))
-            throw SolverError("fsi: the interface residual is not finite in coupling iteration " +
-                              std::to_string(k) + " of the step to t = " +
-                              std::to_string(solver.time() + solver.time_step()));
-          if (k == 1)
+          while (true)
             {
-              r0                   = r.norm();
-              stats.first_residual = r_inf;
+              ++k;
+              {
+                Timer timer(stats.fluid_seconds);
+                structure->apply(x, surfaces);
+                surfaces.relocate(solver, k == 1 || parameters.rebuild_every_iteration);
+                const auto s = solver.solve_step();
+                sum.momentum_iterations += s.momentum_iterations;
+                sum.pressure_iterations += s.pressure_iterations;
+                sum.projection_iterations += s.projection_iterations;
+                sum.momentum_residual = s.momentum_residual;
+                sum.pressure_residual = s.pressure_residual;
+                sum.amg_rebuilt       = sum.amg_rebuilt || s.amg_rebuilt;
+                surfaces.evaluate(solver);
+              }
+              {
+                Timer timer(stats.structure_seconds);
+                x_tilde = structure->solve(surfaces);
+              }
+              const Eigen::VectorXd r = x_tilde - x;
+              // every rank holds the same replicated state; the maximum makes the decision
+              // collective all the same
+              r_inf = Utilities::MPI::max(r.size() > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0, comm);
+              if (!std::isfinite(r_inf))
+                throw SolverError("fsi: the interface residual is not finite in coupling "
+                                  "iteration " +
+                                  std::to_string(k) + " of the step to t = " +
+                                  std::to_string(solver.time() + solver.time_step()));
+              if (k == 1)
+                {
+                  r0    = r.norm();
+                  first = r_inf;
+                }
+              converged = !scheme->iterates() || r_inf <= parameters.tolerance ||
+                          (parameters.relative_tolerance > 0 &&
+                           r.norm() <= parameters.relative_tolerance * r0);
+              if (converged || k >= parameters.max_iterations)
+                break;
+              x = scheme->next(x, x_tilde);
+              structure->project(x);
             }
-          converged =
-            !scheme->iterates() || r_inf <= parameters.tolerance ||
-            (parameters.relative_tolerance > 0 && r.norm() <= parameters.relative_tolerance * r0);
-          if (converged || k >= parameters.max_iterations)
-            break;
-          x = scheme->next(x, x_tilde);
-          structure->project(x);
+          if (!converged && parameters.stop_unconverged)
+            throw SolverError("fsi: the coupling of the step to t = " +
+                              std::to_string(solver.time() + solver.time_step()) +
+                              " did not converge in " + std::to_string(k) +
+                              " iterations (interface residual " + format(r_inf) + ", first " +
+                              format(first) + ", tolerance " + format(parameters.tolerance) +
+                              "); try a smaller time step, a smaller relaxation or another "
+                              "coupling scheme");
+          // the structure first: its end of step (contact) can still fail
+          structure->accept_step();
         }
-      stats.iterations = k;
-      stats.residual   = r_inf;
-      stats.relaxation = scheme->last_relaxation();
-      stats.total_iterations += k;
-      if (!converged)
+      catch (...)
         {
-          if (parameters.stop_unconverged)
-            throw SolverError(
-              "fsi: the coupling of the step to t = " +
-              std::to_string(solver.time() + solver.time_step()) + " did not converge in " +
-              std::to_string(k) + " iterations (interface residual " + format(r_inf) + ", first " +
-              format(stats.first_residual) + ", tolerance " + format(parameters.tolerance) +
-              "); try a smaller time step, a smaller relaxation or another "
-              "coupling scheme");
-          ++stats.unconverged;
+          // the last accepted state stays what a checkpoint writes
+          structure->abandon_step();
+          structure->place(surfaces);
+          throw;
         }
       solver.accept_step();
       surfaces.accept_step();
-      structure->accept_step();
-      scheme->end_step();
+      scheme->end_step(x, x_tilde);
       // the surfaces follow the accepted structure state (located again in the next step)
       structure->place(surfaces);
+      stats.iterations     = k;
+      stats.residual       = r_inf;
+      stats.first_residual = first;
+      stats.relaxation     = scheme->last_relaxation();
+      stats.total_iterations += k;
+      if (!converged)
+        ++stats.unconverged;
       ++stats.steps;
       return sum;
     }
@@ -195,7 +220,8 @@ namespace valvefsi
     {
       out << std::setprecision(std::numeric_limits<double>::max_digits10) << stats.total_iterations
           << " " << stats.steps << " " << stats.unconverged << " " << stats.iterations << " "
-          << stats.residual << " " << stats.first_residual << " " << stats.relaxation << "\n";
+          << stats.residual << " " << stats.first_residual << " " << stats.relaxation << "\n"
+          << parameters.scheme << "\n";
       scheme->save(out);
       structure->save(out);
     }

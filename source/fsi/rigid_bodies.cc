@@ -130,6 +130,7 @@ namespace valvefsi
       dt    = h;
       trial = state;
       latched.assign(bodies.size(), false);
+      hits.assign(bodies.size(), 0);
     }
 
     template <int dim>
@@ -215,29 +216,36 @@ namespace valvefsi
           State       &s1 = trial[b];
           s1.torque       = fluid_torque(b, surfaces);
           // (I + dt c / 2 + dt^2 k / 4) omega1 = I omega0 + dt / 2 (M0 + M1 - c omega0
-          //                                      - k (2 theta0 + dt omega0 / 2 - 2 theta_r))
+          //                                      - k (2 theta0 + dt omega0 / 2 - 2 theta_r));
+          // a body resting on a stop felt no net torque at t_n (the stop's reaction balanced
+          // the fluid's), so M0 is then what the spring and damper held
+          const double M0 =
+            s0.at_stop ? p.stiffness * (s0.theta - p.rest_angle) + p.damping * s0.omega : s0.torque;
           const double lhs = p.inertia + 0.5 * dt * p.damping + 0.25 * dt * dt * p.stiffness;
           const double rhs =
             p.inertia * s0.omega +
             0.5 * dt *
-              (s0.torque + s1.torque - p.damping * s0.omega -
+              (M0 + s1.torque - p.damping * s0.omega -
                p.stiffness * (2 * s0.theta + 0.5 * dt * s0.omega - 2 * p.rest_angle));
           s1.omega   = rhs / lhs;
           s1.theta   = s0.theta + 0.5 * dt * (s0.omega + s1.omega);
           s1.at_stop = false;
-          // a body that reached a stop in an earlier iteration of this step stays there until
-          // the step is done: with the impact, the coupled problem has no smooth fixed point
-          // (the iterates would alternate between at rest on the stop and bouncing back)
-          // (an impact: a body resting on a stop at the start of the step is not latched, so
-          // that it can leave it)
-          if (latched[b] || s1.theta >= p.max_angle || s1.theta <= p.min_angle)
+          // an impact: a body that reached a stop in two iterations of this step stays there
+          // until the step is done (with the impact the coupled problem has no smooth fixed
+          // point; the iterates would alternate between at rest on the stop and bouncing
+          // back). A body resting on a stop at the start of the step is not latched, so that
+          // it can leave it.
+          const bool beyond = s1.theta >= p.max_angle || s1.theta <= p.min_angle;
+          if (beyond && s0.theta > p.min_angle && s0.theta < p.max_angle)
+            ++hits[b];
+          if (latched[b] || beyond)
             {
               if (latched[b])
                 s1.theta = latched_angle[b];
               s1.theta   = std::clamp(s1.theta, p.min_angle, p.max_angle);
               s1.omega   = 0;
               s1.at_stop = true;
-              if (s0.theta > p.min_angle && s0.theta < p.max_angle)
+              if (hits[b] >= 2)
                 {
                   latched[b]       = true;
                   latched_angle[b] = s1.theta;
@@ -260,6 +268,15 @@ namespace valvefsi
           x[2 * b + 1] = dt * s1.omega;
         }
       return x;
+    }
+
+    template <int dim>
+    void
+    RigidBodies<dim>::abandon_step()
+    {
+      trial = state;
+      latched.assign(bodies.size(), false);
+      hits.assign(bodies.size(), 0);
     }
 
     template <int dim>

@@ -181,8 +181,6 @@ namespace valvefsi
           "fsi: the Newton iteration of shell '" + scene->name +
           "' did not converge in the step to t = " + std::to_string(dynamics->time()) +
           " (residual " + std::to_string(dynamics->last_report().residual) + ")");
-      newton_iterations += dynamics->last_report().iterations;
-      ++solves;
       return dynamics->displacement();
     }
 
@@ -190,6 +188,12 @@ namespace valvefsi
     ShellStructure::accept_step()
     {
       dynamics->accept_step();
+    }
+
+    void
+    ShellStructure::abandon_step()
+    {
+      dynamics->abandon_step();
     }
 
     std::string

@@ -405,8 +405,9 @@ namespace valvefsi
       Stopwatch    watch(seconds);
       const double t_new = solver.time() + solver.time_step();
       bool         moved = false;
+      // surfaces a driver moves (FSI) are located by it after it set them
       for (auto &surface : surfaces)
-        if (surface->moves())
+        if (surface->prescribed_motion())
           {
             surface->move_to(t_new);
             moved = true;

@@ -35,10 +35,14 @@ namespace valvefsi
       /// counter k = 0, 1, ... of the step, kept by the scheme).
       virtual Eigen::VectorXd
       next(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde) = 0;
-      /// The step converged (quasi-Newton schemes keep its secant information).
+      /// The step converged at the iterate @p x with image @p x_tilde (quasi-Newton schemes
+      /// keep the step's secant information, the last pair included).
       virtual void
-      end_step()
-      {}
+      end_step(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde)
+      {
+        (void)x;
+        (void)x_tilde;
+      }
       /// The relaxation factor of the last update (1 for quasi-Newton updates), for the monitor.
       double
       last_relaxation() const

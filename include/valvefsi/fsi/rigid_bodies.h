@@ -45,6 +45,8 @@ namespace valvefsi
       void
       accept_step() override;
       void
+      abandon_step() override;
+      void
       place(immersed::ImmersedBoundaries<dim> &surfaces) const override;
       std::string
       description() const override;
@@ -105,7 +107,8 @@ namespace valvefsi
       std::vector<RigidBodyParameters> bodies;
       std::vector<unsigned int>        surface_index;
       std::vector<State>               state, trial;
-      std::vector<bool>                latched;       // reached a stop in this step
+      std::vector<bool>                latched;       // held on a stop for this step
+      std::vector<unsigned int>        hits;          // iterates of this step beyond a stop
       std::vector<double>              latched_angle; // ... that stop
       double                           dt         = 0;
       double                           fluid_work = 0, dissipation = 0;

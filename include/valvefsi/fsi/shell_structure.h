@@ -56,6 +56,8 @@ namespace valvefsi
       void
       accept_step() override;
       void
+      abandon_step() override;
+      void
       place(immersed::ImmersedBoundaries<3> &surfaces) const override;
       std::string
       description() const override;
@@ -80,16 +82,17 @@ namespace valvefsi
                   const Eigen::VectorXd           &v,
                   immersed::ImmersedBoundaries<3> &surfaces) const;
 
-      ShellCouplingParameters                     parameters;
-      std::unique_ptr<shell::ShellScene>          scene;
-      std::unique_ptr<shell::ShellModel>          model;
-      std::unique_ptr<shell::ShellDynamics>       dynamics;
-      std::unique_ptr<shell::ShellOutput>         writer;
+      ShellCouplingParameters            parameters;
+      std::unique_ptr<shell::ShellScene> scene;
+      std::unique_ptr<shell::ShellModel> model;
+      // the response (in contact_setup) refers to contact_bodies, dynamics to the response:
+      // declared in this order, destroyed in the reverse one
       std::unique_ptr<contact::ContactParameters> contact_setup;
       std::unique_ptr<contact::ContactBodies>     contact_bodies;
+      std::unique_ptr<shell::ShellDynamics>       dynamics;
+      std::unique_ptr<shell::ShellOutput>         writer;
       std::vector<std::pair<std::string, int>>    monitors; // name, vertex
-      unsigned int                                surface_index     = 0;
-      unsigned int                                newton_iterations = 0, solves = 0;
+      unsigned int                                surface_index = 0;
       double                                      mass = 0, initial_energy = 0;
     };
   } // namespace fsi

@@ -62,6 +62,9 @@ namespace valvefsi
       /// Commits the state of the last solve.
       virtual void
       accept_step() = 0;
+      /// Back to the accepted state of the start of the prepared step (the step failed).
+      virtual void
+      abandon_step() = 0;
       /// Puts the surfaces at the accepted state (after accept_step(), initialize(), load()).
       virtual void
       place(immersed::ImmersedBoundaries<dim> &surfaces) const = 0;

@@ -75,6 +75,12 @@ namespace valvefsi
       {
         return prescribed || caller_set;
       }
+      /// True if the surface moves by prescribed functions of t.
+      bool
+      prescribed_motion() const
+      {
+        return prescribed;
+      }
       const SurfaceGeometry<dim> &
       reference() const
       {

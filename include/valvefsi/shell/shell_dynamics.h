@@ -121,6 +121,11 @@ namespace valvefsi
       /// coupling's end of step, as advance() does).
       void
       accept_step();
+      /// Back to the start of the prepared step (a failed or abandoned coupling step); the
+      /// work of the attempt's predictions and constraint forces stays in the sums, as it
+      /// always has.
+      void
+      abandon_step();
 
       /// Newton iterations, residual and multipliers of the last solve.
       const NewmarkSolver::StepReport &
@@ -233,12 +238,7 @@ namespace valvefsi
       void
       advance(double h, unsigned int depth, const Eigen::VectorXd *f, unsigned int &iterations);
       void
-      accept_solved_step();
-      /// Back to the start of the prepared step; the work of the attempt's predictions and
-      /// constraint forces stays in the sums, as it always has.
-      void
-      abandon_step();
-
+                                    accept_solved_step();
       NewmarkSolver                 newmark;
       ShellDynamicsSettings         settings;
       std::function<double(double)> load_curve;

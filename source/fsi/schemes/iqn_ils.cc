@@ -50,6 +50,9 @@ namespace valvefsi
         if (!(omega_0 > 0 && omega_0 <= 1))
           throw InputError("fsi/iqn-ils/initial relaxation = " + prm.get("initial relaxation") +
                            " is out of range: it must lie in (0, 1]");
+        if (!(filter > 0))
+          throw InputError("fsi/iqn-ils/filter must be > 0 (a column with nothing left after "
+                           "the orthogonalisation cannot be kept)");
       }
       void
       begin_step() override
@@ -119,10 +122,13 @@ namespace valvefsi
         return result;
       }
       void
-      end_step() override
+      end_step(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde) override
       {
-        if (reused == 0)
-          return;
+        // the pair of the converged iteration, which next() did not see
+        if (r_old.size() == x.size())
+          current.push_back({(x_tilde - x) - r_old, x_tilde - xt_old});
+        if (reused == 0 || current.empty())
+          return; // a step converged in its first iteration adds no information
         past.push_back(std::move(current));
         current.clear();
         while (past.size() > reused)
