@@ -59,7 +59,6 @@ end
 )";
 
   using valvefsi_tests::read;
-  using valvefsi_tests::replace;
 
   int
   run(const std::string &name,
@@ -67,11 +66,7 @@ end
       const std::string &end,
       const std::string &checkpoint)
   {
-    std::string text = scene;
-    replace(text, "OUTPUT", output);
-    replace(text, "END", end);
-    replace(text, "CHECKPOINT", checkpoint);
-    return valvefsi_tests::run_scene(name, text);
+    return valvefsi_tests::run_restart_scene(name, scene, output, end, checkpoint);
   }
 } // namespace
 
@@ -88,14 +83,7 @@ main()
                  "no immersed state in the checkpoint");
   const int s_rest = run("continued", "stopped", "0.6", "set restart file = stopped/checkpoint");
   VALVEFSI_CHECK(s_rest == 0, "the continued run failed: exit " << s_rest);
-  const auto monitor_full = read("full/monitor.csv"), monitor = read("stopped/monitor.csv");
-  const auto log_full = read("full/solver_log.csv"), log = read("stopped/solver_log.csv");
-  const auto rows = std::count(monitor_full.begin(), monitor_full.end(), '\n') - 1;
-  dealii::deallog << "stopped at t = 0.3 (step 30), continued to t = 0.6: monitor.csv "
-                  << (monitor == monitor_full ? "equals" : "differs from")
-                  << " the run without a stop (" << rows << " rows), solver_log.csv "
-                  << (log == log_full ? "equal" : "differs") << std::endl;
-  VALVEFSI_CHECK(rows == 61 && monitor == monitor_full && log == log_full,
+  VALVEFSI_CHECK(valvefsi_tests::restart_matches("full", "stopped", "t = 0.3 (step 30)", "0.6", 61),
                  "the continued run differs from the run without a stop");
 
   // a checkpoint without the immersed state is refused with exit 2

@@ -3,6 +3,7 @@
 #ifndef valvefsi_tests_scene_tools_h
 #define valvefsi_tests_scene_tools_h
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -42,6 +43,41 @@ namespace valvefsi_tests
       launcher + std::string(VALVEFSI_EXECUTABLE) + " " + name + ".prm > " + name + ".log 2>&1";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  /// Runs a restart-test scene: @p scene with the placeholders OUTPUT, END and CHECKPOINT
+  /// replaced by the output directory, the end time and the checkpoint lines.
+  inline int
+  run_restart_scene(const std::string &name,
+                    std::string        scene,
+                    const std::string &output,
+                    const std::string &end,
+                    const std::string &checkpoint)
+  {
+    replace(scene, "OUTPUT", output);
+    replace(scene, "END", end);
+    replace(scene, "CHECKPOINT", checkpoint);
+    return run_scene(name, scene);
+  }
+
+  /// True if monitor.csv and solver_log.csv in directory @p stopped (a run stopped at
+  /// @p stop and continued) equal those in @p full byte for byte and monitor.csv has
+  /// @p rows data rows; prints the comparison.
+  inline bool
+  restart_matches(const std::string &full,
+                  const std::string &stopped,
+                  const std::string &stop,
+                  const std::string &end,
+                  const long         rows)
+  {
+    const auto monitor_full = read(full + "/monitor.csv"), monitor = read(stopped + "/monitor.csv");
+    const auto log_full = read(full + "/solver_log.csv"), log = read(stopped + "/solver_log.csv");
+    const long n = std::count(monitor_full.begin(), monitor_full.end(), '\n') - 1;
+    dealii::deallog << "stopped at " << stop << ", continued to t = " << end << ": monitor.csv "
+                    << (monitor == monitor_full ? "equals" : "differs from")
+                    << " the run without a stop (" << n << " rows), solver_log.csv "
+                    << (log == log_full ? "equal" : "differs") << std::endl;
+    return n == rows && monitor == monitor_full && log == log_full;
   }
 
   /// Runs the scene @p text (as <name>.prm, output directory 'bad_output') that must be refused

@@ -1,5 +1,6 @@
 // The coupling iteration of a partitioned FSI step.
 #include <valvefsi/core/exceptions.h>
+#include <valvefsi/core/stopwatch.h>
 
 #include <valvefsi/fsi/partitioned_coupling.h>
 
@@ -21,22 +22,6 @@ namespace valvefsi
 
     namespace
     {
-      class Timer
-      {
-      public:
-        explicit Timer(double &sum)
-          : sum(sum)
-          , start(std::chrono::steady_clock::now())
-        {}
-        ~Timer()
-        {
-          sum += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        }
-
-      private:
-        double                                            &sum;
-        std::chrono::time_point<std::chrono::steady_clock> start;
-      };
 
       std::string
       format(const double v)
@@ -104,7 +89,7 @@ namespace valvefsi
             {
               ++k;
               {
-                Timer timer(stats.fluid_seconds);
+                Stopwatch timer(stats.fluid_seconds);
                 structure->apply(x, surfaces);
                 surfaces.relocate(solver, k == 1 || parameters.rebuild_every_iteration);
                 const auto s = solver.solve_step();
@@ -117,7 +102,7 @@ namespace valvefsi
                 surfaces.evaluate(solver);
               }
               {
-                Timer timer(stats.structure_seconds);
+                Stopwatch timer(stats.structure_seconds);
                 x_tilde = structure->solve(surfaces);
               }
               const Eigen::VectorXd r = x_tilde - x;

@@ -33,24 +33,14 @@ namespace valvefsi
       if (!(scene->density > 0))
         throw InputError(scene->name + "/density: a shell in the flow needs a density > 0");
       model = std::make_unique<shell::ShellModel>(scene->mesh, scene->material, scene->settings);
-      const auto           &mesh = model->get_mesh();
-      const Eigen::VectorXd area = model->lumped_vertex_areas();
-      Eigen::VectorXd       m    = scene->density * scene->settings.thickness * area;
-      Eigen::VectorXd       c    = scene->damping * area;
-      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
-        if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
-          c[v] += scene->nodal_damping;
+      const auto     &mesh = model->get_mesh();
+      Eigen::VectorXd m, c;
+      shell::lumped_mass_and_damping(*scene, *model, m, c);
       mass = m.sum();
       shell::ShellDynamicsSettings settings;
       auto                        &nm = settings.newmark;
       if (p.generalized_alpha)
-        {
-          const double rho = p.spectral_radius;
-          nm.alpha_m       = (2. * rho - 1.) / (rho + 1.);
-          nm.alpha_f       = rho / (rho + 1.);
-          nm.gamma         = 0.5 - nm.alpha_m + nm.alpha_f;
-          nm.beta          = 0.25 * std::pow(1. - nm.alpha_m + nm.alpha_f, 2);
-        }
+        nm.set_generalized_alpha(p.spectral_radius);
       else
         {
           nm.beta  = p.beta;

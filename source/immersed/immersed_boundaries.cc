@@ -2,6 +2,7 @@
 // terms of the momentum system, forces and the refinement band. doc/theory/immersed.md.
 #include <valvefsi/core/exceptions.h>
 #include <valvefsi/core/output.h>
+#include <valvefsi/core/stopwatch.h>
 
 #include <valvefsi/immersed/immersed_boundaries.h>
 
@@ -32,23 +33,6 @@ namespace valvefsi
 
     namespace
     {
-      /// Wall-clock accumulator for the layer's cost.
-      class Stopwatch
-      {
-      public:
-        explicit Stopwatch(double &total)
-          : total(total)
-          , start(std::chrono::steady_clock::now())
-        {}
-        ~Stopwatch()
-        {
-          total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        }
-
-      private:
-        double                               &total;
-        std::chrono::steady_clock::time_point start;
-      };
 
       /// The first locally owned cell (in the tree's order) containing @p x, with the
       /// reference coordinates; an invalid iterator if none. Candidates are the cells whose

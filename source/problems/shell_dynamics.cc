@@ -49,15 +49,11 @@ namespace valvefsi
       out << "valvefsi: shell dynamics, scene '" << context.scene_name << "'\n";
       for (unsigned int b = 0; b < models.size(); ++b)
         {
-          const auto           &sc   = scenes[b];
-          const Eigen::VectorXd area = models[b]->lumped_vertex_areas();
-          const auto           &mesh = models[b]->get_mesh();
-          const double          h    = sc.settings.thickness;
-          min_thickness              = std::min(min_thickness, h);
-          Eigen::VectorXd m = sc.density * h * area, c = sc.damping * area;
-          for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
-            if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
-              c[v] += sc.nodal_damping;
+          const auto &sc   = scenes[b];
+          const auto &mesh = models[b]->get_mesh();
+          min_thickness    = std::min(min_thickness, sc.settings.thickness);
+          Eigen::VectorXd m, c;
+          shell::lumped_mass_and_damping(sc, *models[b], m, c);
           bodies.push_back(models[b].get());
           mass.push_back(m);
           damping.push_back(c);

@@ -218,13 +218,7 @@ namespace valvefsi
       newmark.gamma                   = prm.get_double("gamma");
       generalized_alpha               = prm.get("scheme") == "generalized-alpha";
       if (generalized_alpha)
-        {
-          const double rho = prm.get_double("spectral radius");
-          newmark.alpha_m  = (2. * rho - 1.) / (rho + 1.);
-          newmark.alpha_f  = rho / (rho + 1.);
-          newmark.gamma    = 0.5 - newmark.alpha_m + newmark.alpha_f;
-          newmark.beta     = 0.25 * std::pow(1. - newmark.alpha_m + newmark.alpha_f, 2);
-        }
+        newmark.set_generalized_alpha(prm.get_double("spectral radius"));
       newmark.max_iterations   = prm.get_integer("max iterations");
       newmark.tolerance        = prm.get_double("tolerance");
       newmark.backtrack_growth = prm.get_double("backtrack growth");

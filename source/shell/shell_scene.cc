@@ -599,6 +599,21 @@ namespace valvefsi
       return parse_shell_body(prm, base, "shell");
     }
 
+    void
+    lumped_mass_and_damping(const ShellScene &sc,
+                            const ShellModel &model,
+                            Eigen::VectorXd  &m,
+                            Eigen::VectorXd  &c)
+    {
+      const Eigen::VectorXd area = model.lumped_vertex_areas();
+      const auto           &mesh = model.get_mesh();
+      m                          = sc.density * sc.settings.thickness * area;
+      c                          = sc.damping * area;
+      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+        if (mesh.ghost_vertex.empty() || !mesh.ghost_vertex[v])
+          c[v] += sc.nodal_damping;
+    }
+
     ShellScene
     parse_shell_body(dealii::ParameterHandler &prm, const std::string &base, const std::string &sec)
     {

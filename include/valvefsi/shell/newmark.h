@@ -24,7 +24,18 @@ namespace valvefsi
        * a_{n+1-alpha_m}, v_{n+1-alpha_f}, u_{n+1-alpha_f} and lambda_{n+1-alpha_f}
        * (x_{n+1-alpha} = (1 - alpha) x_{n+1} + alpha x_n). 0, 0 is Newmark's method.
        */
-      double       alpha_m = 0., alpha_f = 0.;
+      double alpha_m = 0., alpha_f = 0.;
+      /// Generalized-alpha with spectral radius @p rho at infinite frequency (Chung and
+      /// Hulbert): alpha_m = (2 rho - 1) / (rho + 1), alpha_f = rho / (rho + 1), and the
+      /// beta, gamma of second order with the least dissipation at low frequency.
+      void
+      set_generalized_alpha(const double rho)
+      {
+        alpha_m = (2. * rho - 1.) / (rho + 1.);
+        alpha_f = rho / (rho + 1.);
+        gamma   = 0.5 - alpha_m + alpha_f;
+        beta    = 0.25 * (1. - alpha_m + alpha_f) * (1. - alpha_m + alpha_f);
+      }
       unsigned int max_iterations = 20;
       /// Converged when |R| <= tolerance * max(|F_int|, |F_ext|, |M a|, |C v|).
       double tolerance = 1e-8;

@@ -48,6 +48,14 @@ namespace valvefsi
       std::function<Eigen::Vector3d(const Eigen::Vector3d &)> initial_displacement;
     };
 
+    /// Lumped masses rho h A_v and dampers c A_v of every control vertex of @p model (A_v: its
+    /// lumped limit-surface area, zero for ghosts), plus the nodal damper on physical vertices.
+    void
+    lumped_mass_and_damping(const ShellScene &scene,
+                            const ShellModel &model,
+                            Eigen::VectorXd  &mass,
+                            Eigen::VectorXd  &damping);
+
     /// Declare `subsection shell` (mesh, material, boundary conditions, loads, monitor,
     /// static solver, output, checks).
     void
