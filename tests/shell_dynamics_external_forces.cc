@@ -249,8 +249,11 @@ main()
                   << alpha_loaded.work << std::endl;
   VALVEFSI_CHECK(alpha_driven.tip.size() == alpha_loaded.tip.size() &&
                    alpha_difference <= 1e-10 * alpha_max &&
+                   // the two runs stop their Newton iterations at different iterates within
+                   // the tolerance: the works differ by 2.2e-10 relative since the effective
+                   // stiffness is filled into a planned pattern (trajectories by 1.2e-12)
                    std::abs(alpha_driven.work - alpha_loaded.work) <=
-                     1e-10 * std::abs(alpha_loaded.work),
+                     1e-9 * std::abs(alpha_loaded.work),
                  "generalized-alpha with external nodal forces reproduces the surface load");
   return 0;
 }

@@ -56,6 +56,27 @@ main()
                       << std::endl;
       VALVEFSI_CHECK(grad_error < 1e-7, name << " stress resultants disagree with dW/dE");
       VALVEFSI_CHECK(hess_error < 1e-6, name << " material tangent disagrees with d2W/dE2");
+
+      // the closed forms of evaluate() (the element loop's path) against the hyper-dual energy,
+      // also at a strain where K11 and K22 change sign (|K| terms of fung kim)
+      for (const double sign : {1., -1.})
+        {
+          std::array<double, 6> e = strain;
+          e[3] *= sign;
+          e[4] *= sign;
+          for (int i = 0; i < 6; ++i)
+            s[i] = Material::Number::variable(i, e[i]);
+          const Material::Number ad = material->energy(s, h);
+          Material::Values       cf;
+          material->evaluate(e, h, cf);
+          const double err = std::max({std::abs(cf.value - ad.v) / std::abs(ad.v),
+                                       (cf.gradient - ad.g).norm() / ad.g.norm(),
+                                       (cf.hessian - ad.h).norm() / ad.h.norm()});
+          dealii::deallog << name << ": evaluate() vs hyper-dual energy, "
+                          << (sign > 0 ? "+K" : "-K") << " " << (err < 1e-12 ? "< 1e-12" : "LARGE")
+                          << std::endl;
+          VALVEFSI_CHECK(err < 1e-12, name << " evaluate() disagrees with energy(): " << err);
+        }
     }
 
   // SVK closed form: n = h C E, m = h^3/12 C K (plane stress)

@@ -545,16 +545,21 @@ namespace valvefsi
         failures.push_back("check " + f + " FAILED");
       if (!context.test_mode)
         {
-          const double el = wall();
-          summary << "newton iterations: " << total_newton << "\nstep cuts: " << n.cuts
+          const double       el = wall();
+          std::ostringstream split;
+          solver.statistics().print(split);
+          summary << "newton iterations: " << total_newton << "\n"
+                  << split.str() << "step cuts: " << n.cuts
                   << "\nstep cuts for the travel limit: " << n.travel_cuts
                   << "\nsteps solved again with revised contact pairs: " << n.revisions
                   << "\nwall time: " << el << " s\n";
           out << "  " << step << " steps, " << total_newton << " Newton iterations, " << n.cuts
               << " step cuts (+" << n.travel_cuts << " for the travel limit), " << n.revisions
-              << " steps solved again with revised contact pairs, wall time "
-              << std::setprecision(4) << el << " s, " << n_written << " surfaces written to "
-              << context.output_directory << std::endl;
+              << " steps solved again with revised contact pairs; assembly " << std::setprecision(4)
+              << solver.statistics().assembly << " s, factorisation "
+              << solver.statistics().factorization << " s, solves " << solver.statistics().solve
+              << " s, wall time " << std::setprecision(4) << el << " s, " << n_written
+              << " surfaces written to " << context.output_directory << std::endl;
         }
       write_file_atomically(context.output_directory + "/summary.txt", summary.str());
       if (!failures.empty())

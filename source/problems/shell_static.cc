@@ -109,8 +109,10 @@ namespace valvefsi
             ? 0.
             : (scene.solver.load_factors.empty() ? scene.solver.n_steps
                                                  : scene.solver.load_factors.size());
-        auto on_step = [&](const StepInfo &info, const Eigen::VectorXd &x) {
-          last                    = info;
+        unsigned long total_newton = 0;
+        auto          on_step      = [&](const StepInfo &info, const Eigen::VectorXd &x) {
+          last = info;
+          total_newton += info.iterations;
           std::vector<double> row = {info.lambda, double(info.iterations)};
           std::ostringstream  line;
           line << "  step " << std::setw(3) << info.step << "  lambda = " << std::setprecision(6)
@@ -179,9 +181,17 @@ namespace valvefsi
           {
             const double elapsed =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            summary << "wall time: " << elapsed << " s\n";
-            out << "  wall time " << std::setprecision(4) << elapsed << " s, " << n_written
-                << " surfaces written to " << context.output_directory << std::endl;
+            // timings and iteration counts vary from run to run: not in test mode
+            std::ostringstream split;
+            solver.statistics().print(split);
+            summary << "newton iterations: " << total_newton << "\n"
+                    << split.str() << "wall time: " << elapsed << " s\n";
+            out << "  " << last.step << " steps, " << total_newton << " Newton iterations; "
+                << std::setprecision(4) << "assembly " << solver.statistics().assembly
+                << " s, factorisation " << solver.statistics().factorization << " s, solves "
+                << solver.statistics().solve << " s\n"
+                << "  wall time " << elapsed << " s, " << n_written << " surfaces written to "
+                << context.output_directory << std::endl;
           }
         write_file_atomically(context.output_directory + "/summary.txt", summary.str());
         if (!failures.empty())

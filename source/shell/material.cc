@@ -7,6 +7,20 @@ namespace valvefsi
   namespace shell
   {
     void
+    Material::evaluate(const std::array<double, 6> &strain,
+                       const double                 thickness,
+                       Values                      &out) const
+    {
+      std::array<Number, 6> m;
+      for (int i = 0; i < 6; ++i)
+        m[i] = Number::variable(i, strain[i]);
+      const Number W = energy(m, thickness);
+      out.value      = W.v;
+      out.gradient   = W.g;
+      out.hessian    = W.h;
+    }
+
+    void
     thickness_rule(const unsigned int n, std::vector<double> &points, std::vector<double> &weights)
     {
       // Golub-Welsch: nodes are eigenvalues of the Jacobi matrix of the Legendre recurrence

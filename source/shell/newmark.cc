@@ -2,8 +2,10 @@
 
 #include <valvefsi/shell/newmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <tuple>
 
 namespace valvefsi
 {
@@ -180,7 +182,8 @@ namespace valvefsi
           *log << "      backtrack: update halved (" << backtracks << ")" << std::endl;
         return true;
       };
-      std::vector<Eigen::Triplet<double>> triplets, coupling_triplets;
+      std::vector<Eigen::Triplet<double>>      triplets, coupling_triplets;
+      std::vector<Eigen::SparseMatrix<double>> body_tangents(bodies.size());
       // constraints of the step (resting contacts) and their multipliers
       std::vector<StepConstraint> rows;
       Eigen::VectorXd             mu;
@@ -203,10 +206,11 @@ namespace valvefsi
           double scale = 0.;
           try
             {
+              ScopedTimer timer(stats.assembly, stats.n_assemblies);
               for (unsigned int b = 0; b < bodies.size(); ++b)
                 {
-                  Eigen::SparseMatrix<double> Kb;
-                  double                      sb = 0.;
+                  Eigen::SparseMatrix<double> &Kb = body_tangents[b];
+                  double                       sb = 0.;
                   bodies[b]->assemble(body_part(x, b),
                                       lambda_eval,
                                       Rb,
@@ -217,13 +221,6 @@ namespace valvefsi
                   if (external)
                     F.segment(offsets[b], Rb.size()) = -lambda_eval * Rl;
                   scale = std::max(scale, sb);
-                  if (!with_tangent)
-                    continue;
-                  for (int col = 0; col < Kb.outerSize(); ++col)
-                    for (Eigen::SparseMatrix<double>::InnerIterator e(Kb, col); e; ++e)
-                      triplets.emplace_back(offsets[b] + e.row(),
-                                            offsets[b] + e.col(),
-                                            kf * e.value());
                 }
             }
           catch (const SolverError &e)
@@ -322,7 +319,10 @@ namespace valvefsi
           if (!with_tangent)
             {
               // the stored factorization (rows is empty: a plain effective stiffness)
-              du = solver.solve(-R);
+              {
+                ScopedTimer timer(stats.solve, stats.n_solves);
+                du = solver.solve(-R);
+              }
               if (has_linear)
                 du = T * du;
               if (!du.allFinite())
@@ -330,30 +330,67 @@ namespace valvefsi
               u += du;
               continue;
             }
-          for (unsigned int i = 0; i < total_dofs; ++i)
-            triplets.emplace_back(i, i, (1. - am) * c0 * M[i] + kf * c1 * C[i]);
-          triplets.insert(triplets.end(), coupling_triplets.begin(), coupling_triplets.end());
-          // the curvature of the constraints: R - G^T mu has the tangent K - mu d^2g/du^2
-          for (std::size_t j = 0; j < rows.size(); ++j)
-            for (const auto &[i, k, h] : rows[j].curvature)
-              triplets.emplace_back(i, k, -mu[j] * h);
-          for (auto &t : triplets)
-            if (fixed[t.row()] || fixed[t.col()])
-              t = Eigen::Triplet<double>(t.row(), t.col(), 0.);
-          for (const auto &c : constraints)
-            triplets.emplace_back(c.first, c.first, 1.);
-          Eigen::SparseMatrix<double> K(total_dofs, total_dofs);
-          K.setFromTriplets(triplets.begin(), triplets.end());
-          if (has_linear)
+          const auto                  build_start = std::chrono::steady_clock::now();
+          Eigen::SparseMatrix<double> K;
+          if (coupling_triplets.empty() && rows.empty())
             {
-              // T^T K T mixes the extrapolated rows into their masters, prescribed ones too:
-              // drop the prescribed rows and columns and add the unit rows built once
-              Eigen::SparseMatrix<double> KT = K * T;
-              K                              = T_transpose * KT;
-              K.prune([&](const Eigen::Index i, const Eigen::Index j, const double) {
-                return !(fixed[i] || fixed[j]);
-              });
-              K += unit_rows;
+              // no contact terms: the values of the planned pattern
+              if (!plan.ready)
+                build_plan(body_tangents, fixed);
+              K         = plan.pattern;
+              double *k = K.valuePtr();
+              for (unsigned int b = 0; b < bodies.size(); ++b)
+                {
+                  const double *kb = body_tangents[b].valuePtr() - plan.body_value_offsets[b];
+                  for (std::size_t j = plan.body_entry_offsets[b];
+                       j < plan.body_entry_offsets[b + 1];
+                       ++j)
+                    {
+                      const auto &e = plan.body_entries[j];
+                      k[e.target] += kf * e.weight * kb[e.source];
+                    }
+                }
+              for (const auto &e : plan.diagonal_entries)
+                k[e.target] += e.weight * ((1. - am) * c0 * M[e.source] + kf * c1 * C[e.source]);
+              for (const int i : plan.unit_entries)
+                k[i] += 1.;
+            }
+          else
+            {
+              for (unsigned int b = 0; b < bodies.size(); ++b)
+                {
+                  const auto &Kb = body_tangents[b];
+                  for (int col = 0; col < Kb.outerSize(); ++col)
+                    for (Eigen::SparseMatrix<double>::InnerIterator e(Kb, col); e; ++e)
+                      triplets.emplace_back(offsets[b] + e.row(),
+                                            offsets[b] + e.col(),
+                                            kf * e.value());
+                }
+              for (unsigned int i = 0; i < total_dofs; ++i)
+                triplets.emplace_back(i, i, (1. - am) * c0 * M[i] + kf * c1 * C[i]);
+              triplets.insert(triplets.end(), coupling_triplets.begin(), coupling_triplets.end());
+              // the curvature of the constraints: R - G^T mu has the tangent K - mu d^2g/du^2
+              for (std::size_t j = 0; j < rows.size(); ++j)
+                for (const auto &[i, k, h] : rows[j].curvature)
+                  triplets.emplace_back(i, k, -mu[j] * h);
+              for (auto &t : triplets)
+                if (fixed[t.row()] || fixed[t.col()])
+                  t = Eigen::Triplet<double>(t.row(), t.col(), 0.);
+              for (const auto &c : constraints)
+                triplets.emplace_back(c.first, c.first, 1.);
+              K.resize(total_dofs, total_dofs);
+              K.setFromTriplets(triplets.begin(), triplets.end());
+              if (has_linear)
+                {
+                  // T^T K T mixes the extrapolated rows into their masters, prescribed ones too:
+                  // drop the prescribed rows and columns and add the unit rows built once
+                  Eigen::SparseMatrix<double> KT = K * T;
+                  K                              = T_transpose * KT;
+                  K.prune([&](const Eigen::Index i, const Eigen::Index j, const double) {
+                    return !(fixed[i] || fixed[j]);
+                  });
+                  K += unit_rows;
+                }
             }
           const Eigen::Index m = rows.size();
           if (m > 0)
@@ -399,8 +436,11 @@ namespace valvefsi
           if (has_coupling || pattern_has_coupling)
             solver.reanalyse();
           pattern_has_coupling = has_coupling;
+          stats.assembly +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
           try
             {
+              ScopedTimer timer(stats.factorization, stats.n_factorizations);
               tangent_reusable = false;
               solver.factorize(K,
                                symmetric && m == 0,
@@ -414,6 +454,7 @@ namespace valvefsi
           tangent_reusable = !has_coupling;
           tangent_dt       = dt;
           refresh          = !settings.reuse_tangent;
+          ScopedTimer solve_timer(stats.solve, stats.n_solves);
           if (m > 0)
             {
               Eigen::VectorXd rhs(total_dofs + m);
@@ -444,6 +485,73 @@ namespace valvefsi
           u += du;
         }
       return false;
+    }
+
+    void
+    NewmarkSolver::build_plan(const std::vector<Eigen::SparseMatrix<double>> &body_tangents,
+                              const std::vector<bool>                        &fixed)
+    {
+      // K_red(a, b) = sum T_ia K_ij T_jb over the free rows and columns (the general path
+      // zeroes the prescribed ones before and prunes them after the product)
+      auto spread = [&](const int i, const int j, auto &&add) {
+        if (fixed[i] || fixed[j])
+          return;
+        for (Eigen::SparseMatrix<double>::InnerIterator ta(T_transpose, i); ta; ++ta)
+          for (Eigen::SparseMatrix<double>::InnerIterator tb(T_transpose, j); tb; ++tb)
+            if (!fixed[ta.row()] && !fixed[tb.row()])
+              add(ta.row(), tb.row(), ta.value() * tb.value());
+      };
+      std::vector<std::tuple<int, int, int, double>> body, diagonal;
+      plan.body_value_offsets.assign(1, 0);
+      plan.body_entry_offsets.assign(1, 0);
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        {
+          const auto &Kb   = body_tangents[b];
+          const int   base = plan.body_value_offsets.back();
+          for (int col = 0; col < Kb.outerSize(); ++col)
+            for (int k = Kb.outerIndexPtr()[col]; k < Kb.outerIndexPtr()[col + 1]; ++k)
+              spread(offsets[b] + Kb.innerIndexPtr()[k],
+                     offsets[b] + col,
+                     [&](const int a, const int c, const double w) {
+                       body.emplace_back(a, c, base + k, w);
+                     });
+          plan.body_value_offsets.push_back(base + Kb.nonZeros());
+          plan.body_entry_offsets.push_back(body.size());
+        }
+      for (unsigned int i = 0; i < total_dofs; ++i)
+        spread(i, i, [&](const int a, const int c, const double w) {
+          diagonal.emplace_back(a, c, i, w);
+        });
+      std::vector<Eigen::Triplet<double>> t;
+      for (const auto &[a, c, src, w] : body)
+        t.emplace_back(a, c, 0.);
+      for (const auto &[a, c, src, w] : diagonal)
+        t.emplace_back(a, c, 0.);
+      std::vector<int> units;
+      for (unsigned int i = 0; i < total_dofs; ++i)
+        if (linearly_constrained[i] || fixed[i])
+          {
+            t.emplace_back(i, i, 0.);
+            units.push_back(i);
+          }
+      plan.pattern.resize(total_dofs, total_dofs);
+      plan.pattern.setFromTriplets(t.begin(), t.end());
+      plan.pattern.makeCompressed();
+      const auto index = [&](const int a, const int c) {
+        const int *first = plan.pattern.innerIndexPtr() + plan.pattern.outerIndexPtr()[c];
+        const int *last  = plan.pattern.innerIndexPtr() + plan.pattern.outerIndexPtr()[c + 1];
+        return int(std::lower_bound(first, last, a) - plan.pattern.innerIndexPtr());
+      };
+      plan.body_entries.clear();
+      plan.diagonal_entries.clear();
+      plan.unit_entries.clear();
+      for (const auto &[a, c, src, w] : body)
+        plan.body_entries.push_back({src, index(a, c), w});
+      for (const auto &[a, c, src, w] : diagonal)
+        plan.diagonal_entries.push_back({src, index(a, c), w});
+      for (const int i : units)
+        plan.unit_entries.push_back(index(i, i));
+      plan.ready = true;
     }
 
     double

@@ -168,9 +168,14 @@ namespace valvefsi
          * with respect to the 15 surface derivatives x = (u_1, u_2, u_11, u_22, u_12) of the
          * displacement, written out by hand. The membrane strains are quadratic in u_1, u_2 and the
          * curvature changes K_ab = -(a_ab.a3 - A_ab.A3) are linear in a_ab = A_ab + u_ab, so only
-         * the unit normal a3(u_1, u_2) needs second-order automatic differentiation, with 6
-         * variables instead of 15 (about ten times fewer operations per quadrature point than
-         * differentiating everything with HyperDual<15>; same numbers to rounding).
+         * the unit normal a3(a_1, a_2) = n/|n|, n = a_1 x a_2, has second derivatives that
+         * matter; they are written out too (they were hyper-dual numbers in 6 variables, a
+         * third of the element time):
+         *   da3/dn = P = (I - a3 a3)/|n|, dn = -[a_2]x da_1 + [a_1]x da_2,
+         *   d2(v.a3)/dn2 = (3 (v.a3) a3 a3 - (v.a3) I - v a3 - a3 v)/|n|^2,
+         *   d2(p.n)/da_1k da_2l = eps_mkl p_m with p = P v.
+         * The value of a3 - A3 keeps the cancellation-free form of normal_change().
+         * tests/shell_strain_jet.cc checks both derivatives against central differences.
          */
         class StrainJet
         {
@@ -195,23 +200,25 @@ namespace valvefsi
             ge.block<1, 3>(2, 0) = 0.5 * (A[1] + nl * d[1]).transpose();
             ge.block<1, 3>(2, 3) = 0.5 * (A[0] + nl * d[0]).transpose();
             // change of the unit normal as a function of u_1, u_2
-            using HD6 = HyperDual<6>;
-            Vec3<HD6> d1, d2;
+            Vec3<double> d1, d2;
             for (int c = 0; c < 3; ++c)
               {
-                d1[c] = HD6::variable(c, d[0][c]);
-                d2[c] = HD6::variable(3 + c, d[1][c]);
+                d1[c] = d[0][c];
+                d2[c] = d[1][c];
               }
-            const Vec3<HD6> da3 =
+            const Vec3<double> da3 =
               linear ? linear_normal_change(A[0], A[1], d1, d2) : normal_change(A[0], A[1], d1, d2);
-            Eigen::Vector3d da3_v, a3;
-            for (int c = 0; c < 3; ++c)
-              {
-                da3_v[c] = da3[c].v;
-                J.row(c) = da3[c].g.transpose();
-                Ha3[c]   = da3[c].h;
-              }
-            a3 = q.A3 + nl * da3_v;
+            Eigen::Vector3d da3_v(da3[0], da3[1], da3[2]);
+            // a_1, a_2 where the normal is differentiated (the reference ones when linear)
+            const Eigen::Vector3d a1 = A[0] + nl * d[0], a2 = A[1] + nl * d[1];
+            const Eigen::Vector3d n = a1.cross(a2);
+            n_norm                  = n.norm();
+            unit                    = n / n_norm;
+            const Eigen::Matrix3d P =
+              (Eigen::Matrix3d::Identity() - unit * unit.transpose()) / n_norm;
+            J.leftCols<3>()          = -P * skew(a2);
+            J.rightCols<3>()         = P * skew(a1);
+            const Eigen::Vector3d a3 = q.A3 + nl * da3_v;
             for (int b = 0; b < 3; ++b)
               {
                 // K_b = -(u_b.a3 + A_b.(a3 - A3)), b = 11, 22, 12
@@ -220,6 +227,8 @@ namespace valvefsi
                 gk.block<1, 3>(b, 3 * (2 + b)) = -a3.transpose();
                 gk.block<1, 6>(b, 0)           = -(c_ab[b].transpose() * J);
               }
+            Jn.leftCols<3>()         = -skew(a2);
+            Jn.rightCols<3>()        = skew(a1);
             const Eigen::Vector3d se = R * e, sk = R * k;
             for (int i = 0; i < 3; ++i)
               {
@@ -242,16 +251,30 @@ namespace valvefsi
             G.block<3, 3>(3, 3) += (nl * wm[1]) * I;
             G.block<3, 3>(0, 3) += (0.5 * nl * wm[2]) * I;
             G.block<3, 3>(3, 0) += (0.5 * nl * wm[2]) * I;
-            Eigen::Matrix<double, 6, 6> G11 = Eigen::Matrix<double, 6, 6>::Zero();
+            Eigen::Vector3d v = Eigen::Vector3d::Zero();
             for (int b = 0; b < 3; ++b)
               {
                 const Eigen::Matrix<double, 3, 6> X = (-nl * wk[b]) * J;
                 G.block<3, 6>(3 * (2 + b), 0) += X;
                 G.block<6, 3>(0, 3 * (2 + b)) += X.transpose();
-                for (int c = 0; c < 3; ++c)
-                  G11 -= (wk[b] * c_ab[b][c]) * Ha3[c];
+                v += wk[b] * c_ab[b];
               }
-            G.block<6, 6>(0, 0) += G11;
+            if (nl != 0.)
+              {
+                // -d2(v.a3)/d(u_1, u_2)2 with v = sum_b wk_b c_ab
+                const double          va = v.dot(unit);
+                const Eigen::Matrix3d Hnn =
+                  (3. * va * unit * unit.transpose() - va * Eigen::Matrix3d::Identity() -
+                   v * unit.transpose() - unit * v.transpose()) /
+                  (n_norm * n_norm);
+                Eigen::Matrix<double, 6, 6> G11 = Jn.transpose() * Hnn * Jn;
+                const Eigen::Vector3d       p   = (v - va * unit) / n_norm;
+                // d2(p.n)/da_1 da_2 = [eps_mkl p_m]_kl = -[p]x
+                const Eigen::Matrix3d Q = -skew(p);
+                G11.block<3, 3>(0, 3) += Q;
+                G11.block<3, 3>(3, 0) += Q.transpose();
+                G.block<6, 6>(0, 0) -= G11;
+              }
             return G;
           }
 
@@ -259,11 +282,22 @@ namespace valvefsi
           Eigen::Matrix<double, 6, 15> S; ///< ds_i / dx
 
         private:
-          double                                     nl;
-          Eigen::Matrix3d                            R; ///< curvilinear (11, 22, 12) -> Cartesian
-          Eigen::Matrix<double, 3, 6>                J; ///< d a3 / d(u_1, u_2)
-          std::array<Eigen::Matrix<double, 6, 6>, 3> Ha3;
-          std::array<Eigen::Vector3d, 3>             c_ab; ///< nl u_ab + A_ab
+          /// [v]x w = v x w
+          static Eigen::Matrix3d
+          skew(const Eigen::Vector3d &v)
+          {
+            Eigen::Matrix3d m;
+            m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
+            return m;
+          }
+
+          double                         nl;
+          Eigen::Matrix3d                R;    ///< curvilinear (11, 22, 12) -> Cartesian
+          Eigen::Matrix<double, 3, 6>    J;    ///< d a3 / d(u_1, u_2)
+          Eigen::Matrix<double, 3, 6>    Jn;   ///< d n / d(u_1, u_2)
+          Eigen::Vector3d                unit; ///< n / |n|
+          double                         n_norm;
+          std::array<Eigen::Vector3d, 3> c_ab; ///< nl u_ab + A_ab
         };
 
         /// u_1, u_2, u_11, u_22, u_12 at a quadrature point

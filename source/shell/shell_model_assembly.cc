@@ -97,16 +97,32 @@ namespace valvefsi
           std::vector<double> &values_t = lane.values;
           const std::size_t    first    = elements.size() * l / n_lanes;
           const std::size_t    last     = elements.size() * (l + 1) / n_lanes;
+          // scratch of the lane, sized by the largest element met so far
+          Eigen::VectorXd                          re;
+          Eigen::MatrixXd                          ke;
+          Eigen::Matrix<double, 5, Eigen::Dynamic> D, T;
+          std::array<Eigen::MatrixXd, 6>           kb; // blocks (c, d), c <= d
+          std::array<Eigen::MatrixXd, 9>           kf; // follower pressure, all (c, d)
+          static constexpr std::array<int, 6>      pair_c   = {{0, 0, 0, 1, 1, 2}};
+          static constexpr std::array<int, 6>      pair_d   = {{0, 1, 2, 1, 2, 2}};
+          const bool                               follower = K && settings.pressure != 0.;
           for (std::size_t k = first; k < last; ++k)
             {
               try
                 {
-                  const auto        &e  = elements[k];
-                  const unsigned int n  = e.vertices.size();
-                  Eigen::VectorXd    re = Eigen::VectorXd::Zero(3 * n);
-                  Eigen::MatrixXd    ke;
+                  const auto        &e = elements[k];
+                  const unsigned int n = e.vertices.size();
+                  re.setZero(3 * n);
                   if (K)
-                    ke.setZero(3 * n, 3 * n);
+                    {
+                      D.resize(5, n);
+                      T.resize(5, n);
+                      for (auto &b : kb)
+                        b.setZero(n, n);
+                      if (follower)
+                        for (auto &b : kf)
+                          b.setZero(n, n);
+                    }
                   for (const auto &q : e.qp)
                     {
                       // displacement derivatives d_j; current surface derivatives a_j = A_j + d_j
@@ -122,14 +138,15 @@ namespace valvefsi
                       for (int j = 0; j < 5; ++j)
                         a[j] = q.A[j] + d[j];
                       // strains and their derivatives in the 15 surface derivatives
-                      const StrainJet                 jet(d, q, settings.linear_kinematics);
-                      std::array<Material::Number, 6> m;
-                      for (int i = 0; i < 6; ++i)
-                        m[i] = Material::Number::variable(i, jet.value[i]);
-                      const Material::Number W = material->energy(m, h) * q.modulus;
+                      const StrainJet  jet(d, q, settings.linear_kinematics);
+                      Material::Values W;
+                      material->evaluate(jet.value, h, W);
+                      W.value *= q.modulus;
+                      W.gradient *= q.modulus;
+                      W.hessian *= q.modulus;
                       // chain rule: dW/da = S^T g, d2W/da2 = S^T H S + sum_i g_i d2s_i/da2
                       const Eigen::Matrix<double, 6, 15> &S    = jet.S;
-                      const Eigen::Matrix<double, 15, 1>  grad = S.transpose() * W.g;
+                      const Eigen::Matrix<double, 15, 1>  grad = S.transpose() * W.gradient;
                       for (unsigned int i = 0; i < n; ++i)
                         for (int j = 0; j < 5; ++j)
                           {
@@ -178,46 +195,75 @@ namespace valvefsi
 
                       if (!K)
                         continue;
-                      Eigen::Matrix<double, 15, 15> H =
-                        S.transpose() * W.h * S + jet.weighted_hessian(W.g);
+                      const Eigen::Matrix<double, 6, 15> WS = W.hessian.lazyProduct(S);
+                      Eigen::Matrix<double, 15, 15>      H =
+                        S.transpose().lazyProduct(WS) + jet.weighted_hessian(W.gradient);
                       H *= q.jxw;
-                      // M_J = sum_t D_Jt H(:, 3t..3t+2)
-                      std::vector<Eigen::Matrix<double, 15, 3>> M(n);
-                      for (unsigned int J = 0; J < n; ++J)
+                      // k_(I c),(J d) = sum_st D_sI H_(s c),(t d) D_tJ: for each pair (c, d) the
+                      // n x n block D^T H_cd D; H is symmetric, so block (d, c) is the
+                      // transpose of block (c, d) and six of the nine are computed
+                      for (unsigned int i = 0; i < n; ++i)
+                        for (int s = 0; s < 5; ++s)
+                          D(s, i) = q.shape[i][s + 1];
+                      for (int p = 0; p < 6; ++p)
                         {
-                          M[J].setZero();
-                          for (int t = 0; t < 5; ++t)
-                            M[J] += q.shape[J][t + 1] * H.block<15, 3>(0, 3 * t);
-                        }
-                      for (unsigned int I = 0; I < n; ++I)
-                        for (unsigned int J = 0; J < n; ++J)
-                          {
-                            Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+                          Eigen::Matrix<double, 5, 5> Hp;
+                          for (int s = 0; s < 5; ++s)
                             for (int t = 0; t < 5; ++t)
-                              k += q.shape[I][t + 1] * M[J].block<3, 3>(3 * t, 0);
-                            ke.block<3, 3>(3 * I, 3 * J) += k;
-                          }
-                      if (settings.pressure != 0.)
+                              Hp(s, t) = H(3 * s + pair_c[p], 3 * t + pair_d[p]);
+                          // coefficient-wise products: Eigen's blocked GEMM costs more than
+                          // it saves at these sizes (n ~ 12)
+                          T.noalias() = Hp.lazyProduct(D);
+                          kb[p].noalias() += D.transpose().lazyProduct(T);
+                        }
+                      if (follower)
                         {
-                          // d(a1 x a2) = da1 x a2 + a1 x da2; [v]_x w = v x w
-                          auto skew = [](const Eigen::Vector3d &v) {
-                            Eigen::Matrix3d m;
-                            m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
-                            return m;
-                          };
-                          const Eigen::Matrix3d S1 = -skew(a[1]); // da1 x a2 = -[a2]_x da1
-                          const Eigen::Matrix3d S2 = skew(a[0]);  // a1 x da2 = [a1]_x da2
-                          const double          c  = lambda * q.weight * settings.pressure;
-                          for (unsigned int I = 0; I < n; ++I)
-                            for (unsigned int J = 0; J < n; ++J)
-                              ke.block<3, 3>(3 * I, 3 * J) -=
-                                (c * q.shape[I][0]) * (q.shape[J][1] * S1 + q.shape[J][2] * S2);
+                          // d(a1 x a2) = da1 x a2 + a1 x da2 = -[a2]x da1 + [a1]x da2
+                          const double c        = lambda * q.weight * settings.pressure;
+                          const double S1[3][3] = {{0, a[1][2], -a[1][1]},
+                                                   {-a[1][2], 0, a[1][0]},
+                                                   {a[1][1], -a[1][0], 0}};
+                          const double S2[3][3] = {{0, -a[0][2], a[0][1]},
+                                                   {a[0][2], 0, -a[0][0]},
+                                                   {-a[0][1], a[0][0], 0}};
+                          for (int cc = 0; cc < 3; ++cc)
+                            for (int dd = 0; dd < 3; ++dd)
+                              {
+                                if (cc == dd)
+                                  continue;
+                                const double     s1 = c * S1[cc][dd], s2 = c * S2[cc][dd];
+                                Eigen::MatrixXd &b = kf[3 * cc + dd];
+                                for (unsigned int J = 0; J < n; ++J)
+                                  {
+                                    const double r = s1 * D(0, J) + s2 * D(1, J);
+                                    for (unsigned int I = 0; I < n; ++I)
+                                      b(I, J) -= q.shape[I][0] * r;
+                                  }
+                              }
                         }
                     }
                   for (unsigned int i = 0; i < n; ++i)
                     R_t.segment<3>(3 * e.vertices[i]) += re.segment<3>(3 * i);
                   if (K)
-                    add_block_matrix(e.vertices, e.block_offset, ke, values_t.data());
+                    {
+                      ke.resize(3 * n, 3 * n);
+                      for (int p = 0; p < 6; ++p)
+                        {
+                          const int c = pair_c[p], dd = pair_d[p];
+                          for (unsigned int J = 0; J < n; ++J)
+                            for (unsigned int I = 0; I < n; ++I)
+                              {
+                                ke(3 * I + c, 3 * J + dd) = kb[p](I, J);
+                                ke(3 * J + dd, 3 * I + c) = kb[p](I, J);
+                              }
+                        }
+                      if (follower)
+                        for (int cd = 0; cd < 9; ++cd)
+                          for (unsigned int J = 0; J < n; ++J)
+                            for (unsigned int I = 0; I < n; ++I)
+                              ke(3 * I + cd / 3, 3 * J + cd % 3) += kf[cd](I, J);
+                      add_block_matrix(e.vertices, e.block_offset, ke, values_t.data());
+                    }
                 }
               catch (const std::exception &e)
                 {

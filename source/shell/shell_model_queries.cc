@@ -37,11 +37,10 @@ namespace valvefsi
           {
             Vec3<double> d[5];
             displacement_derivatives(q, e.vertices, u, d);
-            const auto                               s = cartesian_strains(d, q, linear);
-            std::array<typename Material::Number, 6> m;
-            for (int i = 0; i < 6; ++i)
-              m[i] = typename Material::Number(s[i]);
-            total += q.jxw * q.modulus * material.energy(m, thickness).v;
+            const auto                s = cartesian_strains(d, q, linear);
+            typename Material::Values W;
+            material.evaluate(s, thickness, W);
+            total += q.jxw * q.modulus * W.value;
           }
         return total;
       }

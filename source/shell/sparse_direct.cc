@@ -6,6 +6,7 @@
 #include <Eigen/UmfPackSupport>
 
 #include <dlfcn.h>
+#include <omp.h>
 
 namespace valvefsi
 {
@@ -41,6 +42,28 @@ namespace valvefsi
         }();
         (void)done;
       }
+
+      /**
+       * CHOLMOD's supernodal kernels open OpenMP regions with a fixed num_threads(4) clause
+       * (CHOLMOD_OMP_NUM_THREADS at its build), whatever OMP_NUM_THREADS says. On a 2-core
+       * machine those threads wait on each other in futex calls: the pull-out cylinder's
+       * 2181-unknown tangent took 23 ms per factorisation with them and 9 ms without
+       * (OMP_THREAD_LIMIT=1). While an object of this class lives, no OpenMP region becomes
+       * active; the shell's own element loop, outside it, keeps its threads.
+       */
+      class SerialOpenMP
+      {
+      public:
+        SerialOpenMP()
+          : levels(omp_get_max_active_levels())
+        {
+          omp_set_max_active_levels(0);
+        }
+        ~SerialOpenMP() { omp_set_max_active_levels(levels); }
+
+      private:
+        const int levels;
+      };
     } // namespace
 
     SparseDirectSolver::SparseDirectSolver()
@@ -62,6 +85,7 @@ namespace valvefsi
                                   const bool                         symmetric,
                                   const std::string                 &context)
     {
+      const SerialOpenMP serial;
       data->use_llt = symmetric;
       if (symmetric)
         {
@@ -90,6 +114,7 @@ namespace valvefsi
     SparseDirectSolver::solve(const Eigen::VectorXd &b) const
     {
       // a non-finite result (rare breakdown) is caught by the callers, which cut the step
+      const SerialOpenMP serial;
       if (data->use_llt)
         return data->llt.solve(b);
       return data->lu.solve(b);

@@ -44,8 +44,21 @@ namespace valvefsi
     }
 
     void
+    StaticSolver::assemble(const Eigen::VectorXd       &u,
+                           const double                 lambda,
+                           Eigen::VectorXd             &R,
+                           Eigen::SparseMatrix<double> *K,
+                           Eigen::VectorXd             *R_lambda,
+                           double                      *force_scale)
+    {
+      ScopedTimer timer(stats.assembly, stats.n_assemblies);
+      model.assemble(u, lambda, R, K, R_lambda, force_scale);
+    }
+
+    void
     StaticSolver::factorize(const Eigen::SparseMatrix<double> &K)
     {
+      ScopedTimer timer(stats.factorization, stats.n_factorizations);
       lu->factorize(K,
                     model.has_symmetric_tangent(),
                     "shell static solver: the tangent matrix is singular (is the shell "
@@ -55,6 +68,7 @@ namespace valvefsi
     Eigen::VectorXd
     StaticSolver::solve(const Eigen::VectorXd &b)
     {
+      ScopedTimer timer(stats.solve, stats.n_solves);
       return lu->solve(b);
     }
 
@@ -71,7 +85,7 @@ namespace valvefsi
         {
           try
             {
-              model.assemble(u, lambda, R, &K, &q, &force);
+              assemble(u, lambda, R, &K, &q, &force);
               constrain(K, R);
             }
           catch (const SolverError &e)
@@ -118,7 +132,7 @@ namespace valvefsi
           // round-off floor: a Newton correction at machine precision of u ends the iteration
           if (it > 0 && du.norm() <= 1e-13 * std::max(u.norm(), 1e-300))
             {
-              model.assemble(u, lambda, R, nullptr, nullptr);
+              assemble(u, lambda, R, nullptr, nullptr);
               for (const auto &[dof, value] : model.constrained_dofs())
                 R[dof] = 0.;
               info.residual_history.push_back(R.norm());
@@ -143,7 +157,7 @@ namespace valvefsi
     {
       Eigen::VectorXd             R, q;
       Eigen::SparseMatrix<double> K;
-      model.assemble(u, lambda, R, &K, &q);
+      assemble(u, lambda, R, &K, &q);
       factorize(K);
       const Eigen::VectorXd t    = solve(-q); // du/dlambda along the path
       const double          psi2 = psi_squared > 0 ? psi_squared : (psi_squared = t.squaredNorm());
@@ -160,7 +174,7 @@ namespace valvefsi
         {
           try
             {
-              model.assemble(x, l, R, &K, &q, &force);
+              assemble(x, l, R, &K, &q, &force);
             }
           catch (const SolverError &e)
             {
@@ -231,7 +245,7 @@ namespace valvefsi
             {
               Eigen::VectorXd             R, q;
               Eigen::SparseMatrix<double> K;
-              model.assemble(u, lambda, R, &K, &q);
+              assemble(u, lambda, R, &K, &q);
               constrain(K, q); // constrained dofs are set by newton()
               factorize(K);
               const Eigen::VectorXd t = solve(-q);
@@ -300,7 +314,7 @@ namespace valvefsi
         {
           Eigen::VectorXd             R, q;
           Eigen::SparseMatrix<double> K;
-          model.assemble(u, 0., R, &K, &q);
+          assemble(u, 0., R, &K, &q);
           factorize(K);
           const Eigen::VectorXd t = solve(-q);
           psi_squared             = t.squaredNorm();

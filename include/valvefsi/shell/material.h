@@ -29,7 +29,23 @@ namespace valvefsi
     public:
       using Number = HyperDual<6>;
 
+      /// The energy with its gradient and Hessian in the six strains.
+      struct Values
+      {
+        double                      value = 0.;
+        Eigen::Matrix<double, 6, 1> gradient;
+        Eigen::Matrix<double, 6, 6> hessian;
+      };
+
       virtual ~Material() = default;
+
+      /**
+       * Energy, gradient and Hessian at @p strain: by default energy() in hyper-dual
+       * arithmetic; a model with a closed form overrides it (the element loop calls this at
+       * every quadrature point of every Newton iteration).
+       */
+      virtual void
+      evaluate(const std::array<double, 6> &strain, double thickness, Values &out) const;
 
       /// Strain energy per unit reference area for shell thickness @p thickness.
       virtual Number

@@ -3,6 +3,7 @@
 #define valvefsi_shell_newmark_h
 
 #include <valvefsi/shell/shell_model.h>
+#include <valvefsi/shell/solver_statistics.h>
 #include <valvefsi/shell/sparse_direct.h>
 #include <valvefsi/shell/step_constraint.h>
 
@@ -181,6 +182,14 @@ namespace valvefsi
         return factorizations;
       }
 
+      /// Time spent in assembly (the bodies' residuals and tangents and the effective
+      /// stiffness built from them), factorisations and solves since construction.
+      const SolverStatistics &
+      statistics() const
+      {
+        return stats;
+      }
+
       /// Kinetic energy 1/2 v^T M v.
       double
       kinetic_energy(const Eigen::VectorXd &v) const;
@@ -217,17 +226,43 @@ namespace valvefsi
       bool                                pattern_has_coupling = false;
       // the factorization held by solver: whether it is one of a plain effective stiffness
       // (no contact terms) that may be reused, and for which dt
-      bool            tangent_reusable = false;
-      double          tangent_dt       = 0.;
-      unsigned int    factorizations   = 0;
-      StepConstraints step_constraints;
-      double          constraint_tolerance = 0.;
+      bool             tangent_reusable = false;
+      double           tangent_dt       = 0.;
+      unsigned int     factorizations   = 0;
+      SolverStatistics stats;
+      StepConstraints  step_constraints;
+      double           constraint_tolerance = 0.;
       /// u = T u for the linear constraints (identity without them; constrained dofs have empty
       /// columns); the Newton system is T^T K T du = -T^T R with unit rows for them.
       Eigen::SparseMatrix<double> T, T_transpose;
       Eigen::SparseMatrix<double> unit_rows; // 1 on extrapolated and prescribed diagonals
       std::vector<bool>           linearly_constrained;
-      bool                        has_linear = false;
+      /**
+       * Where each entry of the bodies' tangents and of the mass and damping diagonal goes in
+       * T^T K_eff T (prescribed rows and columns dropped, unit rows added), worked out once:
+       * without contact terms an iteration fills the values of a fixed pattern instead of
+       * sorting triplets and multiplying sparse matrices (the 20 x 12 valve: a fifth of the
+       * step time went into those).
+       */
+      struct TangentPlan
+      {
+        struct Entry
+        {
+          int    source; ///< body value (concatenated over bodies) or dof of the diagonal
+          int    target; ///< value index in the pattern
+          double weight;
+        };
+        bool                        ready = false;
+        Eigen::SparseMatrix<double> pattern;
+        std::vector<int>            body_value_offsets;
+        std::vector<std::size_t>    body_entry_offsets;
+        std::vector<Entry>          body_entries, diagonal_entries;
+        std::vector<int>            unit_entries;
+      } plan;
+      void
+           build_plan(const std::vector<Eigen::SparseMatrix<double>> &body_tangents,
+                      const std::vector<bool>                        &fixed);
+      bool has_linear = false;
     };
   } // namespace shell
 } // namespace valvefsi

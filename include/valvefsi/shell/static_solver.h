@@ -3,6 +3,7 @@
 #define valvefsi_shell_static_solver_h
 
 #include <valvefsi/shell/shell_model.h>
+#include <valvefsi/shell/solver_statistics.h>
 #include <valvefsi/shell/sparse_direct.h>
 
 #include <functional>
@@ -60,6 +61,13 @@ namespace valvefsi
       run(Eigen::VectorXd                                                      &u,
           const std::function<void(const StepInfo &, const Eigen::VectorXd &)> &on_step);
 
+      /// Time spent in assembly, factorisation and solves so far.
+      const SolverStatistics &
+      statistics() const
+      {
+        return stats;
+      }
+
     private:
       bool
       newton(Eigen::VectorXd &u, double lambda, StepInfo &info);
@@ -73,6 +81,14 @@ namespace valvefsi
       /// Identity rows and columns for strongly prescribed dofs (their update is zero).
       void
       constrain(Eigen::SparseMatrix<double> &K, Eigen::VectorXd &R) const;
+      /// model.assemble(), timed
+      void
+      assemble(const Eigen::VectorXd       &u,
+               double                       lambda,
+               Eigen::VectorXd             &R,
+               Eigen::SparseMatrix<double> *K,
+               Eigen::VectorXd             *R_lambda,
+               double                      *force_scale = nullptr);
       void
       factorize(const Eigen::SparseMatrix<double> &K);
       Eigen::VectorXd
@@ -84,6 +100,7 @@ namespace valvefsi
       bool                                verbose;
       std::shared_ptr<SparseDirectSolver> lu;
       double                              psi_squared = 0.; // weight of lambda in the arc length
+      SolverStatistics                    stats;
     };
   } // namespace shell
 } // namespace valvefsi

@@ -86,6 +86,37 @@ namespace valvefsi
         return membrane + (h * h * h / 12.) * bending;
       }
 
+      /// Closed form of energy(): the same expressions differentiated by hand.
+      void
+      evaluate(const std::array<double, 6> &s, const double h, Values &out) const override
+      {
+        Eigen::Matrix3d F;
+        F << A[0], A[2], A[4], A[2], A[1], A[5], A[4], A[5], A[3];
+        const Eigen::Vector3d E(s[0], s[1], s[2]);
+        const Eigen::Vector3d FE = F * E;
+        const double          Q  = E.dot(FE);
+        if (Q > 700.)
+          throw SolverError("fung kim: exponent Q > 700 (strains far outside the fitted range)");
+        const double m = 0.5 * c * h * std::exp(Q);
+        // membrane (c h/2)(e^Q - 1): gradient m dQ, Hessian m (dQ dQ^T + d2Q), dQ = 2 F E
+        out.hessian.setZero();
+        out.gradient.head<3>()            = (2. * m) * FE;
+        out.hessian.topLeftCorner<3, 3>() = m * (4. * FE * FE.transpose() + 2. * F);
+        const double K11 = s[3], K22 = s[4], K12 = s[5], f = h * h * h / 12.,
+                     mix     = 0.25 * (a1 + a2);
+        const double bending = (0.5 * a1) * K11 * K11 + (b1 / 3.) * std::abs(K11) * K11 * K11 +
+                               (0.5 * a2) * K22 * K22 + (b2 / 3.) * std::abs(K22) * K22 * K22 +
+                               mix * K11 * K22 + (0.5 * mix) * K12 * K12;
+        out.value         = (0.5 * c * h) * (std::exp(Q) - 1.) + f * bending;
+        out.gradient[3]   = f * (a1 * K11 + b1 * std::abs(K11) * K11 + mix * K22);
+        out.gradient[4]   = f * (a2 * K22 + b2 * std::abs(K22) * K22 + mix * K11);
+        out.gradient[5]   = f * mix * K12;
+        out.hessian(3, 3) = f * (a1 + 2. * b1 * std::abs(K11));
+        out.hessian(4, 4) = f * (a2 + 2. * b2 * std::abs(K22));
+        out.hessian(3, 4) = out.hessian(4, 3) = f * mix;
+        out.hessian(5, 5)                     = f * mix;
+      }
+
       double
       reference_modulus() const override
       {

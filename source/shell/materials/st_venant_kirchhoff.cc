@@ -50,6 +50,26 @@ namespace valvefsi
         return (0.5 * h) * q(s[0], s[1], s[2]) + (h * h * h / 24.) * q(s[3], s[4], s[5]);
       }
 
+      /// The energy is quadratic: W = h/2 E.C.E + h^3/24 K.C.K with the plane-stress C.
+      void
+      evaluate(const std::array<double, 6> &s, const double h, Values &out) const override
+      {
+        const double lambda = young * poisson / (1. - poisson * poisson); // plane stress
+        const double mu     = young / (2. * (1. + poisson));
+        // q(a) = a.C.a with C = lambda (1 1 0)(1 1 0)^T + 2 mu diag(1, 1, 2)
+        Eigen::Matrix3d C;
+        C << lambda + 2. * mu, lambda, 0., lambda, lambda + 2. * mu, 0., 0., 0., 4. * mu;
+        const Eigen::Vector3d e(s[0], s[1], s[2]), k(s[3], s[4], s[5]);
+        const double          fm = 0.5 * h, fb = h * h * h / 24.;
+        const Eigen::Vector3d Ce = C * e, Ck = C * k;
+        out.value              = fm * e.dot(Ce) + fb * k.dot(Ck);
+        out.gradient.head<3>() = (2. * fm) * Ce;
+        out.gradient.tail<3>() = (2. * fb) * Ck;
+        out.hessian.setZero();
+        out.hessian.topLeftCorner<3, 3>()     = (2. * fm) * C;
+        out.hessian.bottomRightCorner<3, 3>() = (2. * fb) * C;
+      }
+
       double
       reference_modulus() const override
       {

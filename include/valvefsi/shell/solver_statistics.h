@@ -1,0 +1,53 @@
+// Where a shell solver spends its time: assembly of residuals and tangents, factorisations of
+// the tangent, and triangular solves (wall-clock seconds and counts).
+#ifndef valvefsi_shell_solver_statistics_h
+#define valvefsi_shell_solver_statistics_h
+
+#include <chrono>
+#include <ostream>
+
+namespace valvefsi
+{
+  namespace shell
+  {
+    struct SolverStatistics
+    {
+      double        assembly = 0., factorization = 0., solve = 0.;
+      unsigned long n_assemblies = 0, n_factorizations = 0, n_solves = 0;
+
+      /// Lines "assembly: <s> s (<n>)" etc. for summary.txt and the screen.
+      void
+      print(std::ostream &out) const
+      {
+        out << "assembly: " << assembly << " s (" << n_assemblies << ")\n"
+            << "factorisation: " << factorization << " s (" << n_factorizations << ")\n"
+            << "solves: " << solve << " s (" << n_solves << ")\n";
+      }
+    };
+
+    /// Adds the wall time of its lifetime to @p seconds and counts one call in @p count.
+    class ScopedTimer
+    {
+    public:
+      ScopedTimer(double &seconds, unsigned long &count)
+        : seconds(seconds)
+        , start(std::chrono::steady_clock::now())
+      {
+        ++count;
+      }
+      ~ScopedTimer()
+      {
+        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      }
+      ScopedTimer(const ScopedTimer &) = delete;
+      ScopedTimer &
+      operator=(const ScopedTimer &) = delete;
+
+    private:
+      double                                     &seconds;
+      const std::chrono::steady_clock::time_point start;
+    };
+  } // namespace shell
+} // namespace valvefsi
+
+#endif
