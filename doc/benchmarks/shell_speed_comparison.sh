@@ -28,11 +28,12 @@ if [ ! -x $refdir/build/valvefsi ]; then
 fi
 
 work=$(mktemp -d /tmp/shell_speed.XXXX)
-# scene wrappers: include the scene of parameters/, override resolution or end time
+# scene wrappers: include the scene of each build's own parameters/ (their keys differ),
+# override resolution or end time
 scene() {
   local name=$1 file=$2 body=$3
   cat > $work/$name.prm <<PRM
-include $root/parameters/$file
+include @PARAMETERS@/$file
 $body
 PRM
 }
@@ -44,9 +45,6 @@ scene cylinder32 shell/pullout_cylinder.prm "subsection shell
       set subdivisions along  = 32
     end
   end
-  subsection checks
-    set values =
-  end
   subsection static solver
     set maximum steps = 40
   end
@@ -57,9 +55,6 @@ scene roof64 shell/scordelis_lo_roof.prm "subsection shell
       set subdivisions around = 64
       set subdivisions along  = 64
     end
-  end
-  subsection checks
-    set values =
   end
 end"
 scene hemisphere shell/pinched_hemisphere_nonlinear.prm ""
@@ -96,7 +91,10 @@ for s in $scenes; do
     exe=$build/valvefsi
     [ $b = ref ] && exe=$refdir/build/valvefsi
     out=$work/out_${s}_$b
-    sed -e "1a set output directory = $out" $work/$s.prm > $work/${s}_$b.prm
+    parameters=$root/parameters
+    [ $b = ref ] && parameters=$refdir/src/parameters
+    sed -e "s|@PARAMETERS@|$parameters|" -e "1a set output directory = $out" $work/$s.prm \
+      > $work/${s}_$b.prm
     start=$(date +%s.%N)
     $exe $work/${s}_$b.prm > $work/${s}_$b.log 2>&1 || true
     end=$(date +%s.%N)
