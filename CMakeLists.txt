@@ -15,6 +15,10 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 # UMFPACK (SuiteSparse) factorises the unsymmetric and indefinite ones
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+# MUMPS (symmetric indefinite LDL^T with pivoting) factorises the symmetric tangents that are
+# not positive definite (past limit points, Newton iterates far from equilibrium)
+find_path(MUMPS_INCLUDE_DIR dmumps_c.h REQUIRED)
+find_library(MUMPS_LIBRARY dmumps REQUIRED)
 # the shell assembly loop runs on OpenMP threads
 find_package(OpenMP REQUIRED)
 
@@ -36,8 +40,9 @@ add_library(valvefsi_lib SHARED ${VALVEFSI_SOURCES})
 set_target_properties(valvefsi_lib PROPERTIES OUTPUT_NAME valvefsi)
 target_include_directories(valvefsi_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(valvefsi_lib)
-target_include_directories(valvefsi_lib PRIVATE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(valvefsi_lib Eigen3::Eigen ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} OpenMP::OpenMP_CXX)
+target_include_directories(valvefsi_lib PRIVATE ${CHOLMOD_INCLUDE_DIR} ${MUMPS_INCLUDE_DIR})
+target_link_libraries(valvefsi_lib Eigen3::Eigen ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${MUMPS_LIBRARY}
+                      OpenMP::OpenMP_CXX)
 target_compile_options(valvefsi_lib PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
 add_executable(valvefsi ${CMAKE_SOURCE_DIR}/source/main.cc)

@@ -214,7 +214,8 @@ namespace valvefsi
       const double                 h    = 2. * R / n;
       const auto                  &mesh = model.get_mesh();
       std::vector<Eigen::Vector2d> p(mesh.n_vertices());
-      for (int v = 0; v < int(mesh.n_physical_vertices()); ++v)
+      const int                    n_physical = mesh.n_physical_vertices(); // counts a mask
+      for (int v = 0; v < n_physical; ++v)
         {
           const Eigen::Vector3d x = model.limit_point(v, u) - frame.origin;
           p[v]                    = Eigen::Vector2d(x.dot(e1), x.dot(e2));

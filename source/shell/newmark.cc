@@ -446,6 +446,7 @@ namespace valvefsi
                                symmetric && m == 0,
                                "Newmark: the effective stiffness is singular");
               ++factorizations;
+              stats.n_indefinite = solver.n_cholesky_refused();
             }
           catch (const SolverError &)
             {

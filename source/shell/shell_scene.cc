@@ -369,6 +369,25 @@ namespace valvefsi
                         Double(0.),
                         "Arc length: stop when the load factor reaches this value.");
       prm.declare_entry("maximum steps", "200", Integer(1), "Arc length: at most this many steps.");
+      prm.declare_entry("desired iterations",
+                        "6",
+                        Integer(1),
+                        "Step control (arc length, and load control with 'adaptive load "
+                        "steps'): after a converged step in k Newton iterations the next "
+                        "increment is scaled by sqrt(desired / k), between 1/2 and 'maximum "
+                        "step growth'.");
+      prm.declare_entry("maximum step growth",
+                        "2",
+                        Double(1.),
+                        "Step control: the largest factor by which an increment may grow from one "
+                        "step to the next.");
+      prm.declare_entry("adaptive load steps",
+                        "false",
+                        Bool(),
+                        "Load control: start with the increment of 'load steps' (or the first of "
+                        "'load factors') and adapt it to the Newton iteration count instead of "
+                        "visiting every load step; explicit 'load factors' are still reached "
+                        "exactly, equal 'load steps' only at load factor 1.");
       prm.declare_entry("verbose iterations",
                         "true",
                         Bool(),
@@ -782,6 +801,9 @@ namespace valvefsi
       scene.solver.arc_length           = prm.get_bool("arc length");
       scene.solver.lambda_max           = prm.get_double("maximum load factor");
       scene.solver.max_arc_length_steps = prm.get_integer("maximum steps");
+      scene.solver.desired_iterations   = prm.get_integer("desired iterations");
+      scene.solver.max_growth           = prm.get_double("maximum step growth");
+      scene.solver.adaptive_load_steps  = prm.get_bool("adaptive load steps");
       scene.verbose_iterations          = prm.get_bool("verbose iterations");
       prm.leave_subsection();
 

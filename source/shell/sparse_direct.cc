@@ -5,18 +5,148 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
 
+#include <limits>
+#include <vector>
+
 #include <dlfcn.h>
+#include <dmumps_c.h>
+#include <mpi.h>
 #include <omp.h>
 
 namespace valvefsi
 {
   namespace shell
   {
+    namespace
+    {
+      /**
+       * MUMPS' multifrontal LDL^T of a symmetric matrix with 1x1 and 2x2 pivots (SYM = 2),
+       * on MPI_COMM_SELF: it factorises indefinite matrices at about the cost of a Cholesky
+       * factorisation, where UMFPACK's LU costs several times more. The lower triangle is
+       * handed over in coordinates (1-based); the analysis (ordering, symbolic factorisation)
+       * is done once per pattern.
+       */
+      class SymmetricIndefinite
+      {
+      public:
+        /// False when MPI is not initialised (MUMPS needs it): use another solver.
+        static bool
+        available()
+        {
+          int initialized = 0, finalized = 0;
+          MPI_Initialized(&initialized);
+          MPI_Finalized(&finalized);
+          return initialized && !finalized;
+        }
+
+        ~SymmetricIndefinite()
+        {
+          if (started)
+            {
+              id.job = -2;
+              dmumps_c(&id);
+            }
+        }
+
+        void
+        forget_pattern()
+        {
+          analysed = false;
+        }
+
+        /// False if MUMPS reports an error (singular matrix, out of memory).
+        bool
+        factorize(const Eigen::SparseMatrix<double> &K)
+        {
+          if (!started)
+            {
+              id.comm_fortran = static_cast<MUMPS_INT>(MPI_Comm_c2f(MPI_COMM_SELF));
+              id.par          = 1;
+              id.sym          = 2;
+              id.job          = -1;
+              dmumps_c(&id);
+              started = true;
+              // no output; more working space than the estimate (delayed pivots)
+              id.icntl[0]  = -1;
+              id.icntl[1]  = -1;
+              id.icntl[2]  = -1;
+              id.icntl[3]  = 0;
+              id.icntl[13] = 60;
+            }
+          values.clear();
+          if (!analysed)
+            {
+              rows.clear();
+              cols.clear();
+            }
+          for (int c = 0; c < K.outerSize(); ++c)
+            for (Eigen::SparseMatrix<double>::InnerIterator e(K, c); e; ++e)
+              if (e.row() >= e.col())
+                {
+                  values.push_back(e.value());
+                  if (!analysed)
+                    {
+                      rows.push_back(e.row() + 1);
+                      cols.push_back(e.col() + 1);
+                    }
+                }
+          if (!analysed || Eigen::Index(rows.size()) != Eigen::Index(values.size()) ||
+              id.n != K.rows())
+            {
+              if (analysed)
+                {
+                  // the pattern changed without reanalyse(): analyse again
+                  analysed = false;
+                  return factorize(K);
+                }
+              id.n   = K.rows();
+              id.nnz = rows.size();
+              id.irn = rows.data();
+              id.jcn = cols.data();
+              id.a   = values.data();
+              id.job = 1;
+              dmumps_c(&id);
+              if (id.infog[0] < 0)
+                return false;
+              analysed = true;
+            }
+          id.irn = rows.data();
+          id.jcn = cols.data();
+          id.a   = values.data();
+          id.job = 2;
+          dmumps_c(&id);
+          return id.infog[0] >= 0;
+        }
+
+        Eigen::VectorXd
+        solve(const Eigen::VectorXd &b)
+        {
+          Eigen::VectorXd x = b;
+          id.rhs            = x.data();
+          id.nrhs           = 1;
+          id.lrhs           = x.size();
+          id.job            = 3;
+          dmumps_c(&id);
+          if (id.infog[0] < 0)
+            x.setConstant(std::numeric_limits<double>::quiet_NaN());
+          return x;
+        }
+
+      private:
+        DMUMPS_STRUC_C      id{};
+        bool                started = false, analysed = false;
+        std::vector<int>    rows, cols;
+        std::vector<double> values;
+      };
+    } // namespace
+
     struct SparseDirectSolver::Data
     {
       Eigen::UmfPackLU<Eigen::SparseMatrix<double>>                          lu;
       Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
-      bool lu_analyzed = false, llt_analyzed = false, use_llt = false;
+      SymmetricIndefinite                                                    ldlt;
+      bool          lu_analyzed = false, llt_analyzed = false, use_llt = false, use_ldlt = false;
+      unsigned long n_refused = 0; ///< symmetric matrices the Cholesky factorisation refused
     };
 
     namespace
@@ -78,6 +208,7 @@ namespace valvefsi
     SparseDirectSolver::reanalyse()
     {
       data->lu_analyzed = data->llt_analyzed = false;
+      data->ldlt.forget_pattern();
     }
 
     void
@@ -86,7 +217,8 @@ namespace valvefsi
                                   const std::string                 &context)
     {
       const SerialOpenMP serial;
-      data->use_llt = symmetric;
+      data->use_llt  = symmetric;
+      data->use_ldlt = false;
       if (symmetric)
         {
           if (!data->llt_analyzed)
@@ -98,7 +230,13 @@ namespace valvefsi
           data->llt.factorize(K);
           if (data->llt.info() == Eigen::Success)
             return;
-          data->use_llt = false; // not positive definite: use LU
+          data->use_llt = false; // not positive definite: LDL^T with pivoting, else LU
+          ++data->n_refused;
+          if (SymmetricIndefinite::available() && data->ldlt.factorize(K))
+            {
+              data->use_ldlt = true;
+              return;
+            }
         }
       if (!data->lu_analyzed)
         {
@@ -110,6 +248,12 @@ namespace valvefsi
         throw SolverError(context);
     }
 
+    unsigned long
+    SparseDirectSolver::n_cholesky_refused() const
+    {
+      return data->n_refused;
+    }
+
     Eigen::VectorXd
     SparseDirectSolver::solve(const Eigen::VectorXd &b) const
     {
@@ -117,6 +261,8 @@ namespace valvefsi
       const SerialOpenMP serial;
       if (data->use_llt)
         return data->llt.solve(b);
+      if (data->use_ldlt)
+        return data->ldlt.solve(b);
       return data->lu.solve(b);
     }
   } // namespace shell

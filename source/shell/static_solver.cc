@@ -58,11 +58,14 @@ namespace valvefsi
     void
     StaticSolver::factorize(const Eigen::SparseMatrix<double> &K)
     {
-      ScopedTimer timer(stats.factorization, stats.n_factorizations);
-      lu->factorize(K,
-                    model.has_symmetric_tangent(),
-                    "shell static solver: the tangent matrix is singular (is the shell "
-                    "supported against rigid-body motion?)");
+      {
+        ScopedTimer timer(stats.factorization, stats.n_factorizations);
+        lu->factorize(K,
+                      model.has_symmetric_tangent(),
+                      "shell static solver: the tangent matrix is singular (is the shell "
+                      "supported against rigid-body motion?)");
+      }
+      stats.n_indefinite = lu->n_cholesky_refused();
     }
 
     Eigen::VectorXd
@@ -218,6 +221,14 @@ namespace valvefsi
       return false;
     }
 
+    double
+    StaticSolver::step_factor(const unsigned int iterations) const
+    {
+      const double ratio =
+        std::sqrt(double(settings.desired_iterations) / std::max(1u, iterations));
+      return std::min(settings.max_growth, std::max(0.5, ratio));
+    }
+
     void
     StaticSolver::run(Eigen::VectorXd                                                      &u,
                       const std::function<void(const StepInfo &, const Eigen::VectorXd &)> &on_step)
@@ -228,13 +239,20 @@ namespace valvefsi
       if (targets.empty())
         for (unsigned int k = 1; k <= settings.n_steps; ++k)
           targets.push_back(double(k) / settings.n_steps);
+      // adaptive load control: the first increment as given, then by the iteration count;
+      // only explicit load factors (or the final one) are reached exactly
+      double first_increment = targets.front();
+      if (settings.adaptive_load_steps && settings.load_factors.empty())
+        targets = {1.};
       unsigned int step   = 0;
       double       lambda = 0.;
 
       auto load_control_to = [&](const double target) {
         const double start     = lambda;
         double       increment = target - lambda;
-        unsigned int cutbacks  = 0;
+        if (settings.adaptive_load_steps)
+          increment = std::min(increment, first_increment);
+        unsigned int cutbacks = 0;
         while (std::abs(target - lambda) > 1e-14 * std::max(1., std::abs(target)))
           {
             const double next =
@@ -267,8 +285,14 @@ namespace valvefsi
                 info.step   = ++step;
                 info.lambda = lambda;
                 on_step(info, u);
-                cutbacks  = 0;
-                increment = std::min(2. * increment, target - start);
+                cutbacks = 0;
+                if (settings.adaptive_load_steps)
+                  {
+                    increment *= step_factor(info.iterations);
+                    first_increment = increment; // carried to the next explicit target
+                  }
+                else
+                  increment = std::min(2. * increment, target - start);
               }
             else
               {
@@ -342,9 +366,7 @@ namespace valvefsi
               info.lambda = lambda;
               on_step(info, u);
               cutbacks = 0;
-              const double ratio =
-                std::sqrt(double(settings.desired_iterations) / std::max(1u, info.iterations));
-              ds *= std::min(2., std::max(0.5, ratio));
+              ds *= step_factor(info.iterations);
             }
           else
             {

@@ -14,13 +14,16 @@ namespace valvefsi
     {
       double        assembly = 0., factorization = 0., solve = 0.;
       unsigned long n_assemblies = 0, n_factorizations = 0, n_solves = 0;
+      /// symmetric tangents that were not positive definite (LU after a failed Cholesky)
+      unsigned long n_indefinite = 0;
 
       /// Lines "assembly: <s> s (<n>)" etc. for summary.txt and the screen.
       void
       print(std::ostream &out) const
       {
         out << "assembly: " << assembly << " s (" << n_assemblies << ")\n"
-            << "factorisation: " << factorization << " s (" << n_factorizations << ")\n"
+            << "factorisation: " << factorization << " s (" << n_factorizations << ", "
+            << n_indefinite << " indefinite)\n"
             << "solves: " << solve << " s (" << n_solves << ")\n";
       }
     };

@@ -30,7 +30,11 @@ namespace valvefsi
       double       arc_length_increment = 0.; // initial; 0: from the first load increment
       double       lambda_max           = 1.;
       unsigned int max_arc_length_steps = 200;
-      unsigned int desired_iterations   = 6; // arc length adapts to this
+      unsigned int desired_iterations   = 6;  // arc length adapts to this
+      double       max_growth           = 2.; // largest increase of an increment per step
+      /// Load control: adapt the increment to the Newton iteration count instead of taking
+      /// every load step (explicit load factors are still reached exactly).
+      bool adaptive_load_steps = false;
     };
 
     struct StepInfo
@@ -81,6 +85,9 @@ namespace valvefsi
       /// Identity rows and columns for strongly prescribed dofs (their update is zero).
       void
       constrain(Eigen::SparseMatrix<double> &K, Eigen::VectorXd &R) const;
+      /// Factor for the next increment after a step converged in @p iterations.
+      double
+      step_factor(unsigned int iterations) const;
       /// model.assemble(), timed
       void
       assemble(const Eigen::VectorXd       &u,
