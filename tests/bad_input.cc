@@ -142,6 +142,10 @@ main()
   write("bad_list.prm",
         base_scene + "  subsection loads\n    set point loads = 1, 2 : 0, 0, 1\n  end\nend\n");
   check("malformed point load", "bad_list.prm", 2, "point loads");
+  write("bad_point_support.prm",
+        base_scene + "  subsection boundary conditions\n    set point supports = 0.5, 0.5, 0 : "
+                     "w\n  end\nend\n");
+  check("point support component", "bad_point_support.prm", 2, "is not x, y or z");
   write("bad_expression.prm",
         base_scene + "  subsection boundary conditions\n    set prescribed = 1\n    subsection "
                      "prescribed displacement\n      set Function expression = x; y*(; 0\n    "

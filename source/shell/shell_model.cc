@@ -35,9 +35,13 @@ namespace valvefsi
       limit_stencil = limit_position_stencils(mesh, v2t);
       setup_elements();
       setup_edges();
-      for (const auto &x : settings.point_supports)
+      for (std::size_t k = 0; k < settings.point_supports.size(); ++k)
         {
+          const auto  &x = settings.point_supports[k];
           PointSupport ps;
+          if (k < settings.point_support_components.size())
+            for (int c = 0; c < 3; ++c)
+              ps.held[c] = settings.point_support_components[k][c] ? 1. : 0.;
           for (const auto &[w, weight] : limit_stencil[nearest_vertex(x)])
             if (weight != 0.)
               {

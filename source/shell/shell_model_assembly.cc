@@ -404,6 +404,7 @@ namespace valvefsi
           Eigen::Vector3d    x = Eigen::Vector3d::Zero();
           for (unsigned int i = 0; i < n; ++i)
             x += p.weights[i] * u.segment<3>(3 * p.vertices[i]);
+          x = x.cwiseProduct(p.held);
           for (unsigned int i = 0; i < n; ++i)
             R.segment<3>(3 * p.vertices[i]) += (beta_point * p.weights[i]) * x;
           if (K)
@@ -411,9 +412,8 @@ namespace valvefsi
               Eigen::MatrixXd kp = Eigen::MatrixXd::Zero(3 * n, 3 * n);
               for (unsigned int I = 0; I < n; ++I)
                 for (unsigned int J = 0; J < n; ++J)
-                  kp.block<3, 3>(3 * I, 3 * J)
-                    .diagonal()
-                    .setConstant(beta_point * p.weights[I] * p.weights[J]);
+                  kp.block<3, 3>(3 * I, 3 * J).diagonal() =
+                    (beta_point * p.weights[I] * p.weights[J]) * p.held;
               add_block_matrix(p.vertices, p.block_offset, kp, values);
             }
         }

@@ -274,7 +274,8 @@ namespace valvefsi
                           "'x, y, z ; ...': the limit points of the vertices nearest to these "
                           "reference points keep their position (a penalty spring of 'penalty "
                           "factor' x E h in each direction; rotation free), e.g. a shell hung "
-                          "from a point.");
+                          "from a point; 'x, y, z : z' holds only the listed components (e.g. "
+                          "a rigid-body translation that symmetry planes leave free).");
         prm.enter_subsection("prescribed displacement");
         dealii::Functions::ParsedFunction<3>::declare_parameters(prm, 3);
         prm.leave_subsection();
@@ -713,8 +714,25 @@ namespace valvefsi
           sup.plane_normal.normalize();
           s.supports.push_back(sup);
         }
-      for (const auto &x : split(prm.get("point supports"), ';'))
-        s.point_supports.push_back(parse_vector(x, (sec + "/boundary conditions/point supports")));
+      for (const auto &entry : split(prm.get("point supports"), ';'))
+        {
+          // 'x, y, z' holds all components; 'x, y, z : z' only those listed
+          const std::string key   = sec + "/boundary conditions/point supports";
+          const auto        colon = entry.find(':');
+          s.point_supports.push_back(parse_vector(entry.substr(0, colon), key));
+          std::array<bool, 3> held = {{true, true, true}};
+          if (colon != std::string::npos)
+            {
+              held = {{false, false, false}};
+              for (const auto &c : split(entry.substr(colon + 1), ','))
+                {
+                  if (c != "x" && c != "y" && c != "z")
+                    throw InputError(key + ": component '" + c + "' is not x, y or z");
+                  held[c[0] - 'x'] = true;
+                }
+            }
+          s.point_support_components.push_back(held);
+        }
       const auto prescribed =
         parse_ids(prm.get("prescribed"), (sec + "/boundary conditions/prescribed"));
       if (!prescribed.empty())

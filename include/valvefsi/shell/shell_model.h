@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -82,6 +83,8 @@ namespace valvefsi
       /// Point supports: the limit points of the vertices nearest to these reference points
       /// keep their position (penalty spring alpha E h in every direction).
       std::vector<Eigen::Vector3d> point_supports;
+      /// The components each point support holds (all three when empty or shorter).
+      std::vector<std::array<bool, 3>> point_support_components;
     };
 
     /**
@@ -311,6 +314,7 @@ namespace valvefsi
         std::vector<int>    vertices; // limit stencil of the supported vertex
         std::vector<double> weights;
         std::vector<int>    block_offset;
+        Eigen::Vector3d     held = Eigen::Vector3d::Ones(); ///< 1 for a held component
       };
       std::vector<PointSupport>                                        point_supports;
       std::vector<std::pair<int, double>>                              constraints;
