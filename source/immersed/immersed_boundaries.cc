@@ -344,9 +344,12 @@ namespace valvefsi
           for (std::size_t q = 0; q < x.size(); ++q)
             {
               if (owner[q] == INT_MAX)
-                throw InputError("immersed surface '" + surfaces[s]->name() + "': point " +
-                                 format_point(x[q]) + " at t = " + std::to_string(solver.time()) +
-                                 " lies outside the fluid mesh");
+                // during a run (a moving or coupled surface) this is a failure of the
+                // computation, not of the input: exit 3, the last checkpoint kept
+                throw SolverError("immersed surface '" + surfaces[s]->name() + "': point " +
+                                  format_point(x[q]) + " at t = " + std::to_string(solver.time()) +
+                                  " lies outside the fluid mesh (the structure left the fluid "
+                                  "domain)");
               if (owner[q] != rank)
                 continue;
               const auto &cell = found[q].first;

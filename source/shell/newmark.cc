@@ -3,6 +3,7 @@
 #include <valvefsi/shell/newmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <tuple>

@@ -3,7 +3,8 @@
 #ifndef valvefsi_shell_solver_statistics_h
 #define valvefsi_shell_solver_statistics_h
 
-#include <chrono>
+#include <valvefsi/core/stopwatch.h>
+
 #include <ostream>
 
 namespace valvefsi
@@ -28,27 +29,15 @@ namespace valvefsi
       }
     };
 
-    /// Adds the wall time of its lifetime to @p seconds and counts one call in @p count.
-    class ScopedTimer
+    /// A Stopwatch on @p seconds that also counts one call in @p count.
+    class ScopedTimer : public Stopwatch
     {
     public:
       ScopedTimer(double &seconds, unsigned long &count)
-        : seconds(seconds)
-        , start(std::chrono::steady_clock::now())
+        : Stopwatch(seconds)
       {
         ++count;
       }
-      ~ScopedTimer()
-      {
-        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      }
-      ScopedTimer(const ScopedTimer &) = delete;
-      ScopedTimer &
-      operator=(const ScopedTimer &) = delete;
-
-    private:
-      double                                     &seconds;
-      const std::chrono::steady_clock::time_point start;
     };
   } // namespace shell
 } // namespace valvefsi
