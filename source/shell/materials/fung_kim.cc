@@ -63,7 +63,6 @@ namespace valvefsi
         for (int i = 0; i < 6; ++i)
           A[i] = prm.get_double("A" + std::to_string(i + 1));
         // Q must be a positive definite form for a stable (convex at the origin) material
-        Eigen::Matrix3d form;
         form << A[0], A[2], A[4], A[2], A[1], A[5], A[4], A[5], A[3];
         if (form.llt().info() != Eigen::Success)
           throw InputError("shell/material/fung kim: the quadratic form Q with A1..A6 is not "
@@ -90,11 +89,10 @@ namespace valvefsi
       void
       evaluate(const std::array<double, 6> &s, const double h, Values &out) const override
       {
-        Eigen::Matrix3d F;
-        F << A[0], A[2], A[4], A[2], A[1], A[5], A[4], A[5], A[3];
-        const Eigen::Vector3d E(s[0], s[1], s[2]);
-        const Eigen::Vector3d FE = F * E;
-        const double          Q  = E.dot(FE);
+        const Eigen::Matrix3d &F = form;
+        const Eigen::Vector3d  E(s[0], s[1], s[2]);
+        const Eigen::Vector3d  FE = F * E;
+        const double           Q  = E.dot(FE);
         if (Q > 700.)
           throw SolverError("fung kim: exponent Q > 700 (strains far outside the fitted range)");
         const double m = 0.5 * c * h * std::exp(Q);
@@ -130,8 +128,9 @@ namespace valvefsi
       }
 
     private:
-      const double c, a1, a2, b1, b2;
-      double       A[6];
+      const double    c, a1, a2, b1, b2;
+      double          A[6];
+      Eigen::Matrix3d form; ///< Q = E.form.E, E = (E11, E22, E12)
     };
 
     VALVEFSI_REGISTER_SHELL_MATERIAL(

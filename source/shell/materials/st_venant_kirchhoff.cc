@@ -36,6 +36,10 @@ namespace valvefsi
         if (!(poisson > -1. && poisson < 0.5))
           throw InputError(
             "shell/material/st venant-kirchhoff: 'Poisson's ratio' must lie in (-1, 0.5)");
+        // q(a) = a.C.a with C = lambda (1 1 0)(1 1 0)^T + 2 mu diag(1, 1, 2), plane stress
+        const double lambda = young * poisson / (1. - poisson * poisson);
+        const double mu     = young / (2. * (1. + poisson));
+        C << lambda + 2. * mu, lambda, 0., lambda, lambda + 2. * mu, 0., 0., 0., 4. * mu;
       }
 
       Number
@@ -54,11 +58,6 @@ namespace valvefsi
       void
       evaluate(const std::array<double, 6> &s, const double h, Values &out) const override
       {
-        const double lambda = young * poisson / (1. - poisson * poisson); // plane stress
-        const double mu     = young / (2. * (1. + poisson));
-        // q(a) = a.C.a with C = lambda (1 1 0)(1 1 0)^T + 2 mu diag(1, 1, 2)
-        Eigen::Matrix3d C;
-        C << lambda + 2. * mu, lambda, 0., lambda, lambda + 2. * mu, 0., 0., 0., 4. * mu;
         const Eigen::Vector3d e(s[0], s[1], s[2]), k(s[3], s[4], s[5]);
         const double          fm = 0.5 * h, fb = h * h * h / 24.;
         const Eigen::Vector3d Ce = C * e, Ck = C * k;
@@ -77,7 +76,8 @@ namespace valvefsi
       }
 
     private:
-      const double young, poisson;
+      const double    young, poisson;
+      Eigen::Matrix3d C; ///< of the quadratic form of evaluate()
     };
 
     VALVEFSI_REGISTER_SHELL_MATERIAL(StVenantKirchhoff,
