@@ -3,9 +3,9 @@
 #include <valvefsi/shell/newmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <tuple>
 
 namespace valvefsi
@@ -331,7 +331,9 @@ namespace valvefsi
               u += du;
               continue;
             }
-          const auto                  build_start = std::chrono::steady_clock::now();
+          // the effective stiffness is part of the assembly time (the timer stops before the
+          // factorisation)
+          std::optional<Stopwatch>    build_timer(std::in_place, stats.assembly);
           Eigen::SparseMatrix<double> K;
           if (coupling_triplets.empty() && rows.empty())
             {
@@ -437,8 +439,7 @@ namespace valvefsi
           if (has_coupling || pattern_has_coupling)
             solver.reanalyse();
           pattern_has_coupling = has_coupling;
-          stats.assembly +=
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
+          build_timer.reset();
           try
             {
               ScopedTimer timer(stats.factorization, stats.n_factorizations);
