@@ -64,6 +64,7 @@ namespace valvefsi
                         Double(0.),
                         "Nodes closer than this to a watched triangle count as touching for the "
                         "coaptation area (0: 2 % of the mean edge length).");
+      declare_wall_parameters(prm);
       prm.leave_subsection();
     }
 
@@ -84,6 +85,7 @@ namespace valvefsi
           p.limit_surface            = prm.get("surface") == "limit";
         }
       p.free_edge_id = prm.get_integer("free edge");
+      p.wall         = parse_wall_parameters(prm);
       prm.leave_subsection();
       return p;
     }

@@ -7,6 +7,7 @@
 #include <valvefsi/analysis/shell_postprocessor.h>
 #include <valvefsi/contact/contact_bodies.h>
 #include <valvefsi/contact/contact_parameters.h>
+#include <valvefsi/contact/rigid_walls.h>
 #include <valvefsi/fsi/shell_structure.h>
 #include <valvefsi/shell/shell_dynamics.h>
 #include <valvefsi/shell/shell_model.h>
@@ -80,6 +81,20 @@ namespace valvefsi
           response->initialize(*contact_bodies, cs);
           dynamics->set_coupling(response);
         }
+      // a rigid wall around the response (the vessel wall an opening leaflet must not pass)
+      if (contact_setup->wall.active())
+        {
+          double mean_edge = 0.;
+          walls            = std::make_unique<contact::RigidWalls>(
+            contact_setup->wall,
+            contact::make_contact_bodies({model.get()},
+                                         {scene->name},
+                                         dynamics->solver(),
+                                         contact_setup->wall.limit_surface,
+                                         mean_edge),
+            contact_setup->response.get());
+          dynamics->set_coupling(walls.get());
+        }
       // the initial state: at rest, prescribed values at their load-factor-1 values
       shell::DynamicState s0;
       s0.u.setZero(model->n_dofs());
@@ -94,6 +109,8 @@ namespace valvefsi
           s0.v[dof] = 0.;
         }
       dynamics->initialize(s0, 0.);
+      if (walls)
+        walls->set_displacement(s0.u);
       initial_energy = dynamics->energy().total();
     }
 
@@ -260,6 +277,8 @@ namespace valvefsi
         << mesh.n_physical_triangles() << " elements, " << scene->material_name
         << ", h = " << scene->settings.thickness << ", mass " << mass << ", "
         << (parameters.generalized_alpha ? "generalized-alpha" : "newmark");
+      if (walls)
+        s << "; wall: " << walls->description();
       return s.str();
     }
 
@@ -267,6 +286,11 @@ namespace valvefsi
     ShellStructure::columns() const
     {
       std::vector<std::string> c = {"shell_newton_iterations"};
+      if (walls)
+        {
+          c.push_back("wall_contacts");
+          c.push_back("wall_penetration");
+        }
       for (const auto &p : postprocessors)
         for (const auto &name : p.second->columns())
           c.push_back(name);
@@ -277,6 +301,11 @@ namespace valvefsi
     ShellStructure::add_values(std::vector<double> &row) const
     {
       row.push_back(dynamics->last_report().iterations);
+      if (walls)
+        {
+          row.push_back(walls->statistics().active);
+          row.push_back(walls->statistics().max_penetration);
+        }
       if (!postprocessors.empty())
         with_state([&](const analysis::ShellPostprocessorState &state) {
           for (const auto &p : postprocessors)
@@ -291,6 +320,12 @@ namespace valvefsi
         "shell: " + std::to_string(dynamics->solver().n_factorizations()) +
         " factorizations of the effective stiffness" +
         (parameters.reuse_tangent ? " (modified Newton)" : "")};
+      if (walls)
+        {
+          std::ostringstream line;
+          line << "wall: deepest penetration " << walls->max_penetration_seen() << " m";
+          lines.push_back(line.str());
+        }
       if (!postprocessors.empty())
         with_state([&](const analysis::ShellPostprocessorState &state) {
           for (const auto &p : postprocessors)
@@ -322,6 +357,8 @@ namespace valvefsi
       dynamics->save_external_forces(w);
       if (const auto *response = contact_setup->response.get())
         response->save(w);
+      if (walls)
+        w << walls->max_penetration_seen();
       analysis::save_states(postprocessors, w);
     }
 
@@ -343,6 +380,13 @@ namespace valvefsi
       dynamics->load_external_forces(r);
       if (auto *response = contact_setup->response.get())
         response->load(r, true);
+      if (walls)
+        {
+          double deepest = 0.;
+          r >> deepest;
+          walls->set_displacement(dynamics->displacement());
+          walls->set_max_penetration_seen(deepest);
+        }
       // the postprocessors' states by name (one not in the checkpoint starts afresh)
       analysis::load_states(postprocessors, r);
       dynamics->set_time_and_step(t, n);

@@ -10,6 +10,7 @@
 #include <valvefsi/analysis/coaptation.h>
 #include <valvefsi/analysis/shell_postprocessor.h>
 #include <valvefsi/contact/contact_bodies.h>
+#include <valvefsi/contact/rigid_walls.h>
 #include <valvefsi/problems/shell_dynamics.h>
 #include <valvefsi/shell/shell_dynamics.h>
 #include <valvefsi/shell/shell_output.h>
@@ -104,6 +105,22 @@ namespace valvefsi
               << ", search distance " << contact_settings.search_distance << ", touch distance "
               << contact_settings.touch_distance << std::endl;
         }
+      // a rigid wall around the response (which may be none)
+      std::unique_ptr<contact::RigidWalls> walls;
+      if (contact_setup.wall.active())
+        {
+          std::vector<std::string> names;
+          for (const auto &sc : scenes)
+            names.push_back(sc.name);
+          double mean_edge = 0.;
+          walls            = std::make_unique<contact::RigidWalls>(
+            contact_setup.wall,
+            contact::make_contact_bodies(
+              body_models(), names, solver, contact_setup.wall.limit_surface, mean_edge),
+            response);
+          dynamics.set_coupling(walls.get());
+          out << "  wall: " << walls->description() << std::endl;
+        }
       dynamics.set_log(&out, verbose ? &out : nullptr);
 
       // initial state
@@ -124,6 +141,8 @@ namespace valvefsi
                                       s0.v[solver.offset(b) + dof] = 0.;
           }
         dynamics.initialize(s0, 0.);
+        if (walls)
+          walls->set_displacement(s0.u);
       }
       const shell::DynamicState &s = dynamics.state();
 
@@ -312,6 +331,8 @@ namespace valvefsi
           if (tag != checkpoint_end_tag)
             throw InputError("time integration/restart file: '" + restart_file +
                              "' is corrupt (its parts do not add up)");
+          if (walls) // the deepest penetration counts from the restart on
+            walls->set_displacement(dynamics.displacement());
           dynamics.set_time_and_step(time, n_step);
           dynamics.set_counters({static_cast<unsigned int>(n_cuts),
                                  static_cast<unsigned int>(n_travel),
@@ -522,6 +543,14 @@ namespace valvefsi
             << ", relative error " << std::setprecision(3) << e << " (tolerance " << area_tolerance
             << ") " << (e <= area_tolerance ? "ok" : "FAILED");
           report(l.str(), e <= area_tolerance);
+        }
+      if (walls)
+        {
+          std::ostringstream l;
+          l << "wall: deepest penetration " << std::setprecision(4) << walls->max_penetration_seen()
+            << " m, at the end " << walls->statistics().active << " nodes behind it, stored energy "
+            << walls->statistics().stored << " J";
+          report(l.str(), true);
         }
       if (penetration_tolerance > 0.)
         {

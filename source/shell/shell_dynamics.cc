@@ -308,7 +308,8 @@ namespace valvefsi
         }
       // pairs are watched from the start of the step: a node and a triangle that approach
       // each other by more than the watch distance could pass unseen
-      if (coupling && settings.max_travel > 0. &&
+      // (a coupling without a watch distance, e.g. rigid walls alone, sets no travel limit)
+      if (coupling && settings.max_travel > 0. && coupling->watch_distance() > 0. &&
           travel > settings.max_travel * coupling->watch_distance() && depth < settings.max_cuts)
         {
           ++step_counters.travel_cuts;

@@ -3,6 +3,7 @@
 #define valvefsi_contact_contact_parameters_h
 
 #include <valvefsi/contact/response.h>
+#include <valvefsi/contact/rigid_walls.h>
 
 #include <memory>
 #include <string>
@@ -28,6 +29,8 @@ namespace valvefsi
       bool limit_surface = false;
       /// Boundary id of the free edges whose gaps are monitored (-1: none).
       int free_edge_id = -1;
+      /// A rigid wall (`subsection wall`; shape none: no wall).
+      WallSettings wall;
     };
 
     /// Declare `subsection contact`: the registered responses and the detection settings

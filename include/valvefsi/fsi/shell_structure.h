@@ -29,6 +29,7 @@ namespace valvefsi
   {
     struct ContactParameters;
     struct ContactBodies;
+    class RigidWalls;
   } // namespace contact
 
   namespace fsi
@@ -106,6 +107,7 @@ namespace valvefsi
       // declared in this order, destroyed in the reverse one
       std::unique_ptr<contact::ContactParameters> contact_setup;
       std::unique_ptr<contact::ContactBodies>     contact_bodies;
+      std::unique_ptr<contact::RigidWalls>        walls; // wraps the response (may be none)
       std::unique_ptr<shell::ShellDynamics>       dynamics;
       std::unique_ptr<shell::ShellOutput>         writer;
       std::string                                 output_directory;
