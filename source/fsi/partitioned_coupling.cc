@@ -170,7 +170,10 @@ namespace valvefsi
         }
       solver.accept_step();
       surfaces.accept_step();
-      scheme->end_step(x, x_tilde);
+      if (converged)
+        scheme->end_step(x, x_tilde);
+      else
+        scheme->discard_step();
       // the surfaces follow the accepted structure state (located again in the next step)
       structure->place(surfaces);
       stats.iterations     = k;

@@ -373,6 +373,13 @@ namespace valvefsi
             }
           surfaces[s]->mark_located();
         }
+      if (!grad_div_cells_current)
+        {
+          grad_div_cells.clear();
+          for (const auto &cp : located)
+            grad_div_cells.push_back(cp.cell);
+          grad_div_cells_current = true;
+        }
     }
 
     template <int dim>
@@ -399,8 +406,9 @@ namespace valvefsi
             surface->move_to(t_new);
             moved = true;
           }
-      time         = t_new;
-      points_moved = moved;
+      time                   = t_new;
+      points_moved           = moved;
+      grad_div_cells_current = false; // taken anew by the step's first location
       if (moved)
         locate(solver);
     }
@@ -449,17 +457,6 @@ namespace valvefsi
                       cell_matrix(i, j) += beta * wq * N[i] * N[j];
                 }
             }
-          if (gamma > 0)
-            {
-              values.reinit(cp.cell);
-              for (unsigned int k = 0; k < quadrature.size(); ++k)
-                for (unsigned int i = 0; i < n; ++i)
-                  {
-                    const double di = values[velocity].divergence(i, k) * values.JxW(k);
-                    for (unsigned int j = 0; j < n; ++j)
-                      cell_matrix(i, j) += gamma * di * values[velocity].divergence(j, k);
-                  }
-            }
           cp.cell->get_dof_indices(dofs);
           solver.velocity_constraints().distribute_local_to_global(cell_matrix,
                                                                    cell_rhs,
@@ -467,6 +464,26 @@ namespace valvefsi
                                                                    matrix,
                                                                    rhs);
         }
+      if (gamma > 0)
+        for (const auto &cell : grad_div_cells)
+          {
+            cell_matrix = 0;
+            cell_rhs    = 0;
+            values.reinit(cell);
+            for (unsigned int k = 0; k < quadrature.size(); ++k)
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  const double di = values[velocity].divergence(i, k) * values.JxW(k);
+                  for (unsigned int j = 0; j < n; ++j)
+                    cell_matrix(i, j) += gamma * di * values[velocity].divergence(j, k);
+                }
+            cell->get_dof_indices(dofs);
+            solver.velocity_constraints().distribute_local_to_global(cell_matrix,
+                                                                     cell_rhs,
+                                                                     dofs,
+                                                                     matrix,
+                                                                     rhs);
+          }
     }
 
     template <int dim>
@@ -569,6 +586,7 @@ namespace valvefsi
           [&](parallel::distributed::Triangulation<dim> &t) { mark_band(t, band_due); });
       else
         solver.adapt_mesh();
+      grad_div_cells_current = false; // the cells changed
       relocate(solver);
       return true;
     }

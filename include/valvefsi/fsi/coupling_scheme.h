@@ -43,6 +43,12 @@ namespace valvefsi
         (void)x;
         (void)x_tilde;
       }
+      /// The step ended without converging and was accepted anyway (`stop if not converged =
+      /// false`): quasi-Newton schemes drop its secant information and that of the past steps,
+      /// which failed to model it (reused, it sent the next step's first update astray).
+      virtual void
+      discard_step()
+      {}
       /// The relaxation factor of the last update (1 for quasi-Newton updates), for the monitor.
       double
       last_relaxation() const

@@ -189,6 +189,11 @@ namespace valvefsi
       std::vector<std::unique_ptr<Surface<dim>>> surfaces;
       std::vector<dealii::Point<dim>>            centres;
       std::vector<CellPoints>                    located;
+      /// The cells of the grad-div term: those the surfaces cut at the first location of the
+      /// step, kept through its coupling iterations (so that a point crossing a cell face in
+      /// one iteration does not switch the term on or off: the coupled map stays smooth).
+      std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator> grad_div_cells;
+      bool grad_div_cells_current = false;
       std::vector<unsigned int> component; // vector component of each velocity shape function
       unsigned int              base_level = 0;
       double                    spacing    = 0;

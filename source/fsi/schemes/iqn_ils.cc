@@ -127,12 +127,20 @@ namespace valvefsi
         // the pair of the converged iteration, which next() did not see
         if (r_old.size() == x.size())
           current.push_back({(x_tilde - x) - r_old, x_tilde - xt_old});
+        if (reused == 0)
+          past.clear(); // (pairs read from a checkpoint of a run that reused them)
         if (reused == 0 || current.empty())
           return; // a step converged in its first iteration adds no information
         past.push_back(std::move(current));
         current.clear();
         while (past.size() > reused)
           past.pop_front();
+      }
+      void
+      discard_step() override
+      {
+        current.clear();
+        past.clear();
       }
       void
       save(std::ostream &out) const override
