@@ -55,10 +55,10 @@ namespace
   void
   check(const std::string &name, const WallSettings &s, const Eigen::VectorXd &u)
   {
-    std::vector<Eigen::Vector3d> X(6, Eigen::Vector3d::Zero());
-    RigidWalls                   walls(s, make_bodies(X), nullptr);
-    const int                    n = u.size();
-    Eigen::VectorXd              R = Eigen::VectorXd::Zero(n);
+    std::vector<Eigen::Vector3d>        X(6, Eigen::Vector3d::Zero());
+    RigidWalls                          walls(s, make_bodies(X), nullptr);
+    const int                           n = u.size();
+    Eigen::VectorXd                     R = Eigen::VectorXd::Zero(n);
     std::vector<Eigen::Triplet<double>> t;
     walls.add_forces(u, R, &t);
     Eigen::SparseMatrix<double> K(n, n);
@@ -72,17 +72,17 @@ namespace
         Eigen::VectorXd up = u, um = u;
         up[i] += h;
         um[i] -= h;
-        R_fd[i]                   = (energy(walls, up) - energy(walls, um)) / (2 * h);
-        Eigen::VectorXd Rp        = Eigen::VectorXd::Zero(n), Rm = Eigen::VectorXd::Zero(n);
+        R_fd[i]            = (energy(walls, up) - energy(walls, um)) / (2 * h);
+        Eigen::VectorXd Rp = Eigen::VectorXd::Zero(n), Rm = Eigen::VectorXd::Zero(n);
         walls.add_forces(up, Rp, nullptr);
         walls.add_forces(um, Rm, nullptr);
         K_fd.col(i) = (Rp - Rm) / (2 * h);
       }
     walls.set_displacement(u);
-    const auto  &st       = walls.statistics();
-    const double e_grad   = (R - R_fd).norm() / R_fd.norm();
-    const double e_tan    = (Kd - K_fd).norm() / K_fd.norm();
-    const double e_sym    = (Kd - Kd.transpose()).norm() / Kd.norm();
+    const auto  &st     = walls.statistics();
+    const double e_grad = (R - R_fd).norm() / R_fd.norm();
+    const double e_tan  = (Kd - K_fd).norm() / K_fd.norm();
+    const double e_sym  = (Kd - Kd.transpose()).norm() / Kd.norm();
     dealii::deallog << name << ": " << st.active << " of " << walls.n_nodes()
                     << " nodes behind the wall, deepest " << std::setprecision(6)
                     << st.max_penetration << std::endl;
@@ -122,22 +122,22 @@ main()
     u0.segment<3>(3 * 4) << 0, 0, 1;
     u0.segment<3>(3 * 5) << 0, 0, 1;
     u0[2] = u0[5] = u0[8] = -0.05; // vertices 0-2, so nodes 0 and 1, at z = -0.05: g = 0.15
-    const double E     = energy(walls, u0);
-    const double exact = 0.5 * 10. * (0.5 + 0.75) * 0.15 * 0.15;
-    dealii::deallog << "plane: energy of two nodes behind by 0.15 " << E << ", k A g^2 / 2 = "
-                    << exact << std::endl;
+    const double E        = energy(walls, u0);
+    const double exact    = 0.5 * 10. * (0.5 + 0.75) * 0.15 * 0.15;
+    dealii::deallog << "plane: energy of two nodes behind by 0.15 " << E
+                    << ", k A g^2 / 2 = " << exact << std::endl;
     VALVEFSI_CHECK(std::abs(E - exact) < 1e-14 * exact, "plane: energy k A g^2 / 2");
   }
   // inside a cylinder of radius 1 about the axis through (0.1, 0, 0) along (1, 1, 0)
   for (const std::string shape : {"cylinder inside", "cylinder outside"})
     {
       WallSettings s;
-      s.shape     = shape;
-      s.point     = Eigen::Vector3d(0.1, 0, 0);
-      s.direction = Eigen::Vector3d(1, 1, 0);
-      s.radius    = 1.;
-      s.stiffness = 3.;
-      s.clearance = 0.05;
+      s.shape                 = shape;
+      s.point                 = Eigen::Vector3d(0.1, 0, 0);
+      s.direction             = Eigen::Vector3d(1, 1, 0);
+      s.radius                = 1.;
+      s.stiffness             = 3.;
+      s.clearance             = 0.05;
       const Eigen::Vector3d a = s.direction.normalized();
       const Eigen::Vector3d e = Eigen::Vector3d(0, 0, 1), f = a.cross(e);
       // the nodes' control vertices at radii around 1 (some behind the wall, some not)

@@ -115,8 +115,11 @@ namespace valvefsi
           double mean_edge = 0.;
           walls            = std::make_unique<contact::RigidWalls>(
             contact_setup.wall,
-            contact::make_contact_bodies(
-              body_models(), names, solver, contact_setup.wall.limit_surface, mean_edge),
+            contact::make_contact_bodies(body_models(),
+                                         names,
+                                         solver,
+                                         contact_setup.wall.limit_surface,
+                                         mean_edge),
             response);
           dynamics.set_coupling(walls.get());
           out << "  wall: " << walls->description() << std::endl;

@@ -117,8 +117,10 @@ namespace valvefsi
       void
       begin_step(const Eigen::VectorXd &u_old, const Eigen::VectorXd &external_force) override;
       bool
-      predict(const Eigen::VectorXd &u, Eigen::VectorXd &v, const Eigen::VectorXd &a, double dt)
-        override;
+      predict(const Eigen::VectorXd &u,
+              Eigen::VectorXd       &v,
+              const Eigen::VectorXd &a,
+              double                 dt) override;
       void
       add_forces(const Eigen::VectorXd               &u,
                  Eigen::VectorXd                     &residual,

@@ -193,7 +193,7 @@ namespace valvefsi
       /// step, kept through its coupling iterations (so that a point crossing a cell face in
       /// one iteration does not switch the term on or off: the coupled map stays smooth).
       std::vector<typename dealii::DoFHandler<dim>::active_cell_iterator> grad_div_cells;
-      bool grad_div_cells_current = false;
+      bool                      grad_div_cells_current = false;
       std::vector<unsigned int> component; // vector component of each velocity shape function
       unsigned int              base_level = 0;
       double                    spacing    = 0;
