@@ -74,6 +74,21 @@ namespace valvefsi
                             Double(0),
                             "Density rho [kg/m^3]; scales forces and pressure to physical units "
                             "(the solver works with the kinematic pressure p/rho).");
+          prm.enter_subsection("turbulence");
+          prm.declare_entry("model",
+                            "none",
+                            Selection("none|smagorinsky"),
+                            "Subgrid-scale model. smagorinsky: the eddy viscosity nu_t = (C_s "
+                            "Delta)^2 sqrt(2 S:S) of the extrapolated velocity u* (S its "
+                            "symmetric gradient, Delta the cell's volume^(1/dim) divided by the "
+                            "velocity degree) is added to nu in the momentum equation's "
+                            "(Laplacian-form) viscous term (doc/theory/fluid.md).");
+          prm.declare_entry("smagorinsky constant",
+                            "0.1",
+                            Double(0),
+                            "C_s (0.17 for isotropic turbulence after Lilly; 0.1 is usual "
+                            "for wall-bounded and transitional flows; no wall damping).");
+          prm.leave_subsection();
           prm.declare_entry("velocity degree",
                             "2",
                             Integer(2, 4),
@@ -467,6 +482,10 @@ namespace valvefsi
       f.density = prm.get_double("density");
       if (!(f.density > 0))
         throw InputError("parameter 'fluid/density': must be > 0");
+      prm.enter_subsection("turbulence");
+      f.turbulence.model                = prm.get("model");
+      f.turbulence.smagorinsky_constant = prm.get_double("smagorinsky constant");
+      prm.leave_subsection();
       f.velocity_degree = prm.get_integer("velocity degree");
       f.mapping_degree  = prm.get_integer("mapping degree");
       if (f.mapping_degree == 0)

@@ -114,6 +114,11 @@ namespace valvefsi
       const unsigned int               nq = quadrature.size();
       const double                     nu = parameters.viscosity;
       const FEValuesExtractors::Vector velocity(0);
+      // Smagorinsky: nu_t = (C_s Delta)^2 |S(u*)|, Delta = volume^(1/dim) / degree
+      const bool                  smagorinsky = parameters.turbulence.model == "smagorinsky";
+      const double                c_s         = parameters.turbulence.smagorinsky_constant;
+      std::vector<Tensor<2, dim>> grad_n(smagorinsky ? nq : 0), grad_nm1(smagorinsky ? nq : 0);
+      double                      max_eddy_viscosity = 0.;
 
       // BDF coefficients: du/dt ~ (a0 u + a1 u^n + a2 u^{n-1}) / dt
       const double a0 = bdf2 ? 1.5 : 1.0, a1 = bdf2 ? -2.0 : -1.0, a2 = bdf2 ? 0.5 : 0.0;
@@ -160,6 +165,15 @@ namespace valvefsi
             fe[velocity].get_function_values(u_nm1, unm1);
             fe[velocity].get_function_divergences(u_n, div_n);
             fe[velocity].get_function_divergences(u_nm1, div_nm1);
+            double c_delta2 = 0.; // (C_s Delta)^2
+            if (smagorinsky)
+              {
+                fe[velocity].get_function_gradients(u_n, grad_n);
+                fe[velocity].get_function_gradients(u_nm1, grad_nm1);
+                const double delta =
+                  std::pow(cell->measure(), 1. / dim) / parameters.velocity_degree;
+                c_delta2 = (c_s * delta) * (c_s * delta);
+              }
             fe_pressure.get_function_values(p_n, pn);
             fe_pressure.get_function_values(phi_n, phin);
             fe_pressure.get_function_values(phi_nm1, phinm1);
@@ -177,6 +191,15 @@ namespace valvefsi
                   f[d] = force[q][d];
                 const Tensor<1, dim> history = (-a1 * un[q] - a2 * unm1[q]) / dt;
                 const double         JxW     = fe.JxW(q);
+                double               nu_q    = nu;
+                if (smagorinsky)
+                  {
+                    const Tensor<2, dim> g    = bdf2 ? 2.0 * grad_n[q] - grad_nm1[q] : grad_n[q];
+                    const auto           S    = symmetrize(g);
+                    const double         nu_t = c_delta2 * std::sqrt(2. * (S * S));
+                    nu_q += nu_t;
+                    max_eddy_viscosity = std::max(max_eddy_viscosity, nu_t);
+                  }
                 // FE_Q^dim is primitive: shape function k lives in component[k] only
                 for (unsigned int k = 0; k < n; ++k)
                   {
@@ -190,7 +213,7 @@ namespace valvefsi
                     for (const unsigned int j : same_component[component[i]])
                       cell_matrix(i, j) +=
                         (value_c[i] * ((a0 / dt + 0.5 * div_star) * value_c[j] + conv_c[j]) +
-                         nu * (grad_c[i] * grad_c[j])) *
+                         nu_q * (grad_c[i] * grad_c[j])) *
                         JxW;
                     cell_rhs(i) += ((f[component[i]] + history[component[i]]) * value_c[i] +
                                     p_sharp * grad_c[i][component[i]]) *
@@ -229,6 +252,11 @@ namespace valvefsi
                                                      momentum_matrix,
                                                      rhs);
           }
+      if (smagorinsky)
+        {
+          last_eddy_viscosity    = Utilities::MPI::max(max_eddy_viscosity, communicator);
+          largest_eddy_viscosity = std::max(largest_eddy_viscosity, last_eddy_viscosity);
+        }
       for (auto *term : forcing_terms)
         term->add_to_momentum(*this, step_context, momentum_matrix, rhs);
       momentum_matrix.compress(VectorOperation::add);

@@ -165,6 +165,9 @@ namespace valvefsi
               << " velocity + " << solver.n_pressure_dofs()
               << " pressure DoFs\n  nu = " << parameters.viscosity << ", dt = " << t.time_step
               << ", end time = " << t.end_time << ", scheme " << t.scheme << std::endl;
+          if (parameters.turbulence.model != "none")
+            out << "  turbulence: " << parameters.turbulence.model
+                << ", C_s = " << parameters.turbulence.smagorinsky_constant << std::endl;
           if (immersed)
             {
               out << "  immersed: " << immersed->n_surfaces() << " surface(s), "
@@ -383,6 +386,10 @@ namespace valvefsi
             out << "  wall time " << format(wall(), 4) << " s, " << solver.step_number()
                 << " steps, momentum iterations " << total_momentum << ", pressure iterations "
                 << total_pressure << std::endl;
+          if (parameters.turbulence.model != "none")
+            out << "  largest eddy viscosity nu_t = " << format(solver.max_eddy_viscosity(), 4)
+                << " m^2/s (" << format(solver.max_eddy_viscosity() / parameters.viscosity, 4)
+                << " nu)" << std::endl;
           if (immersed && !context.test_mode)
             out << "  immersed layer: " << format(immersed->wall_time(), 4)
                 << " s of the wall time (location, forcing assembly, evaluation)" << std::endl;

@@ -134,6 +134,13 @@ namespace valvefsi
 
     using Check = MonitorCheck;
 
+    /// `subsection turbulence`: a subgrid-scale eddy viscosity.
+    struct TurbulenceParameters
+    {
+      std::string model                = "none"; // none | smagorinsky
+      double      smagorinsky_constant = 0.1;
+    };
+
     struct FluidParameters
     {
       unsigned int         dimension       = 2;
@@ -148,6 +155,7 @@ namespace valvefsi
       AdaptationParameters adaptation;
       MonitorParameters    monitors;
       OutputParameters     output;
+      TurbulenceParameters turbulence;
       Expression           initial_velocity, initial_pressure;
       Expression           exact_velocity, exact_pressure;
       // built-in exact solutions: "womersley" (pulsatile flow driven by -dp/dx = A cos(omega t):

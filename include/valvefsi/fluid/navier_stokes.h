@@ -273,7 +273,21 @@ namespace valvefsi
         return timer_output;
       }
 
+      /// Largest Smagorinsky eddy viscosity nu_t (m^2/s) of the last momentum assembly and
+      /// over the run (0 without a turbulence model).
+      double
+      eddy_viscosity() const
+      {
+        return last_eddy_viscosity;
+      }
+      double
+      max_eddy_viscosity() const
+      {
+        return largest_eddy_viscosity;
+      }
+
     private:
+      double last_eddy_viscosity = 0., largest_eddy_viscosity = 0.;
       /// The coarse mesh with manifolds, checked boundary ids and periodicity (no refinement).
       void
       make_coarse_grid();
