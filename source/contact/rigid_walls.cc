@@ -90,8 +90,27 @@ namespace valvefsi
       return w;
     }
 
+    std::unique_ptr<RigidWalls>
+    make_rigid_walls(const WallSettings                           &settings,
+                     const std::vector<const shell::ShellModel *> &models,
+                     const std::vector<std::string>               &body_names,
+                     const shell::NewmarkSolver                   &solver,
+                     shell::StepCoupling                          *inner)
+    {
+      if (!settings.active())
+        return nullptr;
+      double mean_edge = 0.;
+      return std::make_unique<RigidWalls>(
+        settings,
+        make_contact_bodies(models, body_names, solver, settings.limit_surface, mean_edge),
+        inner);
+    }
+
     RigidWalls::RigidWalls(const WallSettings &s, ContactBodies b, shell::StepCoupling *in)
       : settings(s)
+      , shape(s.shape == "plane"             ? Shape::plane
+              : s.shape == "cylinder inside" ? Shape::cylinder_inside
+                                             : Shape::cylinder_outside)
       , unit(s.direction.normalized())
       , bodies(std::move(b))
       , inner(in)
@@ -105,7 +124,7 @@ namespace valvefsi
     RigidWalls::gap(const Eigen::Vector3d &x, Eigen::Vector3d &g, Eigen::Matrix3d &H) const
     {
       const Eigen::Vector3d y = x - settings.point;
-      if (settings.shape == "plane")
+      if (shape == Shape::plane)
         {
           g = -unit;
           H.setZero();
@@ -119,7 +138,7 @@ namespace valvefsi
           // on the axis (only a cylinder outside can act here): push along any normal
           g = unit.unitOrthogonal();
           H.setZero();
-          if (settings.shape == "cylinder inside")
+          if (shape == Shape::cylinder_inside)
             return -(settings.radius - settings.clearance);
           g = -g;
           return settings.radius + settings.clearance;
@@ -128,7 +147,7 @@ namespace valvefsi
       // d r / dx = e, d^2 r / dx^2 = (I - a a^T - e e^T) / r
       const Eigen::Matrix3d P =
         (Eigen::Matrix3d::Identity() - unit * unit.transpose() - e * e.transpose()) / r;
-      if (settings.shape == "cylinder inside")
+      if (shape == Shape::cylinder_inside)
         {
           g = e;
           H = P;

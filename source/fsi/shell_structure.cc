@@ -82,17 +82,13 @@ namespace valvefsi
           dynamics->set_coupling(response);
         }
       // a rigid wall around the response (the vessel wall an opening leaflet must not pass)
-      if (contact_setup->wall.active())
+      walls = contact::make_rigid_walls(contact_setup->wall,
+                                        {model.get()},
+                                        {scene->name},
+                                        dynamics->solver(),
+                                        contact_setup->response.get());
+      if (walls)
         {
-          double mean_edge = 0.;
-          walls            = std::make_unique<contact::RigidWalls>(
-            contact_setup->wall,
-            contact::make_contact_bodies({model.get()},
-                                         {scene->name},
-                                         dynamics->solver(),
-                                         contact_setup->wall.limit_surface,
-                                         mean_edge),
-            contact_setup->response.get());
           dynamics->set_coupling(walls.get());
         }
       // the initial state: at rest, prescribed values at their load-factor-1 values

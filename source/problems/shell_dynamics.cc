@@ -106,21 +106,13 @@ namespace valvefsi
               << contact_settings.touch_distance << std::endl;
         }
       // a rigid wall around the response (which may be none)
-      std::unique_ptr<contact::RigidWalls> walls;
-      if (contact_setup.wall.active())
+      std::vector<std::string> body_names;
+      for (const auto &sc : scenes)
+        body_names.push_back(sc.name);
+      std::unique_ptr<contact::RigidWalls> walls =
+        contact::make_rigid_walls(contact_setup.wall, body_models(), body_names, solver, response);
+      if (walls)
         {
-          std::vector<std::string> names;
-          for (const auto &sc : scenes)
-            names.push_back(sc.name);
-          double mean_edge = 0.;
-          walls            = std::make_unique<contact::RigidWalls>(
-            contact_setup.wall,
-            contact::make_contact_bodies(body_models(),
-                                         names,
-                                         solver,
-                                         contact_setup.wall.limit_surface,
-                                         mean_edge),
-            response);
           dynamics.set_coupling(walls.get());
           out << "  wall: " << walls->description() << std::endl;
         }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -160,14 +161,29 @@ namespace valvefsi
                std::vector<Eigen::Triplet<double>> *triplets,
                Statistics                          *statistics) const;
 
+      enum class Shape
+      {
+        plane,
+        cylinder_inside,
+        cylinder_outside
+      };
       WallSettings         settings;
-      Eigen::Vector3d      unit; // normalised direction
+      Shape                shape; // settings.shape, parsed once (gap() runs per node)
+      Eigen::Vector3d      unit;  // normalised direction
       ContactBodies        bodies;
       std::vector<int>     nodes; // the nodes the wall acts on
       shell::StepCoupling *inner;
       Statistics           stats;
       double               deepest = 0.;
     };
+    /// The walls of @p settings on the contact nodes of @p models (nullptr for shape none),
+    /// wrapped around @p inner (may be nullptr); the stepper's coupling is then the walls.
+    std::unique_ptr<RigidWalls>
+    make_rigid_walls(const WallSettings                           &settings,
+                     const std::vector<const shell::ShellModel *> &models,
+                     const std::vector<std::string>               &body_names,
+                     const shell::NewmarkSolver                   &solver,
+                     shell::StepCoupling                          *inner);
   } // namespace contact
 } // namespace valvefsi
 
