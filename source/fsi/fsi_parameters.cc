@@ -100,6 +100,21 @@ namespace valvefsi
                           "Newton of a repeated shell solve (the next coupling iteration of a "
                           "step) starts from the previous iteration's solution instead of the "
                           "Newmark predictor.");
+        prm.declare_entry("newton log",
+                          "false",
+                          Bool(),
+                          "Print every Newton residual of every shell solve (first rank, to "
+                          "standard error): for finding why a structure solve fails.");
+        prm.declare_entry("contact set",
+                          "fixed per step",
+                          Selection("fixed per step|revised per iteration"),
+                          "The contact pairs a shell solve holds or acts on. fixed per step: "
+                          "the first coupling iteration of a step revises them (resting "
+                          "contacts released or added, penalty pairs reassigned), the later "
+                          "iterations keep that set, and what penetrates then is corrected at "
+                          "the end of the step; revised per iteration: every shell solve "
+                          "revises them, so the coupled map jumps where the set changes (the "
+                          "valve's coupling diverged at its first diastolic contacts with it).");
         prm.declare_entry("reuse tangent",
                           "false",
                           Bool(),
@@ -252,6 +267,8 @@ namespace valvefsi
         sh.tolerance         = prm.get_double("newton tolerance");
         sh.reuse_tangent     = prm.get_bool("reuse tangent");
         sh.warm_start        = prm.get_bool("warm start");
+        sh.fixed_contact_set = prm.get("contact set") == "fixed per step";
+        sh.newton_log        = prm.get_bool("newton log");
         sh.postprocessors    = split(prm.get("postprocessors"), ',');
         analysis::ShellPostprocessorRegistry::instance().check_names(sh.postprocessors,
                                                                      sh.postprocessor_key);

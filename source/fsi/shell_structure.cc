@@ -51,17 +51,20 @@ namespace valvefsi
           nm.beta  = p.beta;
           nm.gamma = p.gamma;
         }
-      nm.max_iterations   = p.max_iterations;
-      nm.tolerance        = p.tolerance;
-      nm.reuse_tangent    = p.reuse_tangent;
-      settings.warm_start = p.warm_start;
-      settings.max_cuts   = 0; // the coupling owns the step
+      nm.max_iterations                  = p.max_iterations;
+      nm.tolerance                       = p.tolerance;
+      nm.reuse_tangent                   = p.reuse_tangent;
+      settings.warm_start                = p.warm_start;
+      settings.revise_in_repeated_solves = !p.fixed_contact_set;
+      settings.max_cuts                  = 0; // the coupling owns the step
       dynamics =
         std::make_unique<shell::ShellDynamics>(std::vector<shell::ShellModel *>{model.get()},
                                                std::vector<Eigen::VectorXd>{m},
                                                std::vector<Eigen::VectorXd>{c},
                                                settings,
                                                [](double) { return 1.0; });
+      if (p.newton_log && Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+        dynamics->set_log(&std::cerr, &std::cerr);
       writer = std::make_unique<shell::ShellOutput>(*model, scene->output_subdivisions);
       // contact within the net (the three leaflets of a valve are one body)
       if (auto *response = contact_setup->response.get())

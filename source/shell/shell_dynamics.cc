@@ -91,9 +91,10 @@ namespace valvefsi
           if (coupling->predict(s.u, s.v, s.a, h))
             prepare_work.push_back(newmark.kinetic_energy(s.v) - newmark.kinetic_energy(old.v));
         }
-      start    = s;
-      prepared = true;
-      solved   = false;
+      start          = s;
+      prepared       = true;
+      solves_in_step = 0;
+      solved         = false;
     }
 
     bool
@@ -106,8 +107,10 @@ namespace valvefsi
       solve_work.clear();
       solve_iterations = solve_revisions = 0;
       travel                             = 0.;
-      solved                             = false;
-      report                             = NewmarkSolver::StepReport();
+      ++solves_in_step;
+      const bool may_revise = solves_in_step == 1 || settings.revise_in_repeated_solves;
+      solved                = false;
+      report                = NewmarkSolver::StepReport();
       if (f)
         {
           if (f->size() != Eigen::Index(newmark.n_dofs()))
@@ -144,7 +147,8 @@ namespace valvefsi
           // the coupling may choose other pairs for the converged state (penalty: a node that
           // ended behind a triangle other than its own; restitution: resting contacts that
           // pull or new penetrations); then solve the step again
-          if (!ok || !coupling || revision >= settings.max_revisions || !coupling->revise(s.u))
+          if (!ok || !coupling || !may_revise || revision >= settings.max_revisions ||
+              !coupling->revise(s.u))
             break;
           solve_iterations += report.iterations;
           ++solve_revisions;

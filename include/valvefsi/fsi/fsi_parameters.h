@@ -41,6 +41,10 @@ namespace valvefsi
       double       tolerance      = 1e-8;    // Newton, relative
       /// Newton of a repeated solve starts from the previous solution of the step.
       bool warm_start = true;
+      /// Contact pairs revised in the first coupling iteration of a step only.
+      bool fixed_contact_set = true;
+      /// Every Newton residual of the shell solves to standard error (first rank).
+      bool newton_log = false;
       /// Modified Newton: the factorized tangent of an earlier iteration is kept.
       bool reuse_tangent = false;
       /// Shell postprocessors (analysis/shell_postprocessor.h) whose columns follow the

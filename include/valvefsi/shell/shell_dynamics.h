@@ -29,6 +29,13 @@ namespace valvefsi
       /// A repeated solve_step() of the same step starts Newton from the last solution
       /// (instead of the Newmark predictor): a coupling iteration changes the forces little.
       bool warm_start = false;
+      /// Are the coupling's pairs revised (StepCoupling::revise()) in every solve_step() of a
+      /// step, or only in the first? A partitioned FSI iteration repeats the solve with new
+      /// forces; a contact set that changes between those solves makes the coupled map jump
+      /// (the valve's coupling diverged at its first diastolic contacts). With false the
+      /// later solves keep the set the first one ended with; what then penetrates is
+      /// corrected at the end of the step (StepCoupling::end_step()).
+      bool revise_in_repeated_solves = true;
     };
 
     /**
@@ -268,7 +275,8 @@ namespace valvefsi
       std::vector<double>       prepare_work, solve_work; // the coupling's work, in order
       NewmarkSolver::StepReport report;
       unsigned int              solve_iterations = 0, solve_revisions = 0;
-      double                    travel = 0.;
+      unsigned int              solves_in_step = 0; // solve_step() calls since prepare_step()
+      double                    travel         = 0.;
     };
   } // namespace shell
 } // namespace valvefsi
