@@ -129,13 +129,18 @@ print('largest penetration after the contact response {:.3e} m'.format(
 log = os.path.join(args.run, 'log.txt')
 if os.path.exists(log):
     wall = None
+    first_step = 0  # a restarted run continues from a step of the checkpoint
     for line in open(log):
+        m = re.search(r'continued from step (\d+)', line)
+        if m:
+            first_step = int(m.group(1))
         m = re.search(r'step\s+(\d+)\s+t =\s+(\S+).*wall (\S+) s', line)
         if m:
             wall = (int(m.group(1)), float(m.group(2)), float(m.group(3)))
     if wall:
-        print('wall time {:.0f} s for {} steps to t = {} ({:.2f} s per step)'.format(
-            wall[2], wall[0], wall[1], wall[2] / wall[0]))
+        n_run = wall[0] - first_step
+        print('wall time of this run {:.0f} s for {} steps (from step {}) to t = {} ({:.2f} s '
+              'per step)'.format(wall[2], n_run, first_step, wall[1], wall[2] / max(1, n_run)))
 
 if args.reduced:
     keep = ['time', 'step', 'dp', 'flux_1', 'flux_2', 'divergence_l2', 'max_cfl',
