@@ -43,7 +43,6 @@ namespace
     std::size_t held_A = 0, held_B = 0, held_C = 0;
     double      max_u       = 0.;  // largest displacement at A
     double      difference  = 0.;  // max |u_C - u_A|
-    double      pull_motion = 0.;  // max |u_B - u_A| on the sphere
     double      penetration = -1.; // after accepting the step (fixed set only)
     double      touch       = 0.;
   };
@@ -155,15 +154,13 @@ namespace
             r.contact_z += mu[j] * c;
     }
     VALVEFSI_CHECK(dynamics.solve_step(&pull), "solve B converges");
-    const Eigen::VectorXd u_B = dynamics.displacement();
-    r.held_B                  = dynamics.last_report().multipliers.size();
-    r.held_force_B            = sum(dynamics.last_report().multipliers);
+    r.held_B       = dynamics.last_report().multipliers.size();
+    r.held_force_B = sum(dynamics.last_report().multipliers);
     VALVEFSI_CHECK(dynamics.solve_step(&zero), "solve C converges");
     const Eigen::VectorXd u_C = dynamics.displacement();
     r.held_C                  = dynamics.last_report().multipliers.size();
     r.max_u                   = u_A.cwiseAbs().maxCoeff();
     r.difference              = (u_C - u_A).cwiseAbs().maxCoeff();
-    r.pull_motion = (u_B - u_A).segment(solver.offset(0), n_sphere).cwiseAbs().maxCoeff();
     if (!revise_repeated)
       {
         dynamics.accept_step();

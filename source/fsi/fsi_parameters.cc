@@ -113,8 +113,8 @@ namespace valvefsi
                           "contacts released or added, penalty pairs reassigned), the later "
                           "iterations keep that set, and what penetrates then is corrected at "
                           "the end of the step; revised per iteration: every shell solve "
-                          "revises them, so the coupled map jumps where the set changes (the "
-                          "valve's coupling diverged at its first diastolic contacts with it).");
+                          "revises them, so the coupled map jumps where the set changes and "
+                          "depends on the iterations before.");
         prm.declare_entry("reuse tangent",
                           "false",
                           Bool(),

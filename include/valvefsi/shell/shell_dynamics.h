@@ -32,7 +32,7 @@ namespace valvefsi
       /// Are the coupling's pairs revised (StepCoupling::revise()) in every solve_step() of a
       /// step, or only in the first? A partitioned FSI iteration repeats the solve with new
       /// forces; a contact set that changes between those solves makes the coupled map jump
-      /// (the valve's coupling diverged at its first diastolic contacts). With false the
+      /// and gives it a memory of earlier iterations. With false the
       /// later solves keep the set the first one ended with; what then penetrates is
       /// corrected at the end of the step (StepCoupling::end_step()).
       bool revise_in_repeated_solves = true;
