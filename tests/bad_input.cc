@@ -210,6 +210,18 @@ main()
                 "    set obstacle lower = 0.3, 0.25\n    set obstacle upper = 0.5, 0.5") +
           "end\n");
   check("obstacle off the grid lines", "fluid_obstacle.prm", 2, "not a grid line");
+  write("fluid_box_empty.prm",
+        replace(fluid_scene,
+                "set type = cavity",
+                "set type = cavity\n    set boundary id boxes = 7 : 0.4, 0.4 : 0.6, 0.6") +
+          "end\n");
+  check("boundary id box inside the domain", "fluid_box_empty.prm", 2, "contains no boundary");
+  write("fluid_box_malformed.prm",
+        replace(fluid_scene,
+                "set type = cavity",
+                "set type = cavity\n    set boundary id boxes = 7 : 1, 0.5 ; 1, 1") +
+          "end\n");
+  check("malformed boundary id box", "fluid_box_malformed.prm", 2, "is not 'id : lower corner");
   // shell dynamics scenes
   {
     const std::string dyn =

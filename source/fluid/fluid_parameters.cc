@@ -6,6 +6,7 @@
 #include <valvefsi/fluid/postprocessor.h>
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
 
 #include <algorithm>
 #include <cmath>
@@ -123,6 +124,15 @@ namespace valvefsi
                             "Mesh file for type = file (relative to the "
                             "scene file).");
           prm.declare_entry("initial refinement", "0", Integer(0, 12), "Global refinements.");
+          prm.declare_entry("boundary id boxes",
+                            "",
+                            Anything(),
+                            "Re-number boundary faces of any mesh type: entries 'id : x0, y0[, z0] "
+                            ": x1, y1[, z1]' separated by ';'. Every boundary face whose centre "
+                            "lies in the closed box gets the id; entries are applied in order "
+                            "(a later box overrides an earlier one). E.g. the open top of a "
+                            "side wall: '6 : 1, 0.875, 0 : 1, 1, 1'. A box that catches no face "
+                            "is an error.");
           prm.declare_entry("lower corner",
                             "0, 0, 0",
                             Anything(),
@@ -524,6 +534,33 @@ namespace valvefsi
       m.roi_upper      = corner("region of interest upper");
       m.obstacle_lower = corner("obstacle lower");
       m.obstacle_upper = corner("obstacle upper");
+      for (const auto &entry :
+           dealii::Utilities::split_string_list(prm.get("boundary id boxes"), ';'))
+        {
+          const std::string key   = "fluid/mesh/boundary id boxes";
+          const auto        parts = dealii::Utilities::split_string_list(entry, ':');
+          if (parts.size() != 3)
+            throw InputError(
+              "parameter '" + key + "': entry '" + entry +
+              "' is not 'id : lower corner : upper corner' (entries are separated by ';', "
+              "coordinates by ',')");
+          MeshParameters::BoundaryBox box;
+          const auto                  id = parse_numbers(parts[0], key);
+          if (id.size() != 1 || id[0] < 0 || id[0] != std::floor(id[0]) || id[0] > 254)
+            throw InputError("parameter '" + key + "': entry '" + entry +
+                             "': the id must be one integer in 0..254");
+          box.id    = static_cast<unsigned int>(id[0]);
+          box.lower = parse_numbers(parts[1], key);
+          box.upper = parse_numbers(parts[2], key);
+          if (box.lower.size() != dim || box.upper.size() != dim)
+            throw InputError("parameter '" + key + "': entry '" + entry + "': corners need " +
+                             std::to_string(dim) + " coordinates");
+          for (unsigned int d = 0; d < dim; ++d)
+            if (box.upper[d] < box.lower[d])
+              throw InputError("parameter '" + key + "': entry '" + entry +
+                               "': the upper corner must not be below the lower one");
+          m.boundary_boxes.push_back(box);
+        }
       for (const double s : corner("subdivisions"))
         {
           if (s < 1 || s != std::floor(s))

@@ -317,6 +317,35 @@ namespace valvefsi
         }
       else
         throw InputError("fluid/mesh/type: unknown type '" + m.type + "'");
+      if (!m.boundary_boxes.empty())
+        {
+          // tolerance: a small fraction of the mesh extent, so that faces on a box's side count
+          const auto   bb  = dealii::GridTools::compute_bounding_box(tria);
+          const double tol = 1e-8 * bb.side_length(0);
+          for (const auto &box : m.boundary_boxes)
+            {
+              unsigned int n_faces = 0;
+              for (const auto &cell : tria.active_cell_iterators())
+                for (const auto &face : cell->face_iterators())
+                  if (face->at_boundary())
+                    {
+                      const dealii::Point<dim> c      = face->center();
+                      bool                     inside = true;
+                      for (unsigned int d = 0; d < dim; ++d)
+                        inside = inside && c[d] >= box.lower[d] - tol && c[d] <= box.upper[d] + tol;
+                      if (inside)
+                        {
+                          face->set_boundary_id(box.id);
+                          ++n_faces;
+                        }
+                    }
+              if (n_faces == 0)
+                throw InputError("fluid/mesh/boundary id boxes: the box of id " +
+                                 std::to_string(box.id) +
+                                 " contains no boundary face centre of the coarse mesh");
+              description << ", " << n_faces << " faces to id " << box.id;
+            }
+        }
       description << ", " << m.initial_refinement << " global refinements";
       return description.str();
     }

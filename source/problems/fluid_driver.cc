@@ -93,7 +93,10 @@ namespace valvefsi
               if (immersed)
                 immersed->prepare_mesh(solver);
             }
-          require_columns(parameters.checks, monitor_columns(), "fluid/checks/values");
+          // the extension's columns (e.g. a shell's monitor points) exist once it has been
+          // initialised in run(): checked there
+          if (!this->extension)
+            require_columns(parameters.checks, monitor_columns(), "fluid/checks/values");
         }
 
         void
@@ -193,6 +196,7 @@ namespace valvefsi
           // a restart keeps the rows and frames up to its time and goes on after them
           const double keep_until = restart ? solver.time() + clock.epsilon() : -1e300;
           const auto   columns    = monitor_columns();
+          require_columns(parameters.checks, columns, "fluid/checks/values");
           std::unique_ptr<CsvMonitor> csv;
           if (context.is_root)
             csv = std::make_unique<CsvMonitor>(context.output_directory + "/monitor.csv",

@@ -320,13 +320,16 @@ namespace valvefsi
         for (int c = 0; c < 3; ++c)
           constraints.emplace_back(3 * v + c, g[c]);
 
-      // extrapolated ghosts: those made for at least one unsupported boundary edge and not
-      // prescribed; their stencils are resolved down to vertices that are not extrapolated
+      // extrapolated ghosts: those made for at least one unsupported or symmetry boundary edge
+      // and not prescribed; their stencils are resolved down to vertices that are not
+      // extrapolated. A symmetry edge (penalty on the normal displacement and rotation) leaves
+      // the in-plane components of its ghosts as free as a free edge does.
       if (!settings.extrapolate_free_ghosts || mesh.ghost_stencil.size() != mesh.n_vertices())
         return;
       std::set<int> supported;
       for (const auto &sup : settings.supports)
-        supported.insert(sup.boundary_id);
+        if (sup.kind != ShellSettings::Support::symmetry)
+          supported.insert(sup.boundary_id);
       std::vector<char> extrapolated(mesh.n_vertices(), 0);
       for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
         if (mesh.ghost_vertex[v] && !value_of.count(v))

@@ -34,12 +34,13 @@ namespace valvefsi
         prm.declare_entry("free edge ghosts",
                           "free",
                           Selection("free|extrapolated"),
-                          "Ghost vertices beyond free boundary edges (no support): free "
-                          "unknowns, held only by the stiffness of the boundary elements, or "
-                          "extrapolated from the boundary, u_g = u_a + u_b - u_r as they were "
-                          "placed (Cirak & Ortiz 2001). Extrapolated removes near-singular "
-                          "Newton directions at free edges of soft membranes (the valve). "
-                          "'shell dynamics' only.");
+                          "Ghost vertices beyond free boundary edges (no support) and symmetry "
+                          "edges: free unknowns, held only by the stiffness of the boundary "
+                          "elements, or extrapolated from the boundary, u_g = u_a + u_b - u_r as "
+                          "they were placed (Cirak & Ortiz 2001). Extrapolated removes "
+                          "near-singular Newton directions at the edges of soft membranes (the "
+                          "valve's free edges, the span edges of a membrane strip). 'shell "
+                          "dynamics' and 'fsi' only.");
         prm.declare_entry("kinematics",
                           "nonlinear",
                           Selection("nonlinear|linear"),

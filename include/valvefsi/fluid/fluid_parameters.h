@@ -53,6 +53,14 @@ namespace valvefsi
       unsigned int n_shells           = 2;
       double       skewness           = 2.0;
       double       cylinder_x         = 0.2; // centre; 0.5 with length 2.5 for DFG 3D
+      // boundary faces whose centre lies in [lower, upper] (closed) get a new id, applied in
+      // order after the mesh is made (any type): openings, split walls
+      struct BoundaryBox
+      {
+        unsigned int        id;
+        std::vector<double> lower, upper;
+      };
+      std::vector<BoundaryBox> boundary_boxes;
     };
 
     struct VelocityBoundary
