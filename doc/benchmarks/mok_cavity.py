@@ -12,12 +12,18 @@ step (mean and largest over the whole run, and over the window), the steps that 
 converge, and the wall time (log.txt). A run that stopped before T1 is evaluated up to its last
 row and says so. --plot draws mid_uy(t) of all runs with the band of the references' peaks and
 troughs (python3-matplotlib).
+--energy prints the coupled energy budget per lid period (columns of postprocessor 'energy
+budget' and of the shell): the fluid's kinetic energy change + dissipation - boundary work is
+the work W_f the immersed forcing did on the fluid; the structure's energy change equals the
+work W_s of the fluid's tractions on it. W_f + W_s is the energy the interface coupling makes
+(> 0) or removes (< 0: penalty slip); it is reported against the gross exchanged work
+sum |dW_s| and against the boundary work.
 """
 import argparse
-import csv
 import math
 import os
-import re
+
+from monitor_tools import read_monitor, wall_time
 
 # peak / trough / mean of the midpoint displacement over t = 20 .. 70 s, fixed 0.125 m openings
 # (as collected in the solids4foam verification notes for this case)
@@ -28,24 +34,10 @@ LID_PERIOD = 5.0
 
 
 def read(directory):
-    with open(os.path.join(directory, 'monitor.csv')) as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith('#')))
-    if not rows:
-        raise SystemExit(directory + '/monitor.csv has no rows')
-    if 'mid_uy' not in rows[0]:
+    d = read_monitor(directory)
+    if 'mid_uy' not in d:
         raise SystemExit(directory + '/monitor.csv has no column mid_uy (shell monitor "mid")')
-    return {k: [float(r[k]) if r[k] not in ('', 'nan') else math.nan for r in rows]
-            for k in rows[0]}
-
-
-def wall_time(directory):
-    try:
-        with open(os.path.join(directory, 'log.txt')) as f:
-            text = f.read()
-    except OSError:
-        return None
-    m = re.findall(r'wall time ([0-9.e+]+) s', text)
-    return float(m[-1]) if m else None
+    return d
 
 
 def time_mean(t, w):
@@ -61,7 +53,39 @@ parser.add_argument('runs', nargs='+')
 parser.add_argument('--from', dest='start', type=float, default=20.)
 parser.add_argument('--to', dest='end', type=float, default=70.)
 parser.add_argument('--plot')
+parser.add_argument('--energy', action='store_true')
 args = parser.parse_args()
+
+
+def energy_budget(label, d):
+    need = ['kinetic_energy', 'dissipated_energy', 'boundary_work', 'structure_kinetic_energy',
+            'structure_strain_energy', 'structure_fluid_work']
+    if any(k not in d for k in need):
+        print('    %s: no energy budget columns (fluid/monitors/energy budget = true)' % label)
+        return
+    t = d['time']
+
+    def at(key, time):
+        i = min(range(len(t)), key=lambda j: abs(t[j] - time))
+        return d[key][i], i
+
+    print('    energy per lid period [J per slab]: dE_fluid, dissipated, boundary work, W_f, '
+          'dE_structure, W_s, (W_f + W_s) / sum|dW_s|, (W_f + W_s) / W_boundary')
+    a = args.start
+    while a + LID_PERIOD <= min(args.end, t[-1]) + 1e-9:
+        b = a + LID_PERIOD
+        (ef0, i0), (ef1, i1) = at('kinetic_energy', a), at('kinetic_energy', b)
+        dis = d['dissipated_energy'][i1] - d['dissipated_energy'][i0]
+        wb = d['boundary_work'][i1] - d['boundary_work'][i0]
+        w_f = ef1 - ef0 + dis - wb
+        es = [d['structure_kinetic_energy'][i] + d['structure_strain_energy'][i] for i in (i0, i1)]
+        ws = d['structure_fluid_work'][i1] - d['structure_fluid_work'][i0]
+        gross = sum(abs(d['structure_fluid_work'][i] - d['structure_fluid_work'][i - 1])
+                    for i in range(i0 + 1, i1 + 1))
+        print('    %g-%g: %.3e %.3e %.3e %.3e %.3e %.3e %+.3f %+.4f' %
+              (a, b, ef1 - ef0, dis, wb, w_f, es[1] - es[0], ws, (w_f + ws) / gross,
+               (w_f + ws) / wb))
+        a = b
 
 print('references (t = %g .. %g s):' % (20, 70))
 print('  %-26s %8s %8s %8s' % ('', 'peak', 'trough', 'mean'))
@@ -109,6 +133,8 @@ for item in args.runs:
             periods.append('%g-%g: %.4f/%.4f' % (a, b, max(p), min(p)))
         k += 1
     print('    per period (peak/trough): ' + ', '.join(periods))
+    if args.energy:
+        energy_budget(label, d)
 print('("in": peak, trough, mean inside the spread of the references, y/n)')
 
 if args.plot:

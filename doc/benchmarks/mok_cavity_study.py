@@ -2,22 +2,24 @@
 """Coupling schemes on Mok's cavity against the membrane's density (doc/fsi-benchmarks.md).
 
   mok_cavity_study.py [--end T] [--densities 500,100,...] [--schemes iqn-ils,aitken,...]
-                      [--tolerance TOL] [--ranks N] [--out DIRECTORY]
+                      [--tolerance TOL] [--ranks N] [--out DIRECTORY] [--limit SECONDS]
 
 Runs parameters/fsi/mok_cavity_slab.prm (through a wrapper that includes it) with each coupling
 scheme and membrane density rho_s, mass ratio rho_s h / (rho_f L) = rho_s * 0.002, to t = T
 (default 10 s, two lid periods: the stress test; 70 for the benchmark window), and prints one row
-per run: mass ratio, scheme, status (ok, or the exit code: 3 = a step missed the coupling
-tolerance in 'maximum iterations', or the run blew up), coupling iterations per step (mean,
-largest), the midpoint displacement at the end and the wall time. Schemes: explicit,
-'constant relaxation 0.5' (any omega after the name), aitken, iqn-ils. The runs' directories
-stay under --out (default /tmp/mok_study) for doc/benchmarks/mok_cavity.py.
+per run: mass ratio, scheme, status, coupling iterations per step (mean, largest), the midpoint
+displacement at the end and the wall time. Status: ok; exit 3 (a step missed the coupling
+tolerance in 'maximum iterations', the shell's Newton failed, or the run blew up); cut (stopped
+after --limit wall seconds, default 1800). Schemes: explicit, 'constant relaxation 0.5' (any
+omega after the name), aitken, iqn-ils. The runs' directories stay under --out (default
+/tmp/mok_study) for doc/benchmarks/mok_cavity.py.
 
 Runs build/valvefsi (Release) from the repository root with mpirun; no third-party modules.
 """
 import argparse
 import csv
 import os
+import signal
 import subprocess
 import time
 
@@ -33,6 +35,8 @@ parser.add_argument("--schemes", default="explicit,constant relaxation 0.5,aitke
 parser.add_argument("--tolerance", type=float)
 parser.add_argument("--ranks", type=int, default=2)
 parser.add_argument("--out", default="/tmp/mok_study")
+parser.add_argument("--limit", type=float, default=1800.,
+                    help="wall seconds after which a run is stopped and counted as too slow")
 args = parser.parse_args()
 
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -69,8 +73,14 @@ for density in [float(d) for d in args.densities.split(",")]:
             f.write(wrapper(directory, density, scheme))
         start = time.time()
         with open(os.path.join(directory, "run.log"), "w") as log:
-            rc = subprocess.call(["mpirun", "-np", str(args.ranks), EXE, prm], stdout=log,
-                                 stderr=subprocess.STDOUT, env=env)
+            job = subprocess.Popen(["mpirun", "-np", str(args.ranks), EXE, prm], stdout=log,
+                                   stderr=subprocess.STDOUT, env=env, start_new_session=True)
+            try:
+                rc = job.wait(timeout=args.limit)
+            except subprocess.TimeoutExpired:
+                os.killpg(job.pid, signal.SIGTERM)
+                job.wait()
+                rc = -1
         wall = time.time() - start
         its, last = [], float("nan")
         try:
@@ -81,7 +91,7 @@ for density in [float(d) for d in args.densities.split(",")]:
             t_last = float(rows[-1]["time"])
         except (OSError, KeyError, ValueError, IndexError):
             t_last = 0.
-        status = "ok" if rc == 0 else "exit %d" % rc
+        status = "ok" if rc == 0 else ("cut" if rc == -1 else "exit %d" % rc)
         if rc != 0:
             status += " t=%g" % t_last
         print("%8.3g %-26s %-8s %9.2f %5d %10.4f %8.0f" %

@@ -15,19 +15,8 @@ the frequency of the free vibration from the zero crossings of tip_uz after the 
 --plot writes tip_uy against time (python3-matplotlib).
 """
 import argparse
-import csv
-import math
-import os
-import re
 
-
-def read(directory):
-    with open(os.path.join(directory, 'monitor.csv')) as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith('#')))
-    if not rows:
-        raise SystemExit(directory + '/monitor.csv has no rows')
-    return {k: [float(r[k]) if r[k] not in ('', 'nan') else math.nan for r in rows]
-            for k in rows[0]}
+from monitor_tools import read_monitor as read, wall_time
 
 
 def upward_crossings(t, w, level, start):
@@ -36,16 +25,6 @@ def upward_crossings(t, w, level, start):
         if t[i - 1] >= start and w[i - 1] < level <= w[i]:
             z.append(t[i - 1] + (t[i] - t[i - 1]) * (level - w[i - 1]) / (w[i] - w[i - 1]))
     return z
-
-
-def wall_time(directory):
-    try:
-        with open(os.path.join(directory, 'log.txt')) as f:
-            text = f.read()
-    except OSError:
-        return None
-    m = re.findall(r'wall time ([0-9.e+]+) s', text)
-    return float(m[-1]) if m else None
 
 
 parser = argparse.ArgumentParser()

@@ -51,12 +51,13 @@ namespace valvefsi
           nm.beta  = p.beta;
           nm.gamma = p.gamma;
         }
-      nm.max_iterations                  = p.max_iterations;
-      nm.tolerance                       = p.tolerance;
-      nm.reuse_tangent                   = p.reuse_tangent;
-      settings.warm_start                = p.warm_start;
-      settings.revise_in_repeated_solves = !p.fixed_contact_set;
-      settings.max_cuts                  = 0; // the coupling owns the step
+      nm.max_iterations                   = p.max_iterations;
+      nm.tolerance                        = p.tolerance;
+      nm.reuse_tangent                    = p.reuse_tangent;
+      settings.warm_start                 = p.warm_start;
+      settings.revise_in_repeated_solves  = !p.fixed_contact_set;
+      settings.max_cuts                   = 0; // the coupling owns the step
+      settings.retry_other_initial_states = true;
       dynamics =
         std::make_unique<shell::ShellDynamics>(std::vector<shell::ShellModel *>{model.get()},
                                                std::vector<Eigen::VectorXd>{m},
@@ -319,6 +320,9 @@ namespace valvefsi
         "shell: " + std::to_string(dynamics->solver().n_factorizations()) +
         " factorizations of the effective stiffness" +
         (parameters.reuse_tangent ? " (modified Newton)" : "")};
+      if (const unsigned int n = dynamics->counters().newton_restarts; n > 0)
+        lines.push_back("shell: Newton started again from another initial state " +
+                        std::to_string(n) + " times");
       if (walls)
         {
           std::ostringstream line;

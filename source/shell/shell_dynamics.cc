@@ -142,6 +142,27 @@ namespace valvefsi
       for (unsigned int revision = 0;; ++revision)
         {
           ok = newmark.step(s, h, lambda, forces, report, newton_log, &F_ext, lambda_old, guess);
+          if (!ok && revision == 0 && settings.retry_other_initial_states)
+            {
+              // Newton can diverge from one initial state and converge from another (a soft
+              // membrane whose compressed parts have next to no stiffness): try the Taylor
+              // predictor (if the warm start failed) and then the start of the step
+              std::vector<const Eigen::VectorXd *> others;
+              if (guess)
+                others.push_back(nullptr);
+              others.push_back(&start.u);
+              for (const Eigen::VectorXd *other : others)
+                {
+                  ++step_counters.newton_restarts;
+                  s      = start;
+                  F_ext  = F_old;
+                  report = NewmarkSolver::StepReport();
+                  ok     = newmark
+                         .step(s, h, lambda, forces, report, newton_log, &F_ext, lambda_old, other);
+                  if (ok)
+                    break;
+                }
+            }
           if (ok && coupling)
             coupling->take_multipliers(report.multipliers);
           // the coupling may choose other pairs for the converged state (penalty: a node that

@@ -29,6 +29,10 @@ namespace valvefsi
       /// A repeated solve_step() of the same step starts Newton from the last solution
       /// (instead of the Newmark predictor): a coupling iteration changes the forces little.
       bool warm_start = false;
+      /// When Newton fails in solve_step(), try again from the other initial states (the
+      /// Taylor predictor after a failed warm start, then the start of the step) before giving
+      /// up. For callers that cannot cut the step (max_cuts = 0: a coupling owns it).
+      bool retry_other_initial_states = false;
       /// Are the coupling's pairs revised (StepCoupling::revise()) in every solve_step() of a
       /// step, or only in the first? A partitioned FSI iteration repeats the solve with new
       /// forces; a contact set that changes between those solves makes the coupled map jump
@@ -64,9 +68,10 @@ namespace valvefsi
     /// Counters of the step control since t = 0.
     struct StepCounters
     {
-      unsigned int cuts        = 0; // halvings after a Newton failure
-      unsigned int travel_cuts = 0; // halvings for the travel limit
-      unsigned int revisions   = 0; // solves repeated with revised coupling pairs
+      unsigned int cuts            = 0; // halvings after a Newton failure
+      unsigned int travel_cuts     = 0; // halvings for the travel limit
+      unsigned int revisions       = 0; // solves repeated with revised coupling pairs
+      unsigned int newton_restarts = 0; // Newton tried again from another initial state
     };
 
     /**
