@@ -6,7 +6,6 @@
 #include <valvefsi/fluid/postprocessor.h>
 
 #include <deal.II/base/parameter_handler.h>
-#include <deal.II/base/utilities.h>
 
 #include <algorithm>
 #include <cmath>
@@ -534,11 +533,10 @@ namespace valvefsi
       m.roi_upper      = corner("region of interest upper");
       m.obstacle_lower = corner("obstacle lower");
       m.obstacle_upper = corner("obstacle upper");
-      for (const auto &entry :
-           dealii::Utilities::split_string_list(prm.get("boundary id boxes"), ';'))
+      for (const auto &entry : split(prm.get("boundary id boxes"), ';'))
         {
           const std::string key   = "fluid/mesh/boundary id boxes";
-          const auto        parts = dealii::Utilities::split_string_list(entry, ':');
+          const auto        parts = split(entry, ':');
           if (parts.size() != 3)
             throw InputError(
               "parameter '" + key + "': entry '" + entry +
