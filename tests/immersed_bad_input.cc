@@ -102,6 +102,31 @@ main()
   replace(s, "set type = circle", "set type = sphere");
   expect_error("3D surface in a 2D scene", s);
 
+  // a mechanical leaflet whose hinge lies outside its disk, and one whose outer arm points
+  // towards the axis (angle of the sign opposite to the hinge offset's)
+  const std::string leaflet = "    set type = leaflet\n    set centre = 0.5, 0.5, 0.5\n"
+                              "    set axis = 1, 0, 0\n    set radius = 0.3\n"
+                              "    set hinge offset = 0.2\n    set leaflet angle = 59\n";
+  s                         = scene_3d;
+  replace(s, "    set type = file\n    set file = surface.obj\n", leaflet);
+  replace(s, "set hinge offset = 0.2", "set hinge offset = 0.35");
+  expect_error("leaflet hinge outside the disk", s);
+
+  s = scene_3d;
+  replace(s, "    set type = file\n    set file = surface.obj\n", leaflet);
+  replace(s, "set leaflet angle = 59", "set leaflet angle = -59");
+  expect_error("leaflet outer arm towards the axis", s);
+
+  // a sinus that reaches beyond the end of the pipe
+  s = scene_3d;
+  replace(s, "    set type = file\n    set file = surface.obj\n", leaflet);
+  replace(s,
+          "    set type = hyper rectangle\n    set lower corner = 0, 0, 0\n"
+          "    set upper corner = 1, 1, 1\n",
+          "    set type = pipe\n    set radius = 0.5\n    set length = 1\n"
+          "    set sinus start = 0.8\n    set sinus length = 0.4\n");
+  expect_error("sinus beyond the pipe's end", s);
+
   // three triangles on one edge: not a manifold
   std::ofstream("surface.obj") << "v 0.2 0.5 0.5\nv 0.8 0.5 0.5\nv 0.5 0.8 0.5\nv 0.5 0.2 0.5\n"
                                   "v 0.5 0.5 0.8\nf 1 2 3\nf 1 2 4\nf 1 2 5\n";

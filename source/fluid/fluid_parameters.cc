@@ -173,6 +173,32 @@ namespace valvefsi
           prm.declare_entry("radius", "1", Double(0), "pipe: radius.");
           prm.declare_entry("length", "1", Double(0), "pipe: length along x.");
           prm.declare_entry("axial cells", "4", Integer(1), "pipe: cells along the axis.");
+          prm.declare_entry("sinus start",
+                            "0",
+                            Double(),
+                            "pipe: x where the sinus (a lobed bulge of the wall, the aortic "
+                            "root) begins.");
+          prm.declare_entry("sinus length",
+                            "0",
+                            Double(0),
+                            "pipe: axial length of the sinus (0: a straight pipe). The wall "
+                            "radius is R (1 + bulge sin^2(pi (x - start) / length) g(theta)) "
+                            "with g = c + (1 - c) cos^2(lobes (theta - orientation) / 2).");
+          prm.declare_entry("sinus bulge",
+                            "0.3",
+                            Double(0, 2),
+                            "pipe: largest relative growth of the radius (at a lobe's centre).");
+          prm.declare_entry("sinus commissure fraction",
+                            "0.3",
+                            Double(0, 1),
+                            "pipe: c, the bulge at the commissures (between lobes) as a "
+                            "fraction of that at the lobes' centres.");
+          prm.declare_entry("sinus lobes", "3", Integer(1, 12), "pipe: number of lobes.");
+          prm.declare_entry("sinus orientation",
+                            "0",
+                            Double(),
+                            "pipe: angle [deg] of the first lobe's centre about x, from +y "
+                            "towards +z.");
           prm.declare_entry("shell region width",
                             "0.03",
                             Double(0, 0.05),
@@ -593,10 +619,25 @@ namespace valvefsi
               throw InputError("fluid/mesh (channel with obstacle): 'obstacle upper' must exceed "
                                "'obstacle lower' in every direction");
           }
-      m.stretching         = prm.get_double("stretching");
-      m.radius             = prm.get_double("radius");
-      m.length             = prm.get_double("length");
-      m.axial_cells        = prm.get_integer("axial cells");
+      m.stretching        = prm.get_double("stretching");
+      m.radius            = prm.get_double("radius");
+      m.length            = prm.get_double("length");
+      m.axial_cells       = prm.get_integer("axial cells");
+      m.sinus_start       = prm.get_double("sinus start");
+      m.sinus_length      = prm.get_double("sinus length");
+      m.sinus_bulge       = prm.get_double("sinus bulge");
+      m.sinus_commissure  = prm.get_double("sinus commissure fraction");
+      m.sinus_lobes       = prm.get_integer("sinus lobes");
+      m.sinus_orientation = prm.get_double("sinus orientation");
+      if (m.type == "pipe" && m.sinus_length > 0 &&
+          (m.sinus_start < 0 || m.sinus_start + m.sinus_length > m.length))
+        {
+          std::ostringstream o;
+          o << "fluid/mesh (pipe): the sinus [" << m.sinus_start << ", "
+            << m.sinus_start + m.sinus_length << "] must lie inside the pipe [0, " << m.length
+            << "]";
+          throw InputError(o.str());
+        }
       m.shell_region_width = prm.get_double("shell region width");
       m.n_shells           = prm.get_integer("number of shells");
       m.skewness           = prm.get_double("skewness");

@@ -22,6 +22,56 @@ namespace valvefsi
   {
     namespace
     {
+      /// The wall of a pipe along x with a lobed sinus: chart coordinates (x, theta, rho) with
+      /// the physical radius r = rho f(x, theta), f = 1 + bulge sin^2(pi xi) g(theta) on the
+      /// sinus (xi = (x - start) / length in [0, 1]) and 1 elsewhere. rho = R on the wall, so
+      /// new wall points found by averaging in the chart lie on the bulged wall.
+      class SinusPipeManifold : public dealii::ChartManifold<3, 3, 3>
+      {
+      public:
+        explicit SinusPipeManifold(const MeshParameters &m)
+          : dealii::ChartManifold<3, 3, 3>(dealii::Tensor<1, 3>({0., 2 * M_PI, 0.}))
+          , m(m)
+        {}
+
+        std::unique_ptr<dealii::Manifold<3, 3>>
+        clone() const override
+        {
+          return std::make_unique<SinusPipeManifold>(m);
+        }
+
+        double
+        factor(const double x, const double theta) const
+        {
+          const double xi = (x - m.sinus_start) / m.sinus_length;
+          if (xi <= 0 || xi >= 1)
+            return 1;
+          const double c =
+            std::cos(0.5 * m.sinus_lobes * (theta - m.sinus_orientation * M_PI / 180));
+          const double g = m.sinus_commissure + (1 - m.sinus_commissure) * c * c;
+          const double s = std::sin(M_PI * xi);
+          return 1 + m.sinus_bulge * s * s * g;
+        }
+
+        dealii::Point<3>
+        pull_back(const dealii::Point<3> &p) const override
+        {
+          const double theta = std::atan2(p[2], p[1]);
+          const double r     = std::sqrt(p[1] * p[1] + p[2] * p[2]);
+          return {p[0], theta, r / factor(p[0], theta)};
+        }
+
+        dealii::Point<3>
+        push_forward(const dealii::Point<3> &chart) const override
+        {
+          const double r = chart[2] * factor(chart[0], chart[1]);
+          return {chart[0], r * std::cos(chart[1]), r * std::sin(chart[1])};
+        }
+
+      private:
+        const MeshParameters m;
+      };
+
       /// One coordinate of the tank map: uniform (slope 1) on the region of interest, tanh
       /// stretched outside with matching slope, so that spacing varies smoothly.
       struct StretchedAxis
@@ -303,11 +353,36 @@ namespace valvefsi
                 for (const auto &face : cell->face_iterators())
                   if (face->at_boundary() && face->boundary_id() == 0)
                     face->set_all_manifold_ids(0);
-              tria.set_manifold(0, dealii::CylindricalManifold<dim>(0));
+              if (m.sinus_length > 0)
+                {
+                  // bulge the coarse vertices radially, then let the wall manifold place the
+                  // new ones; the interior follows by transfinite interpolation
+                  const SinusPipeManifold wall(m);
+                  dealii::GridTools::transform(
+                    [&](const dealii::Point<dim> &p) {
+                      dealii::Point<dim> q = p;
+                      if (p[1] * p[1] + p[2] * p[2] > 0)
+                        {
+                          const double f = wall.factor(p[0], std::atan2(p[2], p[1]));
+                          q[1] *= f;
+                          q[2] *= f;
+                        }
+                      return q;
+                    },
+                    tria);
+                  tria.set_manifold(0, wall);
+                }
+              else
+                tria.set_manifold(0, dealii::CylindricalManifold<dim>(0));
               dealii::TransfiniteInterpolationManifold<dim> transfinite;
               transfinite.initialize(tria);
               tria.set_manifold(1, transfinite);
               description << "pipe (radius " << m.radius << ", length " << m.length << ")";
+              if (m.sinus_length > 0)
+                description << " with a " << m.sinus_lobes << "-lobed sinus at x = ["
+                            << m.sinus_start << ", " << m.sinus_start + m.sinus_length
+                            << "], bulge " << m.sinus_bulge << ", first lobe at "
+                            << m.sinus_orientation << " deg";
             }
         }
       else if (m.type == "file")

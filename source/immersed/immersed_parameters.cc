@@ -9,9 +9,11 @@
 #include <valvefsi/shell/shell_scene.h>
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/tensor.h>
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 namespace valvefsi
 {
@@ -75,15 +77,16 @@ namespace valvefsi
         for (unsigned int i = 1; i <= max_surfaces; ++i)
           {
             prm.enter_subsection("surface " + std::to_string(i));
-            prm.declare_entry("type",
-                              "none",
-                              Selection(
-                                "none|circle|line|polyline|sphere|disk|cylinder|valve|file|shell"),
-                              "2D: circle, line (open segment), polyline; 3D: sphere, disk "
-                              "(zero thickness), cylinder (open tube, zero thickness), valve "
-                              "(the shell module's three-leaflet generator, axis z), file "
-                              "(STL, OBJ, gmsh .msh or VTK triangles), shell (the limit surface "
-                              "of a shell body of the scene, moved by problem fsi).");
+            prm.declare_entry(
+              "type",
+              "none",
+              Selection("none|circle|line|polyline|sphere|disk|cylinder|valve|leaflet|file|shell"),
+              "2D: circle, line (open segment), polyline; 3D: sphere, disk "
+              "(zero thickness), cylinder (open tube, zero thickness), valve "
+              "(the shell module's three-leaflet generator, axis z), leaflet "
+              "(a flat leaflet of a bileaflet mechanical valve), file "
+              "(STL, OBJ, gmsh .msh or VTK triangles), shell (the limit surface "
+              "of a shell body of the scene, moved by problem fsi).");
             prm.declare_entry("shell body",
                               "shell",
                               Selection("shell|shell 2|shell 3"),
@@ -153,6 +156,31 @@ namespace valvefsi
                               "valve: band below the free edge, / H (0: none).");
             prm.declare_entry("intervals across", "20", Integer(2), "valve: per leaflet.");
             prm.declare_entry("intervals along", "12", Integer(2), "valve: per leaflet.");
+            prm.declare_entry("hinge direction",
+                              "0, 0, 1",
+                              Anything(),
+                              "leaflet: direction e of the hinge line, normal to the axis; "
+                              "n = e x axis points from the centre to the hinge side.");
+            prm.declare_entry("hinge offset",
+                              "0",
+                              Double(),
+                              "leaflet: signed distance of the hinge line from the centre "
+                              "along n (its sign picks the half of the orifice).");
+            prm.declare_entry("leaflet angle",
+                              "59",
+                              Double(-180, 180),
+                              "leaflet: angle [deg] of the plate's outer arm (from the hinge "
+                              "line towards the wall) against the axis, signed about e, of "
+                              "the hinge offset's sign: 59 with offset > 0 is a leaflet closed "
+                              "at 59 deg from the stream whose outer edge lies downstream of "
+                              "the hinge. The outline is the orifice's part beyond the tip "
+                              "gap projected along the axis onto this plane: give the closed "
+                              "angle, and the same initial angle to the rigid body.");
+            prm.declare_entry("tip gap",
+                              "0",
+                              Double(0),
+                              "leaflet: distance of the inner (free) edge's projection from "
+                              "the centre plane.");
             prm.enter_subsection("motion");
             prm.declare_entry("translation",
                               "",
@@ -254,7 +282,7 @@ namespace valvefsi
           s.refinements = prm.get_integer("refinements");
           s.scale       = prm.get_double("scale");
           if ((s.type == "circle" || s.type == "sphere" || s.type == "disk" ||
-               s.type == "cylinder" || s.type == "valve") &&
+               s.type == "cylinder" || s.type == "valve" || s.type == "leaflet") &&
               !(s.radius > 0))
             throw InputError(key + "radius must be > 0");
           if (s.type == "line" && s.points.size() != 2)
@@ -277,6 +305,41 @@ namespace valvefsi
           s.coaptation_height = prm.get_double("coaptation height");
           s.n_across          = prm.get_integer("intervals across");
           s.n_along           = prm.get_integer("intervals along");
+          if (s.type == "leaflet")
+            {
+              s.hinge_direction = point_of(prm.get("hinge direction"), key + "hinge direction", 3);
+              s.hinge_offset    = prm.get_double("hinge offset");
+              s.leaflet_angle   = prm.get_double("leaflet angle");
+              s.tip_gap         = prm.get_double("tip gap");
+              using dealii::Tensor;
+              const auto num = [](const double x) {
+                std::ostringstream o;
+                o << x;
+                return o.str();
+              };
+              const Tensor<1, 3> a({s.axis[0], s.axis[1], s.axis[2]});
+              Tensor<1, 3> e({s.hinge_direction[0], s.hinge_direction[1], s.hinge_direction[2]});
+              e -= (e * a) * a;
+              if (!(e.norm() > 1e-8))
+                throw InputError(key + "hinge direction must not be parallel to the axis");
+              e /= e.norm();
+              s.hinge_direction = {e[0], e[1], e[2]};
+              if (!(std::abs(s.hinge_offset) < s.radius))
+                throw InputError(key + "hinge offset: |" + num(s.hinge_offset) +
+                                 "| must be below the radius " + num(s.radius));
+              if (!(s.tip_gap < std::abs(s.hinge_offset)))
+                throw InputError(key + "tip gap: " + num(s.tip_gap) +
+                                 " must be below |hinge offset| (the free edge lies between "
+                                 "the centre plane and the hinge)");
+              const double sine = std::sin(s.leaflet_angle * M_PI / 180);
+              if (!(s.hinge_offset * sine > 0) || std::abs(sine) < std::sin(10 * M_PI / 180))
+                throw InputError(key + "leaflet angle: " + num(s.leaflet_angle) +
+                                 " deg: the outer arm must point away from the axis (sign of "
+                                 "the hinge offset, " +
+                                 num(s.hinge_offset) +
+                                 ") and make at least 10 deg with it (the outline is a "
+                                 "projection along the axis)");
+            }
 
           prm.enter_subsection("motion");
           const std::string constants = prm.get("constants");

@@ -210,6 +210,51 @@ namespace valvefsi
         return g;
       }
 
+      /// A flat leaflet of a bileaflet mechanical valve. In the orifice's cross-section
+      /// (coordinates s along the hinge direction e, eta along n = e x axis from the centre) the
+      /// leaflet covers the part tip gap <= sigma eta <= sqrt(R^2 - s^2), |s| <= w of the disk
+      /// of radius R on the hinge's side sigma, w = sqrt(R^2 - offset^2) the half chord at the
+      /// hinge line (so that no point turns out of the disk's cylinder as the leaflet rotates).
+      /// The region is lifted along the axis onto the plane through the hinge line (centre +
+      /// offset n, direction e) whose outer arm makes the leaflet angle with the axis: a point
+      /// (s, eta) goes to centre + offset n + s e + q d with d = cos(angle) axis +
+      /// sin(angle) n and q = (eta - offset) / sin(angle). Columns of constant s (intervals
+      /// across) with rows at constant fractions of their height (intervals along).
+      SurfaceGeometry<3>
+      make_leaflet(const SurfaceParameters &p)
+      {
+        const Point<3>     c = to_point<3>(p.centre);
+        const Tensor<1, 3> a({p.axis[0], p.axis[1], p.axis[2]});
+        const Tensor<1, 3> e({p.hinge_direction[0], p.hinge_direction[1], p.hinge_direction[2]});
+        const Tensor<1, 3> n     = cross_product_3d(e, a);
+        const double       angle = p.leaflet_angle * M_PI / 180;
+        const Tensor<1, 3> d     = std::cos(angle) * a + std::sin(angle) * n;
+        const double       R = p.radius, y_h = p.hinge_offset, sigma = y_h > 0 ? 1. : -1.;
+        const double       w = std::sqrt(R * R - y_h * y_h);
+        const unsigned int m = p.n_across, rows = p.n_along;
+        SurfaceGeometry<3> g;
+        for (unsigned int i = 0; i <= m; ++i)
+          {
+            const double s      = -w + 2 * w * double(i) / m;
+            const double height = std::sqrt(std::max(R * R - s * s, 0.)) - p.tip_gap;
+            for (unsigned int j = 0; j <= rows; ++j)
+              {
+                const double eta = sigma * (p.tip_gap + height * double(j) / rows);
+                const double q   = (eta - y_h) / std::sin(angle);
+                g.vertices.push_back(c + y_h * n + s * e + q * d);
+              }
+          }
+        for (unsigned int i = 0; i < m; ++i)
+          for (unsigned int j = 0; j < rows; ++j)
+            {
+              const unsigned int v = i * (rows + 1) + j, r = v + rows + 1;
+              g.elements.push_back({{v, r, r + 1}});
+              g.elements.push_back({{v, r + 1, v + 1}});
+            }
+        g.closed = false;
+        return g;
+      }
+
       SurfaceGeometry<3>
       make_surface(const SurfaceParameters &p, const double spacing)
       {
@@ -274,6 +319,8 @@ namespace valvefsi
                                    1,
                                    p.limit_surface);
           }
+        if (p.type == "leaflet")
+          return make_leaflet(p);
         if (p.type == "file")
           {
             shell::SurfaceMesh mesh = shell::read_surface_mesh(p.file);

@@ -48,6 +48,12 @@ namespace valvefsi
       // pipe (3D): radius, length along x, cells along the axis
       double       radius = 1, length = 1;
       unsigned int axial_cells = 4;
+      // pipe: a sinus (aortic root) over [sinus start, sinus start + sinus length] in x, the
+      // wall at radius R (1 + bulge sin^2(pi xi) g(theta)), g = kappa + (1 - kappa)
+      // cos^2(lobes (theta - theta0) / 2), theta from +y towards +z (sinus length 0: none)
+      double       sinus_start = 0, sinus_length = 0, sinus_bulge = 0.3, sinus_commissure = 0.3;
+      double       sinus_orientation = 0; // theta0 [deg]: the centre of the first lobe
+      unsigned int sinus_lobes       = 3;
       // channel with cylinder
       double       shell_region_width = 0.03;
       unsigned int n_shells           = 2;

@@ -45,7 +45,7 @@ namespace valvefsi
     {
       std::string name;
       std::string type =
-        "none"; // circle | line | polyline | sphere | disk | cylinder | valve | file
+        "none"; // circle | line | polyline | sphere | disk | cylinder | valve | leaflet | file
       std::vector<double>              centre;
       double                           radius = 0.05, length = 1;
       std::vector<double>              axis;   // disk normal, cylinder axis (3D)
@@ -60,6 +60,13 @@ namespace valvefsi
       double       valve_height    = 10.9e-3;
       double       free_edge_reach = 0.6, commissure_gap = 1.5, coaptation_height = 0;
       unsigned int n_across = 20, n_along = 12;
+      // leaflet (a rigid mechanical-valve leaflet, flat): the part |eta| >= tip gap, |s| <= the
+      // half chord at the hinge line, on the hinge's side, of the disk of this radius about
+      // centre normal to axis, lifted onto the plane through the hinge line (centre + hinge
+      // offset n, direction hinge direction e, n = e x axis) whose outer arm makes leaflet
+      // angle (signed, about e) with the axis
+      std::vector<double> hinge_direction;
+      double              hinge_offset = 0, leaflet_angle = 0, tip_gap = 0;
       // two points: column dp_<name> = difference of the one-sided pressures on the normal side
       // at the surface points nearest to them (the DFG dp of an immersed cylinder)
       std::vector<std::vector<double>> pressure_probes;
