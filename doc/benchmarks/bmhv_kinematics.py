@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Leaflet kinematics of a bileaflet mechanical valve run (parameters/fsi/bmhv_sinus_coarse.prm).
 
-usage: bmhv_kinematics.py RUN_DIR [RUN_DIR ...] [--period 0.85] [--open -5,5] [--closed -59,59]
+usage: bmhv_kinematics.py RUN_DIR [RUN_DIR ...] [--period 0.85] [--open 5,-5] [--closed 59,-59]
                           [--margin 1] [--plot FILE.png]
 
 For every run directory (its monitor.csv with angle_upper and angle_lower) and every cycle
 (t in [k T, (k + 1) T)), per leaflet:
-  - opening start: the first time the angle is more than `margin` deg off the closed stop;
+  - angle at the cycle's start (deg from the stream);
+  - opening start: the first time the angle is more than `margin` deg more open than then;
   - fully open: the first time it is within `margin` deg of the open stop ('-' if never),
     and the most open angle of the cycle (deg from the stream);
   - closing start: the last time it is within 5 deg of its most open angle before it closes;
@@ -35,7 +36,10 @@ def leaflet_cycle(t, a, t0, period, closed, opened, margin):
     dist_closed = [abs(x - closed) for x in ang]
     dist_open = [abs(x - opened) for x in ang]
     r = {}
-    i0 = next((i for i, d in enumerate(dist_closed) if d > margin), None)
+    # opening: more than margin deg more open than at the cycle's start (a leaflet that lifted
+    # off its closed stop in diastole starts the cycle a little open)
+    i0 = next((i for i, d in enumerate(dist_closed) if d > dist_closed[0] + margin), None)
+    r['start_angle'] = abs(ang[0])
     r['open_start'] = ts[i0] if i0 is not None else math.nan
     i1 = next((i for i, d in enumerate(dist_open) if d <= margin), None)
     r['fully_open'] = ts[i1] if i1 is not None else math.nan
@@ -72,8 +76,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('runs', nargs='+')
     ap.add_argument('--period', type=float, default=0.85)
-    ap.add_argument('--open', default='-5,5', help='open stops of upper, lower [deg]')
-    ap.add_argument('--closed', default='-59,59', help='closed stops of upper, lower [deg]')
+    ap.add_argument('--open', default='5,-5', help='open stops of upper, lower [deg]')
+    ap.add_argument('--closed', default='59,-59', help='closed stops of upper, lower [deg]')
     ap.add_argument('--margin', type=float, default=1.0)
     ap.add_argument('--plot')
     args = ap.parse_args()
@@ -86,9 +90,9 @@ def main():
         n_cycles = int(math.floor(t[-1] / args.period + 1e-9))
         print('## %s: t = 0 - %.4f s, %d complete cycle(s)' % (run, t[-1], n_cycles))
         print()
-        print('| cycle | leaflet | opening starts | fully open | most open [deg] | closing starts '
-              '| fully closed | rebounds |')
-        print('|---|---|---|---|---|---|---|---|')
+        print('| cycle | leaflet | angle at start [deg] | opening starts | fully open '
+              '| most open [deg] | closing starts | fully closed | rebounds |')
+        print('|---|---|---|---|---|---|---|---|---|')
         summary = {}
         for k in range(max(n_cycles, 1)):
             for j, name in enumerate(('upper', 'lower')):
@@ -97,8 +101,8 @@ def main():
                 if r is None:
                     continue
                 summary.setdefault(name, []).append(r)
-                print('| %d | %s | %s | %s | %.1f (at %s) | %s | %s | %d |' % (
-                    k + 1, name, fmt(r['open_start']), fmt(r['fully_open']), r['most_open'],
+                print('| %d | %s | %.1f | %s | %s | %.1f (at %s) | %s | %s | %d |' % (
+                    k + 1, name, r['start_angle'], fmt(r['open_start']), fmt(r['fully_open']), r['most_open'],
                     fmt(r['most_open_at']), fmt(r['close_start']), fmt(r['fully_closed']),
                     r['rebounds']))
         print()

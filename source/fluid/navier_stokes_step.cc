@@ -15,7 +15,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <set>
+#include <sstream>
 
 namespace valvefsi
 {
@@ -341,11 +343,14 @@ namespace valvefsi
         }
       catch (const std::exception &e)
         {
-          throw SolverError("momentum step " + std::to_string(step + 1) +
-                            " (t = " + std::to_string(t_new) + "): GMRES did not converge in " +
-                            std::to_string(control.last_step()) + " iterations (residual " +
-                            std::to_string(control.last_value()) +
-                            "); reduce the time step or try another preconditioner");
+          std::ostringstream what;
+          what << "momentum step " << step + 1 << " (t = " << t_new
+               << "): GMRES did not converge in " << control.last_step() << " iterations (residual "
+               << std::scientific << std::setprecision(3) << control.last_value() << ", target "
+               << control.tolerance() << " = " << parameters.solver.momentum_tolerance
+               << " x |rhs|); reduce the time step, raise fluid/linear solvers/momentum "
+                  "tolerance or try another momentum preconditioner";
+          throw SolverError(what.str());
         }
       stats.momentum_iterations = control.last_step();
       stats.momentum_residual   = control.last_value();

@@ -118,6 +118,20 @@ namespace valvefsi
         Eigen::VectorXd result = x_tilde;
         for (std::size_t j = 0; j < m; ++j)
           result += c[j] * kept[j]->dx;
+        // stagnation: the model proposes (almost) the input of this iteration again while the
+        // residual is not small; the next pair would be zero and filtered out, so the same
+        // input would come back forever. Seen when a rigid body sits on its stop and the
+        // reused columns of past steps describe its free motion. Drop the history and take a
+        // relaxation step.
+        if ((result - x).norm() <= 1e-8 * r.norm())
+          {
+            current.clear();
+            past.clear();
+            r_old.resize(0);
+            xt_old.resize(0);
+            omega = omega_0;
+            return x + omega_0 * r;
+          }
         omega = 1;
         return result;
       }
