@@ -31,26 +31,30 @@ namespace valvefsi
       public:
         explicit SinusPipeManifold(const MeshParameters &m)
           : dealii::ChartManifold<3, 3, 3>(dealii::Tensor<1, 3>({0., 2 * M_PI, 0.}))
-          , m(m)
+          , start(m.sinus_start)
+          , length(m.sinus_length)
+          , bulge(m.sinus_bulge)
+          , commissure(m.sinus_commissure)
+          , half_lobes(0.5 * m.sinus_lobes)
+          , theta0(m.sinus_orientation * M_PI / 180)
         {}
 
         std::unique_ptr<dealii::Manifold<3, 3>>
         clone() const override
         {
-          return std::make_unique<SinusPipeManifold>(m);
+          return std::make_unique<SinusPipeManifold>(*this);
         }
 
         double
         factor(const double x, const double theta) const
         {
-          const double xi = (x - m.sinus_start) / m.sinus_length;
+          const double xi = (x - start) / length;
           if (xi <= 0 || xi >= 1)
             return 1;
-          const double c =
-            std::cos(0.5 * m.sinus_lobes * (theta - m.sinus_orientation * M_PI / 180));
-          const double g = m.sinus_commissure + (1 - m.sinus_commissure) * c * c;
+          const double c = std::cos(half_lobes * (theta - theta0));
+          const double g = commissure + (1 - commissure) * c * c;
           const double s = std::sin(M_PI * xi);
-          return 1 + m.sinus_bulge * s * s * g;
+          return 1 + bulge * s * s * g;
         }
 
         dealii::Point<3>
@@ -69,7 +73,7 @@ namespace valvefsi
         }
 
       private:
-        const MeshParameters m;
+        double start, length, bulge, commissure, half_lobes, theta0;
       };
 
       /// One coordinate of the tank map: uniform (slope 1) on the region of interest, tanh

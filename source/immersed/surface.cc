@@ -227,8 +227,8 @@ namespace valvefsi
         const Tensor<1, 3> a({p.axis[0], p.axis[1], p.axis[2]});
         const Tensor<1, 3> e({p.hinge_direction[0], p.hinge_direction[1], p.hinge_direction[2]});
         const Tensor<1, 3> n     = cross_product_3d(e, a);
-        const double       angle = p.leaflet_angle * M_PI / 180;
-        const Tensor<1, 3> d     = std::cos(angle) * a + std::sin(angle) * n;
+        const double       angle = p.leaflet_angle * M_PI / 180, sine = std::sin(angle);
+        const Tensor<1, 3> d = std::cos(angle) * a + sine * n;
         const double       R = p.radius, y_h = p.hinge_offset, sigma = y_h > 0 ? 1. : -1.;
         const double       w = std::sqrt(R * R - y_h * y_h);
         const unsigned int m = p.n_across, rows = p.n_along;
@@ -240,7 +240,7 @@ namespace valvefsi
             for (unsigned int j = 0; j <= rows; ++j)
               {
                 const double eta = sigma * (p.tip_gap + height * double(j) / rows);
-                const double q   = (eta - y_h) / std::sin(angle);
+                const double q   = (eta - y_h) / sine;
                 g.vertices.push_back(c + y_h * n + s * e + q * d);
               }
           }
