@@ -26,6 +26,7 @@ namespace valvefsi
       using dealii::Patterns::Selection;
 
       constexpr unsigned int n_velocity_boundaries = 4;
+      constexpr unsigned int n_pressure_boundaries = 2;
 
       std::vector<unsigned int>
       ids_of(const std::string &text, const std::string &key)
@@ -324,39 +325,63 @@ namespace valvefsi
                             Anything(),
                             "Boundary ids with the do-nothing outflow condition nu du/dn - p n = "
                             "0 (the pressure increment is set to zero there).");
-          prm.declare_entry("backflow stabilization",
-                            "1",
-                            Double(0, 10),
-                            "beta of the outflow stabilization beta |min(u.n, 0)| u on the "
-                            "traction-free boundaries (Moghadam et al., Comput. Mech. 48, 2011): "
-                            "it removes the energy that inflow through a traction-free boundary "
-                            "brings in (beta >= 1/2 with the skew-symmetric convection); zero "
-                            "where the flow leaves; 0 switches it off.");
+          prm.declare_entry(
+            "backflow stabilization",
+            "1",
+            Double(0, 10),
+            "beta of the outflow stabilization beta |min(u.n, 0)| u on the "
+            "traction-free and pressure boundaries (Moghadam et al., Comput. Mech. 48, 2011): "
+            "it removes the energy that inflow through a traction-free boundary "
+            "brings in (beta >= 1/2 with the skew-symmetric convection); zero "
+            "where the flow leaves; 0 switches it off.");
           prm.declare_entry("periodic",
                             "",
                             Anything(),
                             "'id1 : id2 : direction ; ...' periodic pairs (direction x, y or z); "
                             "faces with id1 are mapped onto faces with id2 by a translation.");
+          // the function, its constants and an optional waveform that scales it
+          const auto declare_boundary_function = [&prm](const std::string &ids_doc,
+                                                        const std::string &function_doc) {
+            prm.declare_entry("boundary ids", "", Anything(), ids_doc);
+            prm.declare_entry("function", "", Anything(), function_doc);
+            prm.declare_entry("constants", "", Anything(), "Constants 'a=1, b=2'.");
+            prm.declare_entry("waveform file",
+                              "",
+                              Anything(),
+                              "Optional CSV file (header row, then time, value, ...): the "
+                              "function is multiplied by the value interpolated linearly at t.");
+            prm.declare_entry("waveform column", "1", Integer(1), "Column of the value.");
+            prm.declare_entry("waveform periodic",
+                              "true",
+                              Bool(),
+                              "Repeat the waveform with the period of its time span.");
+          };
           for (unsigned int i = 1; i <= n_velocity_boundaries; ++i)
             {
               prm.enter_subsection("velocity " + std::to_string(i));
-              prm.declare_entry("boundary ids", "", Anything(), "Boundary ids with this velocity.");
-              prm.declare_entry("function",
-                                "",
-                                Anything(),
-                                "u(x, t): dim components separated by ';' (muParser, variables x, "
-                                "y, z, t).");
-              prm.declare_entry("constants", "", Anything(), "Constants 'a=1, b=2'.");
-              prm.declare_entry("waveform file",
-                                "",
-                                Anything(),
-                                "Optional CSV file (header row, then time, value, ...): the "
-                                "function is multiplied by the value interpolated linearly at t.");
-              prm.declare_entry("waveform column", "1", Integer(1), "Column of the value.");
-              prm.declare_entry("waveform periodic",
+              declare_boundary_function("Boundary ids with this velocity.",
+                                        "u(x, t): dim components separated by ';' (muParser, "
+                                        "variables x, y, z, t).");
+              prm.leave_subsection();
+            }
+          for (unsigned int i = 1; i <= n_pressure_boundaries; ++i)
+            {
+              prm.enter_subsection("pressure " + std::to_string(i));
+              declare_boundary_function(
+                "Open boundary ids with this pressure: the traction (mu grad u - p I) n = -P n "
+                "(the do-nothing condition with a given pressure), and p = P there. Inflow and "
+                "outflow are both possible; the flux follows from the pressure difference. The "
+                "backflow stabilization acts where the flow enters.",
+                "P(x, t) [Pa] (physical pressure, divided by the density inside the solver; "
+                "muParser, variables x, y, z, t).");
+              prm.declare_entry("backflow stabilization",
                                 "true",
                                 Bool(),
-                                "Repeat the waveform with the period of its time span.");
+                                "Apply 'backflow stabilization' (beta) where the flow enters "
+                                "through this boundary. It removes the kinetic energy that "
+                                "inflow brings in, and with it a pressure of beta rho (u.n)^2: "
+                                "keep it on boundaries where reverse flow is incidental, switch it "
+                                "off on an inlet whose static pressure is given.");
               prm.leave_subsection();
             }
           prm.leave_subsection();
@@ -732,33 +757,39 @@ namespace valvefsi
                              (dim == 3 ? ", z" : ""));
           b.periodic.push_back({{a[0], c[0], d}});
         }
+      // one 'velocity i' or 'pressure i' subsection
+      const auto parse_boundary_function = [&](const std::string &name, const unsigned int i) {
+        const std::string path = bc + name + " " + std::to_string(i);
+        prm.enter_subsection(name + " " + std::to_string(i));
+        BoundaryFunction v;
+        v.ids               = ids_of(prm.get("boundary ids"), path + "/boundary ids");
+        v.function          = expression(prm, "function", "constants", path);
+        v.waveform_file     = prm.get("waveform file");
+        v.waveform_column   = prm.get_integer("waveform column");
+        v.waveform_periodic = prm.get_bool("waveform periodic");
+        if (name == "pressure")
+          v.backflow_stabilization = prm.get_bool("backflow stabilization");
+        prm.leave_subsection();
+        if (v.ids.empty())
+          {
+            if (!v.function.empty())
+              throw InputError("parameter '" + path +
+                               "/function' is set but 'boundary ids' "
+                               "is empty");
+            return false;
+          }
+        if (v.function.empty())
+          throw InputError("parameter '" + path + "/function': the boundary ids of this " +
+                           "subsection need a " + name + " function");
+        if (!v.waveform_file.empty())
+          v.waveform_file = scene_file(v.waveform_file);
+        (name == "velocity" ? b.velocity : b.pressure).push_back(v);
+        return true;
+      };
       for (unsigned int i = 1; i <= n_velocity_boundaries; ++i)
-        {
-          const std::string path = bc + "velocity " + std::to_string(i);
-          prm.enter_subsection("velocity " + std::to_string(i));
-          VelocityBoundary v;
-          v.ids               = ids_of(prm.get("boundary ids"), path + "/boundary ids");
-          v.function          = expression(prm, "function", "constants", path);
-          v.waveform_file     = prm.get("waveform file");
-          v.waveform_column   = prm.get_integer("waveform column");
-          v.waveform_periodic = prm.get_bool("waveform periodic");
-          prm.leave_subsection();
-          if (v.ids.empty())
-            {
-              if (!v.function.empty())
-                throw InputError("parameter '" + path +
-                                 "/function' is set but 'boundary ids' "
-                                 "is empty");
-              continue;
-            }
-          if (v.function.empty())
-            throw InputError("parameter '" + path +
-                             "/function': the boundary ids of this "
-                             "subsection need a velocity function");
-          if (!v.waveform_file.empty())
-            v.waveform_file = scene_file(v.waveform_file);
-          b.velocity.push_back(v);
-        }
+        parse_boundary_function("velocity", i);
+      for (unsigned int i = 1; i <= n_pressure_boundaries; ++i)
+        parse_boundary_function("pressure", i);
       prm.leave_subsection();
       // every id at most once
       {
@@ -777,6 +808,9 @@ namespace valvefsi
         for (const auto &v : b.velocity)
           for (auto id : v.ids)
             all.emplace_back(id, "velocity");
+        for (const auto &v : b.pressure)
+          for (auto id : v.ids)
+            all.emplace_back(id, "pressure");
         for (std::size_t i = 0; i < all.size(); ++i)
           for (std::size_t j = i + 1; j < all.size(); ++j)
             if (all[i].first == all[j].first)

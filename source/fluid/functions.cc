@@ -162,9 +162,9 @@ namespace valvefsi
 
     template <int dim>
     std::unique_ptr<dealii::Function<dim>>
-    make_boundary_velocity(const VelocityBoundary &b)
+    make_boundary_function(const BoundaryFunction &b, const unsigned int n_components)
     {
-      auto f = make_function<dim>(b.function, dim);
+      auto f = make_function<dim>(b.function, n_components);
       if (b.waveform_file.empty())
         return f;
       return std::make_unique<ScaledByWaveform<dim>>(std::move(f),
@@ -182,8 +182,8 @@ namespace valvefsi
     template std::unique_ptr<dealii::Function<3>>
     make_womersley_solution<3>(double, double, double, double);
     template std::unique_ptr<dealii::Function<2>>
-    make_boundary_velocity<2>(const VelocityBoundary &);
+    make_boundary_function<2>(const BoundaryFunction &, unsigned int);
     template std::unique_ptr<dealii::Function<3>>
-    make_boundary_velocity<3>(const VelocityBoundary &);
+    make_boundary_function<3>(const BoundaryFunction &, unsigned int);
   } // namespace fluid
 } // namespace valvefsi

@@ -13,6 +13,7 @@
 #include <valvefsi/fluid/navier_stokes.h>
 #include <valvefsi/fluid/point_evaluation.h>
 
+#include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/distributed/grid_refinement.h>
 #include <deal.II/distributed/solution_transfer.h>
@@ -30,8 +31,11 @@
 #include <deal.II/numerics/error_estimator.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include <dlfcn.h>
@@ -93,7 +97,9 @@ namespace valvefsi
           exact_pressure = std::make_unique<Functions::ZeroFunction<dim>>(1);
         }
       for (const auto &b : parameters.boundaries.velocity)
-        boundary_velocity.push_back(make_boundary_velocity<dim>(b));
+        boundary_velocity.push_back(make_boundary_function<dim>(b, dim));
+      for (const auto &b : parameters.boundaries.pressure)
+        boundary_pressure_functions.push_back(make_boundary_function<dim>(b, 1));
       // the initial condition is checked here too
       make_function<dim>(parameters.initial_velocity, dim);
       make_function<dim>(parameters.initial_pressure, 1);
@@ -151,6 +157,9 @@ namespace valvefsi
           given.insert(p[1]);
         }
       for (const auto &v : b.velocity)
+        for (auto id : v.ids)
+          given.insert(id);
+      for (const auto &v : b.pressure)
         for (auto id : v.ids)
           given.insert(id);
       const auto mesh_ids = triangulation.get_boundary_ids();
@@ -258,9 +267,14 @@ namespace valvefsi
       constraints_phi.reinit(relevant_p);
       constraints_phi.merge(constraints_p);
       const Functions::ZeroFunction<dim> zero(1);
+      // open boundaries: the pressure increment is given there (zero on traction-free ones;
+      // on pressure boundaries its value enters by a lifting, pressure_boundary_lifting())
       for (const auto id : b.traction_free)
         VectorTools::interpolate_boundary_values(mapping, dof_p, id, zero, constraints_phi);
-      pure_neumann_pressure = b.traction_free.empty();
+      for (const auto &v : b.pressure)
+        for (const auto id : v.ids)
+          VectorTools::interpolate_boundary_values(mapping, dof_p, id, zero, constraints_phi);
+      pure_neumann_pressure = b.traction_free.empty() && b.pressure.empty();
       if (pure_neumann_pressure)
         {
           // the pressure increment is defined up to a constant: pin the lowest unconstrained DoF
@@ -337,6 +351,177 @@ namespace valvefsi
     }
 
     template <int dim>
+    bool
+    NavierStokes<dim>::is_pressure_boundary(const types::boundary_id id) const
+    {
+      for (const auto &v : parameters.boundaries.pressure)
+        if (std::find(v.ids.begin(), v.ids.end(), id) != v.ids.end())
+          return true;
+      return false;
+    }
+
+    template <int dim>
+    std::string
+    NavierStokes<dim>::pressure_boundary_ids() const
+    {
+      std::set<unsigned int> ids;
+      for (const auto &v : parameters.boundaries.pressure)
+        ids.insert(v.ids.begin(), v.ids.end());
+      std::string s;
+      for (const auto id : ids)
+        s += (s.empty() ? "" : ",") + std::to_string(id);
+      return s.empty() ? "none" : s;
+    }
+
+    template <int dim>
+    bool
+    NavierStokes<dim>::has_backflow_stabilization(const types::boundary_id id) const
+    {
+      const auto &b = parameters.boundaries;
+      if (std::find(b.traction_free.begin(), b.traction_free.end(), id) != b.traction_free.end())
+        return true;
+      for (const auto &v : b.pressure)
+        if (std::find(v.ids.begin(), v.ids.end(), id) != v.ids.end())
+          return v.backflow_stabilization;
+      return false;
+    }
+
+    template <int dim>
+    double
+    NavierStokes<dim>::boundary_pressure(const types::boundary_id id,
+                                         const Point<dim>        &x,
+                                         const double             t) const
+    {
+      const auto &pressure = parameters.boundaries.pressure;
+      for (unsigned int i = 0; i < pressure.size(); ++i)
+        if (std::find(pressure[i].ids.begin(), pressure[i].ids.end(), id) != pressure[i].ids.end())
+          {
+            boundary_pressure_functions[i]->set_time(t);
+            return boundary_pressure_functions[i]->value(x) / parameters.density;
+          }
+      throw std::logic_error("fluid: boundary id " + std::to_string(id) +
+                             " is not a pressure boundary");
+    }
+
+    /*
+     * The pressure increment phi = p^{n+1} - p^n is prescribed on the pressure boundaries as the
+     * increment of the data, g = (P(t^{n+1}) - P(t^n))/rho (nodal values; on traction-free
+     * boundaries g = 0), so that the boundary pressure follows P as the traction-free one
+     * stays at zero, both up to the rotational correction nu div u~ of the steps. (Setting
+     * g = P^{n+1}/rho - p^n instead, which also removes that correction, made the increment
+     * depend on the last step's divergence; in a pressure-driven channel that feedback grew
+     * by about 2.5x per 10 steps near the steady state.) The Poisson problem keeps homogeneous
+     * constraints and its matrix: phi = phi_0 + phi_h with phi_0 = g on those DoFs and zero
+     * elsewhere, and rhs -= (grad phi_0, grad q) over the cells that touch them (also through
+     * an edge or vertex only). Without @p t_previous, g = P(t)/rho - p^n
+     * (match_boundary_pressure()).
+     */
+    template <int dim>
+    TrilinosWrappers::MPI::Vector
+    NavierStokes<dim>::pressure_boundary_lifting(const double                   t,
+                                                 const double                  *t_previous,
+                                                 TrilinosWrappers::MPI::Vector &rhs) const
+    {
+      TrilinosWrappers::MPI::Vector lifting(owned_p, communicator);
+      const auto                   &pressure = parameters.boundaries.pressure;
+      if (pressure.empty())
+        return lifting;
+      for (unsigned int i = 0; i < pressure.size(); ++i)
+        {
+          const auto values_at = [&](const double time) {
+            boundary_pressure_functions[i]->set_time(time);
+            const ScalarFunctionFromFunctionObject<dim> kinematic([&](const Point<dim> &x) {
+              return boundary_pressure_functions[i]->value(x) / parameters.density;
+            });
+            std::map<types::global_dof_index, double>   values;
+            for (const auto id : pressure[i].ids)
+              VectorTools::interpolate_boundary_values(mapping, dof_p, id, kinematic, values);
+            return values;
+          };
+          const auto values = values_at(t);
+          if (t_previous)
+            {
+              const auto previous = values_at(*t_previous);
+              for (const auto &[dof, value] : values)
+                if (owned_p.is_element(dof))
+                  lifting[dof] = value - previous.at(dof);
+            }
+          else
+            for (const auto &[dof, value] : values)
+              if (owned_p.is_element(dof))
+                lifting[dof] = value - p_n[dof];
+        }
+      lifting.compress(VectorOperation::insert);
+      constraints_p.distribute(lifting); // hanging nodes on the boundary: conforming
+      TrilinosWrappers::MPI::Vector ghosted(owned_p, relevant_p, communicator);
+      ghosted = lifting;
+
+      const QGauss<dim>  quadrature(parameters.velocity_degree + 1);
+      FEValues<dim>      fe(mapping, fe_p, quadrature, update_gradients | update_JxW_values);
+      const unsigned int n = fe_p.n_dofs_per_cell();
+      Vector<double>     local_lifting(n), local_rhs(n);
+      std::vector<types::global_dof_index> dofs(n);
+      for (const auto &cell : dof_p.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            cell->get_dof_values(ghosted, local_lifting);
+            if (local_lifting.linfty_norm() == 0)
+              continue;
+            fe.reinit(cell);
+            local_rhs = 0;
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                Tensor<1, dim> grad;
+                for (unsigned int j = 0; j < n; ++j)
+                  grad += local_lifting(j) * fe.shape_grad(j, q);
+                for (unsigned int i = 0; i < n; ++i)
+                  local_rhs(i) -= (fe.shape_grad(i, q) * grad) * fe.JxW(q);
+              }
+            cell->get_dof_indices(dofs);
+            constraints_phi.distribute_local_to_global(local_rhs, dofs, rhs);
+          }
+      rhs.compress(VectorOperation::add);
+      return lifting;
+    }
+
+    /*
+     * Makes p^n take the prescribed values on the pressure boundaries before a run starts or
+     * continues: p^n += d with d harmonic (Laplace with d = P/rho - p^n on those boundaries and
+     * zero normal derivative elsewhere). A fluid at rest has a harmonic pressure, so the
+     * initial pressure becomes the one the boundary pressures set; a checkpoint written with
+     * other boundary conditions (a velocity inlet turned into a pressure inlet) gets a
+     * boundary pressure that matches without a jump in one step, which the increment phi would
+     * carry into the velocity correction. load_checkpoint() calls it only when the checkpoint
+     * was written with other pressure boundaries.
+     */
+    template <int dim>
+    void
+    NavierStokes<dim>::match_boundary_pressure()
+    {
+      if (parameters.boundaries.pressure.empty())
+        return;
+      TrilinosWrappers::MPI::Vector rhs(owned_p, communicator);
+      TrilinosWrappers::MPI::Vector d = pressure_boundary_lifting(current_time, nullptr, rhs);
+      TrilinosWrappers::MPI::Vector p(owned_p, communicator);
+      p = p_n;
+      TrilinosWrappers::MPI::Vector d_h(owned_p, communicator);
+      SolverControl                 control(parameters.solver.max_iterations,
+                            std::max(1e-12 * rhs.l2_norm(), 1e-300),
+                            false,
+                            false);
+      if (rhs.l2_norm() > 0)
+        {
+          TrilinosWrappers::SolverCG cg(control);
+          cg.solve(phi_laplace, d_h, rhs, phi_amg);
+        }
+      constraints_phi.distribute(d_h);
+      d += d_h;
+      p += d;
+      constraints_p.distribute(p);
+      p_n = p;
+    }
+
+    template <int dim>
     void
     NavierStokes<dim>::assemble_pressure_matrices()
     {
@@ -407,6 +592,7 @@ namespace valvefsi
       phi_n        = 0;
       phi_nm1      = 0;
       psi_factor_n = psi_factor_nm1 = 0;
+      match_boundary_pressure();
       check_finite(u_n, p_n, step, current_time);
     }
 

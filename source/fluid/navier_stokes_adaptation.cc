@@ -181,7 +181,8 @@ namespace valvefsi
             << "psi_factor_n " << exact(psi_factor_n) << "\n"
             << "psi_factor_nm1 " << exact(psi_factor_nm1) << "\n"
             << "relative_change " << exact(last_relative_change) << "\n"
-            << "steps_since_preconditioner " << steps_since_amg << "\n";
+            << "steps_since_preconditioner " << steps_since_amg << "\n"
+            << "pressure_boundaries " << pressure_boundary_ids() << "\n";
           write_file_atomically(prefix + ".state", s.str());
         }
       MPI_Barrier(communicator);
@@ -268,6 +269,11 @@ namespace valvefsi
       // setup_dofs() started a new preconditioner count; the saved one decides when the
       // reused ilu/amg would have been rebuilt (the first step rebuilds it in any case)
       steps_since_amg = std::stoul(entries["steps_since_preconditioner"]);
+      // boundary conditions changed at the restart (older checkpoints: no pressure boundaries)
+      const std::string written =
+        entries.count("pressure_boundaries") ? entries["pressure_boundaries"] : "none";
+      if (written != pressure_boundary_ids())
+        match_boundary_pressure();
       check_finite(u_n, p_n, step, current_time);
     }
 

@@ -145,16 +145,20 @@ namespace valvefsi
           same_component[component[k]].push_back(k);
         }
 
-      // outflow stabilization on the traction-free faces: beta |min(u*.n, 0)| u
-      const double                       beta = parameters.boundaries.backflow_beta;
-      const std::set<types::boundary_id> outflow(parameters.boundaries.traction_free.begin(),
-                                                 parameters.boundaries.traction_free.end());
-      const QGauss<dim - 1>              face_quadrature(parameters.velocity_degree + 1);
-      FEFaceValues<dim>                  fe_face(mapping,
+      // open faces: outflow stabilization beta |min(u*.n, 0)| u on traction-free and pressure
+      // faces; the traction -P^{n+1}/rho n on pressure faces
+      const double                 beta = parameters.boundaries.backflow_beta;
+      std::set<types::boundary_id> open(parameters.boundaries.traction_free.begin(),
+                                        parameters.boundaries.traction_free.end());
+      for (const auto &v : parameters.boundaries.pressure)
+        open.insert(v.ids.begin(), v.ids.end());
+      const QGauss<dim - 1>       face_quadrature(parameters.velocity_degree + 1);
+      FEFaceValues<dim>           fe_face(mapping,
                                 fe_u,
                                 face_quadrature,
-                                update_values | update_normal_vectors | update_JxW_values);
-      std::vector<Tensor<1, dim>>        un_face(face_quadrature.size()),
+                                update_values | update_normal_vectors | update_JxW_values |
+                                  update_quadrature_points);
+      std::vector<Tensor<1, dim>> un_face(face_quadrature.size()),
         unm1_face(face_quadrature.size());
 
       for (const auto &cell : dof_u.active_cell_iterators())
@@ -222,11 +226,29 @@ namespace valvefsi
                                    JxW;
                   }
               }
-            if (beta > 0 && cell->at_boundary())
+            if (cell->at_boundary())
               for (const auto f : cell->face_indices())
-                if (cell->face(f)->at_boundary() && outflow.count(cell->face(f)->boundary_id()) > 0)
+                if (cell->face(f)->at_boundary() && open.count(cell->face(f)->boundary_id()) > 0)
                   {
+                    const types::boundary_id id             = cell->face(f)->boundary_id();
+                    const bool               given_pressure = is_pressure_boundary(id);
+                    const bool stabilized = beta > 0 && has_backflow_stabilization(id);
+                    if (!stabilized && !given_pressure)
+                      continue;
                     fe_face.reinit(cell, f);
+                    if (given_pressure)
+                      for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                        {
+                          // (nu grad u - p I) n = -P n: -int P/rho v.n on the right-hand side
+                          const double w =
+                            boundary_pressure(id, fe_face.quadrature_point(q), t_new) *
+                            fe_face.JxW(q);
+                          const Tensor<1, dim> &normal = fe_face.normal_vector(q);
+                          for (unsigned int i = 0; i < n; ++i)
+                            cell_rhs(i) -= w * fe_face.shape_value(i, q) * normal[component[i]];
+                        }
+                    if (!stabilized)
+                      continue;
                     fe_face[velocity].get_function_values(u_n, un_face);
                     fe_face[velocity].get_function_values(u_nm1, unm1_face);
                     for (unsigned int q = 0; q < face_quadrature.size(); ++q)
@@ -414,6 +436,31 @@ namespace valvefsi
       assembly_scope.stop();
       TimerOutput::Scope            solve_scope(timer_output, "projection solves");
       TrilinosWrappers::MPI::Vector phi(owned_p, communicator), div_u(owned_p, communicator);
+      if (rhs_div.l2_norm() == 0)
+        div_u = 0;
+      else
+        {
+          SolverControl control(parameters.solver.max_iterations,
+                                std::max(1e-12 * rhs_div.l2_norm(), 1e-300),
+                                false,
+                                false);
+          try
+            {
+              TrilinosWrappers::SolverCG cg(control);
+              cg.solve(p_mass, div_u, rhs_div, mass_jacobi);
+            }
+          catch (const std::exception &)
+            {
+              throw SolverError("divergence projection at step " + std::to_string(step + 1) +
+                                ": CG did not converge");
+            }
+          stats.projection_iterations = control.last_step();
+        }
+      constraints_p.distribute(div_u);
+
+      // pressure boundaries: phi = (P(t^{n+1}) - P(t^n))/rho there
+      const TrilinosWrappers::MPI::Vector lifting =
+        pressure_boundary_lifting(step_context.time, &current_time, rhs_phi);
       phi = phi_n;
       constraints_phi.set_zero(phi);
       if (rhs_phi.l2_norm() == 0)
@@ -440,27 +487,8 @@ namespace valvefsi
           stats.pressure_residual   = control.last_value();
         }
       constraints_phi.distribute(phi);
-      if (rhs_div.l2_norm() == 0)
-        div_u = 0;
-      else
-        {
-          SolverControl control(parameters.solver.max_iterations,
-                                std::max(1e-12 * rhs_div.l2_norm(), 1e-300),
-                                false,
-                                false);
-          try
-            {
-              TrilinosWrappers::SolverCG cg(control);
-              cg.solve(p_mass, div_u, rhs_div, mass_jacobi);
-            }
-          catch (const std::exception &)
-            {
-              throw SolverError("divergence projection at step " + std::to_string(step + 1) +
-                                ": CG did not converge");
-            }
-          stats.projection_iterations = control.last_step();
-        }
-      constraints_p.distribute(div_u);
+      if (!parameters.boundaries.pressure.empty())
+        phi += lifting;
 
       // p^{n+1} = p^n + phi - nu div u~
       TrilinosWrappers::MPI::Vector p(owned_p, communicator);

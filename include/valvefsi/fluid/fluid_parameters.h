@@ -69,22 +69,28 @@ namespace valvefsi
       std::vector<BoundaryBox> boundary_boxes;
     };
 
-    struct VelocityBoundary
+    /// A function of (x, t) on boundary ids, optionally scaled by a CSV waveform of t.
+    struct BoundaryFunction
     {
       std::vector<unsigned int> ids;
-      Expression                function;      // u(x, t), dim components
+      Expression                function;      // u(x, t) (dim components) or p(x, t) (one)
       std::string               waveform_file; // CSV: time, factor (optional)
       unsigned int              waveform_column   = 1;
       bool                      waveform_periodic = true;
+      bool backflow_stabilization = true; // pressure boundaries: beta |min(u.n, 0)| u there
     };
+    using VelocityBoundary = BoundaryFunction;
 
     struct BoundaryParameters
     {
       std::vector<unsigned int> no_slip, slip, traction_free;
-      double                    backflow_beta = 1; // beta |min(u.n,0)| u on traction-free faces
+      double backflow_beta = 1; // beta |min(u.n,0)| u on traction-free and pressure faces
       // periodic pairs: (id of the lower face, id of the upper face, direction 0..dim-1)
       std::vector<std::array<unsigned int, 3>> periodic;
       std::vector<VelocityBoundary>            velocity;
+      // open boundaries with a prescribed pressure p(x, t) [Pa]: traction (nu grad u - p/rho I) n
+      // = -P/rho n in the momentum step, pressure increment set so that p = P there
+      std::vector<BoundaryFunction> pressure;
     };
 
     struct TimeParameters

@@ -30,10 +30,11 @@ namespace valvefsi
     std::unique_ptr<dealii::Function<dim>>
     make_womersley_solution(double radius, double amplitude, double omega, double nu);
 
-    /// The Dirichlet velocity of a boundary: the function times the waveform (if any).
+    /// The function of a boundary (@p n_components: dim for a velocity, 1 for a pressure) times
+    /// its waveform (if any).
     template <int dim>
     std::unique_ptr<dealii::Function<dim>>
-    make_boundary_velocity(const VelocityBoundary &b);
+    make_boundary_function(const BoundaryFunction &b, unsigned int n_components);
 
   } // namespace fluid
 } // namespace valvefsi

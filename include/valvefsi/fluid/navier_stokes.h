@@ -217,6 +217,19 @@ namespace valvefsi
       {
         return constraints_u;
       }
+      /**
+       * The prescribed kinematic pressure P/rho at @p x and time @p t on boundary @p id (a
+       * 'fluid/boundary conditions/pressure i' boundary; std::logic_error for any other id).
+       */
+      double
+      boundary_pressure(dealii::types::boundary_id id, const dealii::Point<dim> &x, double t) const;
+      /// True if @p id is an open boundary with a prescribed pressure.
+      bool
+      is_pressure_boundary(dealii::types::boundary_id id) const;
+      /// True if the backflow stabilization acts on @p id (traction-free boundaries, and
+      /// pressure boundaries unless switched off there).
+      bool
+      has_backflow_stabilization(dealii::types::boundary_id id) const;
       const FluidParameters &
       get_parameters() const
       {
@@ -350,6 +363,20 @@ namespace valvefsi
 
       std::unique_ptr<dealii::Function<dim>> body_force, exact_velocity, exact_pressure;
       std::vector<std::unique_ptr<dealii::Function<dim>>> boundary_velocity;
+      // P(x, t) [Pa] per 'pressure i' subsection (set_time is called on them: mutable)
+      mutable std::vector<std::unique_ptr<dealii::Function<dim>>> boundary_pressure_functions;
+      // the prescribed values of a pressure increment on the pressure boundaries (owned vector,
+      // zero elsewhere), its Laplacian subtracted from @p rhs (compressed here)
+      dealii::TrilinosWrappers::MPI::Vector
+      pressure_boundary_lifting(double                                 t,
+                                const double                          *t_previous,
+                                dealii::TrilinosWrappers::MPI::Vector &rhs) const;
+      // "1,4" (sorted ids of the pressure boundaries) or "none": kept in the checkpoint
+      std::string
+      pressure_boundary_ids() const;
+      // p^n += harmonic correction so that it takes the prescribed boundary pressures
+      void
+      match_boundary_pressure();
 
       // the open step (prepare_step .. accept_step): trial level of t^{n+1}
       StepContext                                    step_context;

@@ -3,9 +3,10 @@
 // with the power of the boundary conditions (the pseudo-traction of the vector-Laplacian form
 // and the convective flux of kinetic energy of the skew-symmetric convection)
 //   P_boundary = int_dO rho (nu du/dn - p n) . u - 1/2 rho (u.n) |u|^2 dA,
-// evaluated from the fields on Dirichlet faces and from the outflow condition (the backflow
-// term) on traction-free ones; no-slip walls give zero. Their time integrals are summed by the
-// trapezoidal rule over the monitor rows. P_forcing (immersed surfaces, body force) is what is
+// evaluated from the fields on Dirichlet faces and from the open-boundary condition on
+// traction-free faces (the backflow term) and pressure faces (-P u.n and the backflow term);
+// no-slip walls give zero. Their time integrals are summed by the trapezoidal rule over the
+// monitor rows. P_forcing (immersed surfaces, body force) is what is
 // left: for a coupled structure it is minus the power the structure receives.
 #include <valvefsi/core/checkpoint.h>
 
@@ -63,7 +64,7 @@ namespace valvefsi
                                dof_u.get_fe(),
                                face_quadrature,
                                update_values | update_gradients | update_normal_vectors |
-                                 update_JxW_values);
+                                 update_JxW_values | update_quadrature_points);
         FEFaceValues<dim> face_p(s.get_mapping(), dof_p.get_fe(), face_quadrature, update_values);
         const FEValuesExtractors::Vector velocity(0);
         std::vector<Tensor<2, dim>>      grad(cell_quadrature.size());
@@ -71,6 +72,7 @@ namespace valvefsi
         std::vector<Tensor<2, dim>>      gradf(face_quadrature.size());
         std::vector<double>              pf(face_quadrature.size());
         double                           local[2] = {0, 0}; // dissipation, boundary power
+        const double                     t        = s.time();
         for (const auto &cell : dof_u.active_cell_iterators())
           if (cell->is_locally_owned())
             {
@@ -89,7 +91,9 @@ namespace valvefsi
                   {
                     face.reinit(cell, f);
                     face[velocity].get_function_values(s.velocity(), uf);
-                    const bool free = outflow.count(cell->face(f)->boundary_id()) > 0;
+                    const types::boundary_id id             = cell->face(f)->boundary_id();
+                    const bool               given_pressure = s.is_pressure_boundary(id);
+                    const bool               free = given_pressure || outflow.count(id) > 0;
                     if (!free)
                       {
                         face[velocity].get_function_gradients(s.velocity(), gradf);
@@ -102,16 +106,21 @@ namespace valvefsi
                         const double          un  = uf[q] * n;
                         const double          uu  = uf[q] * uf[q];
                         double                pow = -0.5 * un * uu;
-                        if (free)
-                          pow -= beta * std::max(-un, 0.) * uu; // nu du/dn - p n = -beta |un-| u
-                        else
+                        if (!free)
                           pow += (nu * (gradf[q] * n) - pf[q] * n) * uf[q];
+                        else
+                          {
+                            // nu du/dn - p n = -beta |min(u.n, 0)| u (- P n on pressure faces)
+                            if (s.has_backflow_stabilization(id))
+                              pow -= beta * std::max(-un, 0.) * uu;
+                            if (given_pressure)
+                              pow -= s.boundary_pressure(id, face.quadrature_point(q), t) * un;
+                          }
                         local[1] += rho * pow * face.JxW(q);
                       }
                   }
             }
         Utilities::MPI::sum(local, s.get_communicator(), local);
-        const double t = s.time();
         if (have_previous && t > previous_time)
           {
             dissipated += 0.5 * (t - previous_time) * (local[0] + previous[0]);
