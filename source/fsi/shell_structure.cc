@@ -18,6 +18,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <istream>
 #include <ostream>
 #include <sstream>
@@ -247,10 +248,14 @@ namespace valvefsi
         for (unsigned int d = 0; d < 3; ++d)
           f[3 * k + d] = F[k][d];
       if (!dynamics->solve_step(&f))
-        throw SolverError(
-          "fsi: the Newton iteration of shell '" + scene->name +
-          "' did not converge in the step to t = " + std::to_string(dynamics->time()) +
-          " (residual " + std::to_string(dynamics->last_report().residual) + ")");
+        {
+          // scientific: a fixed-point residual printed 'residual 0.000000'
+          std::ostringstream m;
+          m << "fsi: the Newton iteration of shell '" << scene->name
+            << "' did not converge in the step to t = " << dynamics->time() << " (residual "
+            << std::scientific << std::setprecision(3) << dynamics->last_report().residual << ")";
+          throw SolverError(m.str());
+        }
       return dynamics->displacement();
     }
 
