@@ -179,15 +179,18 @@ main()
   write("fluid_twice.prm",
         replace(fluid_scene, "set no slip = 0, 1, 2", "set no slip = 0, 1, 2, 3") + "end\n");
   check("boundary id given twice", "fluid_twice.prm", 2, "is given twice");
-  const std::string pressure_case = "    subsection pressure 1\n      set boundary ids = %\n"
-                                    "      set function = %\n    end\n  end\n";
-  const auto pressure_scene = [&](const std::string &ids, const std::string &function) {
+  const std::string pressure_case  = "    subsection pressure 1\n      set boundary ids = %\n"
+                                     "      set function = %\n    end\n  end\n";
+  const auto        pressure_scene = [&](const std::string &ids, const std::string &function) {
     std::string c = replace(pressure_case, "%", ids);
     c             = replace(c, "%", function);
     return replace(fluid_scene, "    end\n  end\n", "    end\n" + c) + "end\n";
   };
   write("fluid_pressure_twice.prm", pressure_scene("2", "1e3"));
-  check("pressure boundary also no slip", "fluid_pressure_twice.prm", 2, "'no slip' and 'pressure'");
+  check("pressure boundary also no slip",
+        "fluid_pressure_twice.prm",
+        2,
+        "'no slip' and 'pressure'");
   write("fluid_pressure_components.prm",
         replace(pressure_scene("2", "1; 0"), "set no slip = 0, 1, 2", "set no slip = 0, 1"));
   check("pressure boundary with two components", "fluid_pressure_components.prm", 2, "1 expected");
