@@ -1,0 +1,48 @@
+// Parameter helpers shared by the fluid's parameter files (internal to the fluid module).
+#ifndef valvefsi_fluid_fluid_parameters_internal_h
+#define valvefsi_fluid_fluid_parameters_internal_h
+
+#include <valvefsi/core/parameters.h>
+
+#include <valvefsi/fluid/fluid_parameters.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+#include <vector>
+
+namespace valvefsi
+{
+  namespace fluid
+  {
+    inline std::vector<unsigned int>
+    ids_of(const std::string &text, const std::string &key)
+    {
+      std::vector<unsigned int> v;
+      for (const int i : parse_ids(text, key))
+        v.push_back(static_cast<unsigned int>(i));
+      return v;
+    }
+
+    /// The expression of entry @p name with the constants of entry @p constants, keyed by path.
+    inline Expression
+    expression(dealii::ParameterHandler &prm,
+               const std::string        &name,
+               const std::string        &constants,
+               const std::string        &path)
+    {
+      return Expression{prm.get(name), prm.get(constants), path + "/" + name};
+    }
+
+    /// 'fluid/boundary conditions' (declared inside the 'fluid' subsection).
+    void
+    declare_boundary_parameters(dealii::ParameterHandler &prm);
+
+    /// Parses 'fluid/boundary conditions' (inside the 'fluid' subsection) and checks that every
+    /// boundary id has at most one condition.
+    BoundaryParameters
+    parse_boundary_parameters(dealii::ParameterHandler &prm, unsigned int dim);
+  } // namespace fluid
+} // namespace valvefsi
+
+#endif
