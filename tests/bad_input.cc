@@ -194,6 +194,46 @@ main()
   write("fluid_pressure_components.prm",
         replace(pressure_scene("2", "1; 0"), "set no slip = 0, 1, 2", "set no slip = 0, 1"));
   check("pressure boundary with two components", "fluid_pressure_components.prm", 2, "1 expected");
+  // axisymmetric geometry: 2D only, the axis on y = 0, nothing else open on the axis
+  const auto axisymmetric = [&](const std::string &conditions) {
+    return replace(replace(fluid_scene,
+                           "  set kinematic viscosity = 0.01\n",
+                           "  set kinematic viscosity = 0.01\n  set geometry = axisymmetric\n"),
+                   "set no slip = 0, 1, 2",
+                   conditions) +
+           "end\n";
+  };
+  write("fluid_axisymmetric_3d.prm",
+        replace(axisymmetric("set no slip = 0, 1, 2"), "set dimension = 2", "set dimension = 3"));
+  check("axisymmetric geometry in 3D", "fluid_axisymmetric_3d.prm", 2, "needs 'set dimension = 2'");
+  write("fluid_axis_cartesian.prm",
+        replace(fluid_scene, "set no slip = 0, 1, 2", "set no slip = 0, 1\n    set axis = 2") +
+          "end\n");
+  check("axis in a cartesian scene", "fluid_axis_cartesian.prm", 2, "set geometry = axisymmetric");
+  write("fluid_axis_off_axis.prm", axisymmetric("set no slip = 0, 2\n    set axis = 1"));
+  check("axis boundary off the axis", "fluid_axis_off_axis.prm", 2, "off the axis y = 0");
+  write("fluid_axis_open.prm", axisymmetric("set no slip = 0, 1\n    set traction free = 2"));
+  check("open boundary on the axis", "fluid_axis_open.prm", 2, "lies on the axis y = 0");
+  // tensor grid: malformed segments, an obstacle off the grid lines
+  const auto tensor_grid = [&](const std::string &grid_x, const std::string &obstacle) {
+    return replace(fluid_scene,
+                   "    set type = cavity\n    set initial refinement = 2\n",
+                   "    set type = tensor grid\n    set grid x = " + grid_x +
+                     "\n    set grid y = 0 : 1 : 4\n" + obstacle) +
+           "end\n";
+  };
+  write("fluid_tensor_grid_segment.prm", tensor_grid("0 : 1", ""));
+  check("tensor grid segment without cells",
+        "fluid_tensor_grid_segment.prm",
+        2,
+        "must read 'from : to : cells [: ratio]'");
+  write("fluid_tensor_grid_obstacle.prm",
+        tensor_grid("0 : 0.5 : 2 ; 0.5 : 1 : 2 : 0.5",
+                    "    set obstacle lower = 0.3, 0\n    set obstacle upper = 0.6, 0.25\n"));
+  check("obstacle off the grid lines",
+        "fluid_tensor_grid_obstacle.prm",
+        2,
+        "not made of whole cells");
   write("fluid_components.prm",
         replace(fluid_scene, "set function = 1; 0", "set function = 1") + "end\n");
   check("wrong number of components", "fluid_components.prm", 2, "2 expected");

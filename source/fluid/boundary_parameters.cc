@@ -30,6 +30,12 @@ namespace valvefsi
       prm.enter_subsection("boundary conditions");
       prm.declare_entry("no slip", "", Anything(), "Boundary ids with u = 0.");
       prm.declare_entry("slip", "", Anything(), "Boundary ids with u.n = 0 (free slip).");
+      prm.declare_entry("axis",
+                        "",
+                        Anything(),
+                        "Boundary ids on the symmetry axis r = y = 0 of an axisymmetric "
+                        "geometry: u_r = 0, the axial velocity free (regularity "
+                        "du_z/dr = 0 is natural).");
       prm.declare_entry("traction free",
                         "",
                         Anything(),
@@ -105,6 +111,7 @@ namespace valvefsi
       const std::string bc = "fluid/boundary conditions/";
       b.no_slip            = ids_of(prm.get("no slip"), bc + "no slip");
       b.slip               = ids_of(prm.get("slip"), bc + "slip");
+      b.axis               = ids_of(prm.get("axis"), bc + "axis");
       b.traction_free      = ids_of(prm.get("traction free"), bc + "traction free");
       b.backflow_beta      = prm.get_double("backflow stabilization");
       for (const auto &item : split(prm.get("periodic"), ';'))
@@ -164,6 +171,8 @@ namespace valvefsi
           all.emplace_back(id, "no slip");
         for (auto id : b.slip)
           all.emplace_back(id, "slip");
+        for (auto id : b.axis)
+          all.emplace_back(id, "axis");
         for (auto id : b.traction_free)
           all.emplace_back(id, "traction free");
         for (const auto &p : b.periodic)

@@ -55,6 +55,9 @@ namespace valvefsi
       const bool                           have_history = step > 0;
       const bool                           bdf2         = parameters.time.scheme == "bdf2";
       std::vector<types::global_dof_index> cell_dofs(fe_u.n_dofs_per_cell());
+      // axisymmetric: integrals over the body of revolution, the hoop parts u_r / r of div u
+      // and of the viscous term
+      const bool axisymmetric = this->axisymmetric();
 
       for (const auto &cell : dof_u.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -72,11 +75,13 @@ namespace valvefsi
             double cell_umax = 0;
             for (unsigned int q = 0; q < nq; ++q)
               {
-                const double JxW = fe.JxW(q);
+                const Point<dim> &x   = fe.quadrature_point(q);
+                const double      JxW = fe.JxW(q) * volume_weight(x);
                 local[0] += 0.5 * u[q].norm_square() * JxW;
                 const Tensor<2, dim> W = grad[q] - transpose(grad[q]);
                 local[1] += 0.25 * scalar_product(W, W) * JxW; // 1/2 |w|^2
-                local[2] += trace(grad[q]) * trace(grad[q]) * JxW;
+                const double div = trace(grad[q]) + (axisymmetric ? u[q][1] / x[1] : 0.);
+                local[2] += div * div * JxW;
                 if (exact_velocity)
                   {
                     double e2 = 0, n2 = 0;
@@ -132,9 +137,13 @@ namespace valvefsi
                         for (unsigned int k = 0; k < dim; ++k)
                           fq[k] = f[q][k];
                         const Tensor<1, dim> conv = grad[q] * u[q];
+                        const Point<dim>    &x    = fe.quadrature_point(q);
+                        double               hoop = 0; // nu u_r v_r / r^2 - p v_r / r
+                        if (axisymmetric)
+                          hoop = (nu * u[q][1] / x[1] - p[q]) * v[q][1] / x[1];
                         F += ((dudt + conv - fq) * v[q] + nu * scalar_product(grad[q], grad_v[q]) -
-                              p[q] * div_v[q]) *
-                             fe.JxW(q);
+                              p[q] * div_v[q] + hoop) *
+                             fe.JxW(q) * volume_weight(x);
                       }
                     force[d] -= parameters.density * F;
                   }
@@ -162,25 +171,43 @@ namespace valvefsi
     }
 
     template <int dim>
-    std::vector<Vector<double>>
-    NavierStokes<dim>::point_values(const std::vector<Point<dim>> &points) const
+    const PointEvaluation<dim> &
+    NavierStokes<dim>::search_for(const std::vector<Point<dim>> &points) const
     {
       // monitors ask for the same few point sets every time: keep their searches (a driver
       // with moving points should hold its own PointEvaluation)
-      const PointEvaluation<dim> *search = nullptr;
       for (const auto &s : point_searches)
         if (s->is_for(points))
-          search = s.get();
-      if (search == nullptr)
-        {
-          TimerOutput::Scope scope(timer_output, "monitors: point search");
-          if (point_searches.size() >= 8)
-            point_searches.erase(point_searches.begin());
-          point_searches.push_back(std::make_unique<PointEvaluation<dim>>());
-          point_searches.back()->reinit(points, triangulation, mapping);
-          search = point_searches.back().get();
-        }
-      return point_values(*search);
+          return *s;
+      TimerOutput::Scope scope(timer_output, "monitors: point search");
+      if (point_searches.size() >= 8)
+        point_searches.erase(point_searches.begin());
+      point_searches.push_back(std::make_unique<PointEvaluation<dim>>());
+      point_searches.back()->reinit(points, triangulation, mapping);
+      return *point_searches.back();
+    }
+
+    template <int dim>
+    std::vector<Vector<double>>
+    NavierStokes<dim>::point_values(const std::vector<Point<dim>> &points) const
+    {
+      return point_values(search_for(points));
+    }
+
+    template <int dim>
+    std::vector<Tensor<2, dim>>
+    NavierStokes<dim>::velocity_gradients(const std::vector<Point<dim>> &points) const
+    {
+      const PointEvaluation<dim> &search = search_for(points);
+      TimerOutput::Scope          scope(timer_output, "monitors: points");
+      const auto g = VectorTools::point_gradients<dim>(search.search(), dof_u, u_n);
+      std::vector<Tensor<2, dim>> result(points.size());
+      for (unsigned int i = 0; i < result.size(); ++i)
+        for (unsigned int c = 0; c < dim; ++c)
+          for (unsigned int d = 0; d < dim; ++d)
+            result[i][c][d] =
+              search.point_found(i) ? g[i][c][d] : std::numeric_limits<double>::quiet_NaN();
+      return result;
     }
 
     template <int dim>
@@ -211,7 +238,11 @@ namespace valvefsi
   template std::vector<Vector<double>> NavierStokes<dim>::point_values(               \
     const std::vector<Point<dim>> &) const;                                           \
   template std::vector<Vector<double>> NavierStokes<dim>::point_values(               \
-    const PointEvaluation<dim> &) const;
+    const PointEvaluation<dim> &) const;                                              \
+  template std::vector<Tensor<2, dim>> NavierStokes<dim>::velocity_gradients(         \
+    const std::vector<Point<dim>> &) const;                                           \
+  template const PointEvaluation<dim> &NavierStokes<dim>::search_for(                 \
+    const std::vector<Point<dim>> &) const;
     VALVEFSI_INSTANTIATE(2)
     VALVEFSI_INSTANTIATE(3)
 #undef VALVEFSI_INSTANTIATE

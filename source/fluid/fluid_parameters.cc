@@ -84,6 +84,16 @@ namespace valvefsi
                             "2",
                             Integer(2, 4),
                             "Polynomial degree k+1 of the Taylor-Hood pair Q(k+1)/Qk.");
+          prm.declare_entry(
+            "geometry",
+            "cartesian",
+            Selection("cartesian|axisymmetric"),
+            "cartesian: the plane (2D) or spatial (3D) equations. axisymmetric (dimension 2 "
+            "only): swirl-free flow in a body of revolution, solved on the meridional half "
+            "plane with x the axial coordinate z and y the radius r >= 0; the weak form is "
+            "weighted by 2 pi r and carries the hoop terms nu u_r/r^2 and u_r/r in the "
+            "divergence (doc/theory/fluid.md). The axis r = 0 needs the boundary condition "
+            "'axis'. Forces, fluxes, energies and norms are those of the 3D body.");
           prm.declare_entry("mapping degree",
                             "0",
                             Integer(0, 4),
@@ -94,7 +104,7 @@ namespace valvefsi
             "type",
             "hyper rectangle",
             Selection("hyper rectangle|cavity|channel with cylinder|channel with obstacle|tank|"
-                      "pipe|file"),
+                      "tensor grid|pipe|file"),
             "hyper rectangle: box lower..upper with 'subdivisions' cells, boundary "
             "ids 0..2dim-1 (x-, x+, y-, y+, z-, z+). cavity: unit square/cube, ids "
             "as hyper rectangle (lid = id 3). channel with cylinder: the DFG "
@@ -105,7 +115,10 @@ namespace valvefsi
             "flap; in 3D a slab whose z range the obstacle spans), box faces ids "
             "as hyper rectangle, obstacle faces id 2 dim. tank: box with a uniform "
             "region of interest, stretched by tanh towards the walls (thesis 4.2), "
-            "ids as hyper rectangle. pipe: 3D cylinder along x of 'radius' and "
+            "ids as hyper rectangle; with an obstacle box (e.g. the wall of a "
+            "pulsed jet's nozzle) its cells are removed and its faces get id 2 dim. "
+            "tensor grid: the box of the grid lines 'grid x/y/z' (graded segments), ids as "
+            "hyper rectangle, less an optional obstacle box as in the tank. pipe: 3D cylinder along x of 'radius' and "
             "'length' starting at x=0 (ids 0 wall, 1 inlet, 2 outlet). file: read "
             "'file' (gmsh .msh, .ucd/.inp or .vtk), ids from the file.");
           prm.declare_entry("file",
@@ -140,15 +153,24 @@ namespace valvefsi
                             "hyper rectangle / tank: "
                             "cells per direction before "
                             "refinement.");
+          for (const char *axis : {"x", "y", "z"})
+            prm.declare_entry(std::string("grid ") + axis,
+                              "",
+                              Anything(),
+                              "tensor grid: the grid lines along this axis as segments 'from : "
+                              "to : cells [: ratio] ; ...' (contiguous; ratio = size of the "
+                              "last cell / size of the first, geometric grading; default 1).");
           prm.declare_entry("obstacle lower",
                             "0, 0, 0",
                             Anything(),
-                            "channel with obstacle: lower corner of the removed box; its faces "
-                            "must lie on grid lines of the subdivisions.");
+                            "channel with obstacle, tank: lower corner of the removed box; its "
+                            "faces must lie on grid lines of the mesh (tank: of the stretched "
+                            "mesh, e.g. on the region of interest's uniform lines). A tank "
+                            "without a box (the default, lower = upper) has no obstacle.");
           prm.declare_entry("obstacle upper",
                             "0, 0, 0",
                             Anything(),
-                            "channel with obstacle: upper corner of the removed box.");
+                            "channel with obstacle, tank: upper corner of the removed box.");
           prm.declare_entry("region of interest lower",
                             "0, 0, 0",
                             Anything(),
@@ -308,6 +330,7 @@ namespace valvefsi
           prm.leave_subsection();
 
           declare_boundary_parameters(prm);
+          declare_vortex_ring_parameters(prm);
 
           prm.enter_subsection("linear solvers");
           prm.declare_entry("momentum preconditioner",
@@ -477,6 +500,11 @@ namespace valvefsi
       prm.leave_subsection();
       f.velocity_degree = prm.get_integer("velocity degree");
       f.mapping_degree  = prm.get_integer("mapping degree");
+      f.geometry        = prm.get("geometry");
+      if (f.axisymmetric() && dim != 2)
+        throw InputError("parameter 'fluid/geometry': axisymmetric needs 'set dimension = 2' "
+                         "(the meridional half plane), got dimension " +
+                         std::to_string(dim));
       if (f.mapping_degree == 0)
         f.mapping_degree = f.velocity_degree;
 
@@ -535,6 +563,40 @@ namespace valvefsi
         if (!(m.upper[d] > m.lower[d]))
           throw InputError("parameters 'fluid/mesh/lower corner', 'upper corner': upper must "
                            "exceed lower in every direction");
+      if (m.type == "tensor grid")
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const std::string   key = std::string("fluid/mesh/grid ") + "xyz"[d];
+            std::vector<double> steps;
+            for (const auto &segment : split(prm.get(std::string("grid ") + "xyz"[d]), ';'))
+              {
+                std::vector<double> v;
+                for (const auto &number : split(segment, ':'))
+                  v.push_back(parse_double(number, key));
+                if (v.size() < 3 || v.size() > 4 || !(v[1] > v[0]) || v[2] < 1 ||
+                    v[2] != std::floor(v[2]) || (v.size() == 4 && !(v[3] > 0)))
+                  throw InputError("parameter '" + key + "': segment '" + segment +
+                                   "' must read 'from : to : cells [: ratio]' with from < to, "
+                                   "an integer number of cells >= 1 and a ratio > 0");
+                if (!steps.empty() && std::abs(v[0] - m.upper[d]) > 1e-12 * std::abs(v[1]))
+                  throw InputError("parameter '" + key + "': segment '" + segment +
+                                   "' does not start where the previous one ends");
+                if (steps.empty())
+                  m.lower[d] = v[0];
+                m.upper[d] = v[1];
+                // geometric grading: sizes h q^k, k = 0..n-1, q = ratio^(1/(n-1))
+                const unsigned int n   = static_cast<unsigned int>(v[2]);
+                const double       q   = n > 1 && v.size() == 4 ? std::pow(v[3], 1. / (n - 1)) : 1.;
+                double             sum = 0;
+                for (unsigned int k = 0; k < n; ++k)
+                  sum += std::pow(q, k);
+                for (unsigned int k = 0; k < n; ++k)
+                  steps.push_back((v[1] - v[0]) * std::pow(q, k) / sum);
+              }
+            if (steps.empty())
+              throw InputError("parameter '" + key + "': a tensor grid needs its grid lines");
+            m.steps.push_back(steps);
+          }
       if (m.type == "tank")
         for (unsigned int d = 0; d < dim; ++d)
           if (!(m.lower[d] <= m.roi_lower[d] && m.roi_lower[d] < m.roi_upper[d] &&
@@ -649,7 +711,11 @@ namespace valvefsi
           f.body_force.key       = "fluid/body force/function";
         }
 
-      f.boundaries = parse_boundary_parameters(prm, dim);
+      f.boundaries   = parse_boundary_parameters(prm, dim);
+      f.vortex_rings = parse_vortex_ring_parameters(prm, dim);
+      if (!f.boundaries.axis.empty() && !f.axisymmetric())
+        throw InputError("parameter 'fluid/boundary conditions/axis': an axis boundary needs "
+                         "'set geometry = axisymmetric' in subsection fluid");
 
       auto &s = f.solver;
       prm.enter_subsection("linear solvers");

@@ -42,6 +42,14 @@ namespace valvefsi
     /// boundary id has at most one condition.
     BoundaryParameters
     parse_boundary_parameters(dealii::ParameterHandler &prm, unsigned int dim);
+
+    /// 'fluid/vortex rings' (declared inside the 'fluid' subsection).
+    void
+    declare_vortex_ring_parameters(dealii::ParameterHandler &prm);
+
+    /// Parses 'fluid/vortex rings' (inside the 'fluid' subsection).
+    VortexRingParameters
+    parse_vortex_ring_parameters(dealii::ParameterHandler &prm, unsigned int dim);
   } // namespace fluid
 } // namespace valvefsi
 

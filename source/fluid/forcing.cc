@@ -48,7 +48,8 @@ namespace valvefsi
               for (unsigned int i = 0; i < n; ++i)
                 {
                   const unsigned int c = fe.system_to_component_index(i).first;
-                  cell_rhs(i) += f[q][c] * values.shape_value(i, q) * values.JxW(q);
+                  cell_rhs(i) += f[q][c] * values.shape_value(i, q) * values.JxW(q) *
+                                 solver.volume_weight(values.quadrature_point(q));
                 }
             cell->get_dof_indices(dofs);
             solver.velocity_constraints().distribute_local_to_global(cell_rhs, dofs, rhs);

@@ -109,18 +109,19 @@ namespace valvefsi
       class Womersley : public dealii::Function<dim>
       {
       public:
-        Womersley(double R, double A, double omega, double nu)
+        Womersley(double R, double A, double omega, double nu, bool axisymmetric)
           : dealii::Function<dim>(dim)
           , R(R)
           , A(A)
           , omega(omega)
+          , pipe(dim == 3 || axisymmetric)
         {
           const double               alpha = R * std::sqrt(omega / nu);
           const std::complex<double> i(0, 1);
           // pipe: lambda = i^(3/2) alpha / R, channel: kappa = sqrt(i omega / nu)
           lambda = std::exp(i * (0.75 * M_PI)) * alpha / R;
           kappa  = std::sqrt(i * omega / nu);
-          wall   = dim == 3 ? bessel_j0(lambda * R) : std::cosh(kappa * R);
+          wall   = pipe ? bessel_j0(lambda * R) : std::cosh(kappa * R);
         }
         double
         value(const dealii::Point<dim> &p, const unsigned int c) const override
@@ -129,10 +130,12 @@ namespace valvefsi
             return 0;
           const std::complex<double> i(0, 1);
           std::complex<double>       shape;
-          if (dim == 3)
+          if (pipe)
             {
-              const double r = std::sqrt(p[1] * p[1] + p[2] * p[2]);
-              shape          = bessel_j0(lambda * r) / wall;
+              // the radius: sqrt(y^2 + z^2) in 3D, y in the axisymmetric half plane
+              const double r =
+                dim == 3 ? std::sqrt(p[1] * p[1] + p[dim - 1] * p[dim - 1]) : std::abs(p[1]);
+              shape = bessel_j0(lambda * r) / wall;
             }
           else
             shape = std::cosh(kappa * p[1]) / wall;
@@ -142,6 +145,7 @@ namespace valvefsi
 
       private:
         double               R, A, omega;
+        bool                 pipe; // a pipe (3D or axisymmetric), else a plane channel
         std::complex<double> lambda, kappa, wall;
       };
     } // namespace
@@ -151,13 +155,14 @@ namespace valvefsi
     make_womersley_solution(const double radius,
                             const double amplitude,
                             const double omega,
-                            const double nu)
+                            const double nu,
+                            const bool   axisymmetric)
     {
       if (radius * std::sqrt(omega / nu) > 30)
         throw InputError("fluid/exact solution: Womersley number R sqrt(omega/nu) = " +
                          std::to_string(radius * std::sqrt(omega / nu)) +
                          " exceeds 30, where the series of J0 loses accuracy");
-      return std::make_unique<Womersley<dim>>(radius, amplitude, omega, nu);
+      return std::make_unique<Womersley<dim>>(radius, amplitude, omega, nu, axisymmetric);
     }
 
     template <int dim>
@@ -178,9 +183,9 @@ namespace valvefsi
     template std::unique_ptr<dealii::Function<3>>
     make_function<3>(const Expression &, unsigned int);
     template std::unique_ptr<dealii::Function<2>>
-    make_womersley_solution<2>(double, double, double, double);
+    make_womersley_solution<2>(double, double, double, double, bool);
     template std::unique_ptr<dealii::Function<3>>
-    make_womersley_solution<3>(double, double, double, double);
+    make_womersley_solution<3>(double, double, double, double, bool);
     template std::unique_ptr<dealii::Function<2>>
     make_boundary_function<2>(const BoundaryFunction &, unsigned int);
     template std::unique_ptr<dealii::Function<3>>

@@ -162,6 +162,91 @@ namespace valvefsi
         std::vector<StretchedAxis> axes;
       };
 
+      /// Boundary ids of a box with removed cells: the box faces as hyper rectangle
+      /// (0..2dim-1), every other boundary face the obstacle's (2 dim).
+      template <int dim>
+      void
+      set_box_and_obstacle_ids(const dealii::Point<dim>   &lower,
+                               const dealii::Point<dim>   &upper,
+                               dealii::Triangulation<dim> &tria)
+      {
+        for (const auto &cell : tria.active_cell_iterators())
+          for (const auto &face : cell->face_iterators())
+            if (face->at_boundary())
+              {
+                const dealii::Point<dim>   c  = face->center();
+                dealii::types::boundary_id id = 2 * dim;
+                for (unsigned int d = 0; d < dim; ++d)
+                  {
+                    const double tol = 1e-10 * (upper[d] - lower[d]);
+                    if (std::abs(c[d] - lower[d]) < tol)
+                      id = 2 * d;
+                    else if (std::abs(c[d] - upper[d]) < tol)
+                      id = 2 * d + 1;
+                  }
+                face->set_boundary_id(id);
+              }
+      }
+
+      /// Whether @p m names an obstacle box (lower < upper in every direction).
+      bool
+      has_obstacle(const MeshParameters &m, const unsigned int dim)
+      {
+        if (m.obstacle_lower.size() < dim || m.obstacle_upper.size() < dim)
+          return false;
+        for (unsigned int d = 0; d < dim; ++d)
+          if (!(m.obstacle_upper[d] > m.obstacle_lower[d]))
+            return false;
+        return true;
+      }
+
+      /// The cells of @p box whose centre lies inside the obstacle box of @p m.
+      template <int dim>
+      std::set<typename dealii::Triangulation<dim>::active_cell_iterator>
+      cells_in_obstacle(const MeshParameters &m, const dealii::Triangulation<dim> &box)
+      {
+        std::set<typename dealii::Triangulation<dim>::active_cell_iterator> removed;
+        for (const auto &cell : box.active_cell_iterators())
+          {
+            bool inside = true;
+            for (unsigned int d = 0; d < dim; ++d)
+              inside = inside && cell->center()[d] > m.obstacle_lower[d] &&
+                       cell->center()[d] < m.obstacle_upper[d];
+            if (inside)
+              removed.insert(cell);
+          }
+        return removed;
+      }
+
+      /// Makes @p tria from @p box less the cells of the obstacle box of @p m (which must be
+      /// made of whole cells), with the box and obstacle ids; returns the description's tail.
+      template <int dim>
+      std::string
+      remove_obstacle(const MeshParameters             &m,
+                      const dealii::Point<dim>         &lower,
+                      const dealii::Point<dim>         &upper,
+                      const dealii::Triangulation<dim> &box,
+                      dealii::Triangulation<dim>       &tria)
+      {
+        const auto removed = cells_in_obstacle(m, box);
+        double     volume = 1, removed_volume = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          volume *=
+            std::min(m.obstacle_upper[d], upper[d]) - std::max(m.obstacle_lower[d], lower[d]);
+        for (const auto &cell : removed)
+          removed_volume += cell->measure();
+        if (removed.empty() || !(std::abs(removed_volume - volume) <= 1e-6 * volume))
+          throw InputError("fluid/mesh (" + m.type +
+                           "): the obstacle box 'obstacle lower'..'obstacle upper' is not made "
+                           "of whole cells (its volume " +
+                           std::to_string(volume) + ", the cells with their centre in it " +
+                           std::to_string(removed_volume) +
+                           "); put its faces on grid lines of the mesh");
+        dealii::GridGenerator::create_triangulation_with_removed_cells(box, removed, tria);
+        set_box_and_obstacle_ids(lower, upper, tria);
+        return " with an obstacle (" + std::to_string(removed.size()) + " cells removed)";
+      }
+
       template <int dim>
       void
       read_grid_file(const std::string &file, dealii::Triangulation<dim> &tria)
@@ -228,39 +313,29 @@ namespace valvefsi
                                                  m.subdivisions.begin() + dim);
           dealii::Triangulation<dim> box;
           dealii::GridGenerator::subdivided_hyper_rectangle(box, subdivisions, lower, upper);
-          std::set<typename dealii::Triangulation<dim>::active_cell_iterator> removed;
-          for (const auto &cell : box.active_cell_iterators())
-            {
-              bool inside = true;
-              for (unsigned int d = 0; d < dim; ++d)
-                inside = inside && cell->center()[d] > m.obstacle_lower[d] &&
-                         cell->center()[d] < m.obstacle_upper[d];
-              if (inside)
-                removed.insert(cell);
-            }
+          const auto removed = cells_in_obstacle(m, box);
           if (removed.empty())
             throw InputError("fluid/mesh (channel with obstacle): no cell lies inside the "
                              "obstacle box");
           dealii::GridGenerator::create_triangulation_with_removed_cells(box, removed, tria);
-          // the box faces as hyper rectangle (0..2dim-1), every other boundary face is the
-          // obstacle's (2 dim)
-          for (const auto &cell : tria.active_cell_iterators())
-            for (const auto &face : cell->face_iterators())
-              if (face->at_boundary())
-                {
-                  const dealii::Point<dim>   c  = face->center();
-                  dealii::types::boundary_id id = 2 * dim;
-                  for (unsigned int d = 0; d < dim; ++d)
-                    {
-                      const double tol = 1e-10 * (upper[d] - lower[d]);
-                      if (std::abs(c[d] - lower[d]) < tol)
-                        id = 2 * d;
-                      else if (std::abs(c[d] - upper[d]) < tol)
-                        id = 2 * d + 1;
-                    }
-                  face->set_boundary_id(id);
-                }
+          set_box_and_obstacle_ids(lower, upper, tria);
           description << "channel with obstacle (" << removed.size() << " cells removed)";
+        }
+      else if (m.type == "tensor grid")
+        {
+          const bool                             obstacle = has_obstacle(m, dim);
+          const std::vector<std::vector<double>> steps(m.steps.begin(), m.steps.begin() + dim);
+          dealii::Triangulation<dim>             box;
+          dealii::GridGenerator::subdivided_hyper_rectangle(obstacle ? box : tria,
+                                                            steps,
+                                                            lower,
+                                                            upper,
+                                                            true);
+          description << "tensor grid";
+          for (unsigned int d = 0; d < dim; ++d)
+            description << (d == 0 ? " " : " x ") << steps[d].size();
+          if (obstacle)
+            description << remove_obstacle(m, lower, upper, box, tria);
         }
       else if (m.type == "tank")
         {
@@ -293,18 +368,24 @@ namespace valvefsi
                     "(at least 3 needed); increase 'subdivisions' or 'initial refinement', or "
                     "lower 'stretching'");
             }
-          dealii::GridGenerator::subdivided_hyper_rectangle(tria,
+          // an obstacle (e.g. the wall of the nozzle of a pulsed jet): the cells whose centre
+          // lies in the box are removed; its faces must lie on grid lines of the stretched mesh
+          const bool                 obstacle = has_obstacle(m, dim);
+          TankManifold<dim>          manifold(axes);
+          dealii::Triangulation<dim> box;
+          dealii::GridGenerator::subdivided_hyper_rectangle(obstacle ? box : tria,
                                                             subdivisions,
                                                             xi_lower,
                                                             xi_upper,
                                                             true);
-          TankManifold<dim> manifold(axes);
           dealii::GridTools::transform(
             [&](const dealii::Point<dim> &xi) { return manifold.push_forward(xi); },
-            tria);
+            obstacle ? box : tria);
+          description << "tank (tanh stretching " << m.stretching << ")";
+          if (obstacle)
+            description << remove_obstacle(m, lower, upper, box, tria);
           tria.set_all_manifold_ids(0);
           tria.set_manifold(0, manifold);
-          description << "tank (tanh stretching " << m.stretching << ")";
         }
       else if (m.type == "channel with cylinder")
         {

@@ -93,7 +93,8 @@ namespace valvefsi
           exact_velocity = make_womersley_solution<dim>(parameters.womersley_radius,
                                                         parameters.womersley_amplitude,
                                                         parameters.womersley_omega,
-                                                        parameters.viscosity);
+                                                        parameters.viscosity,
+                                                        parameters.axisymmetric());
           exact_pressure = std::make_unique<Functions::ZeroFunction<dim>>(1);
         }
       for (const auto &b : parameters.boundaries.velocity)
@@ -149,6 +150,8 @@ namespace valvefsi
         given.insert(id);
       for (auto id : b.slip)
         given.insert(id);
+      for (auto id : b.axis)
+        given.insert(id);
       for (auto id : b.traction_free)
         given.insert(id);
       for (const auto &p : b.periodic)
@@ -177,6 +180,9 @@ namespace valvefsi
           throw InputError("fluid/monitors/force boundaries: boundary id " + std::to_string(id) +
                            " does not exist on the mesh");
 
+      if (axisymmetric())
+        check_axisymmetric_mesh();
+
       if (!b.periodic.empty())
         {
           std::vector<GridTools::PeriodicFacePair<
@@ -193,6 +199,63 @@ namespace valvefsi
             }
           triangulation.add_periodicity(pairs);
         }
+    }
+
+    /*
+     * The meridional half plane of an axisymmetric geometry: no vertex at r = y < 0, the faces
+     * named 'axis' on r = 0, and every boundary face on r = 0 either on the axis or with the
+     * velocity given (a wall through the axis); a traction-free or slip face there would leave
+     * u_r free where the hoop term nu u_r / r^2 is singular.
+     */
+    template <int dim>
+    void
+    NavierStokes<dim>::check_axisymmetric_mesh() const
+    {
+      const auto                  &b      = parameters.boundaries;
+      const double                 extent = GridTools::diameter(triangulation);
+      const double                 tol    = 1e-10 * extent;
+      const std::set<unsigned int> axis(b.axis.begin(), b.axis.end());
+      std::set<unsigned int>       dirichlet(b.no_slip.begin(), b.no_slip.end());
+      for (const auto &v : b.velocity)
+        dirichlet.insert(v.ids.begin(), v.ids.end());
+      std::string message;
+      for (const auto &cell : triangulation.active_cell_iterators())
+        {
+          if (!cell->is_locally_owned() || !message.empty())
+            continue;
+          for (const auto v : cell->vertex_indices())
+            if (cell->vertex(v)[1] < -tol && message.empty())
+              {
+                std::ostringstream where;
+                where << cell->vertex(v);
+                message = "fluid/geometry = axisymmetric: the mesh (" + grid_description +
+                          ") has the vertex (" + where.str() +
+                          ") at r = y < 0; the meridional half plane needs y >= 0 with the "
+                          "axis at y = 0";
+              }
+          for (const auto f : cell->face_indices())
+            {
+              if (!cell->face(f)->at_boundary() || !message.empty())
+                continue;
+              const unsigned int id      = cell->face(f)->boundary_id();
+              bool               on_axis = true;
+              for (const auto v : cell->face(f)->vertex_indices())
+                on_axis = on_axis && std::abs(cell->face(f)->vertex(v)[1]) <= tol;
+              if (axis.count(id) > 0 && !on_axis)
+                message = "fluid/boundary conditions/axis: boundary id " + std::to_string(id) +
+                          " has a face (centre y = " + std::to_string(cell->face(f)->center()[1]) +
+                          ") off the axis y = 0";
+              else if (on_axis && axis.count(id) == 0 && dirichlet.count(id) == 0)
+                message = "fluid/geometry = axisymmetric: boundary id " + std::to_string(id) +
+                          " lies on the axis y = 0 but is neither 'axis' nor a wall or "
+                          "velocity boundary; set 'fluid/boundary conditions/axis = " +
+                          std::to_string(id) + "'";
+            }
+        }
+      // every rank throws the same message
+      for (const auto &m : Utilities::MPI::all_gather(communicator, message))
+        if (!m.empty())
+          throw InputError(m);
     }
 
     template <int dim>
@@ -224,6 +287,14 @@ namespace valvefsi
           boundary_velocity[i]->set_time(t);
           for (const auto id : b.velocity[i].ids)
             VectorTools::interpolate_boundary_values(mapping, dof_u, id, *boundary_velocity[i], c);
+        }
+      if (!b.axis.empty())
+        {
+          // u_r = 0 on the axis; u_z free
+          ComponentMask radial(dim, false);
+          radial.set(1, true);
+          for (const auto id : b.axis)
+            VectorTools::interpolate_boundary_values(mapping, dof_u, id, zero, c, radial);
         }
       if (!b.slip.empty())
         {
@@ -456,10 +527,13 @@ namespace valvefsi
       TrilinosWrappers::MPI::Vector ghosted(owned_p, relevant_p, communicator);
       ghosted = lifting;
 
-      const QGauss<dim>  quadrature(parameters.velocity_degree + 1);
-      FEValues<dim>      fe(mapping, fe_p, quadrature, update_gradients | update_JxW_values);
-      const unsigned int n = fe_p.n_dofs_per_cell();
-      Vector<double>     local_lifting(n), local_rhs(n);
+      const QGauss<dim>                    quadrature(parameters.velocity_degree + 1);
+      FEValues<dim>                        fe(mapping,
+                       fe_p,
+                       quadrature,
+                       update_gradients | update_JxW_values | update_quadrature_points);
+      const unsigned int                   n = fe_p.n_dofs_per_cell();
+      Vector<double>                       local_lifting(n), local_rhs(n);
       std::vector<types::global_dof_index> dofs(n);
       for (const auto &cell : dof_p.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -475,7 +549,8 @@ namespace valvefsi
                 for (unsigned int j = 0; j < n; ++j)
                   grad += local_lifting(j) * fe.shape_grad(j, q);
                 for (unsigned int i = 0; i < n; ++i)
-                  local_rhs(i) -= (fe.shape_grad(i, q) * grad) * fe.JxW(q);
+                  local_rhs(i) -= (fe.shape_grad(i, q) * grad) * fe.JxW(q) *
+                                  volume_weight(fe.quadrature_point(q));
               }
             cell->get_dof_indices(dofs);
             constraints_phi.distribute_local_to_global(local_rhs, dofs, rhs);
@@ -531,7 +606,8 @@ namespace valvefsi
       FEValues<dim>                        fe(mapping,
                        fe_p,
                        quadrature,
-                       update_values | update_gradients | update_JxW_values);
+                       update_values | update_gradients | update_JxW_values |
+                         update_quadrature_points);
       const unsigned int                   n = fe_p.n_dofs_per_cell();
       FullMatrix<double>                   laplace(n, n), mass(n, n);
       std::vector<types::global_dof_index> dofs(n);
@@ -542,12 +618,15 @@ namespace valvefsi
             laplace = 0;
             mass    = 0;
             for (unsigned int q = 0; q < quadrature.size(); ++q)
-              for (unsigned int i = 0; i < n; ++i)
-                for (unsigned int j = 0; j < n; ++j)
-                  {
-                    laplace(i, j) += fe.shape_grad(i, q) * fe.shape_grad(j, q) * fe.JxW(q);
-                    mass(i, j) += fe.shape_value(i, q) * fe.shape_value(j, q) * fe.JxW(q);
-                  }
+              {
+                const double JxW = fe.JxW(q) * volume_weight(fe.quadrature_point(q));
+                for (unsigned int i = 0; i < n; ++i)
+                  for (unsigned int j = 0; j < n; ++j)
+                    {
+                      laplace(i, j) += fe.shape_grad(i, q) * fe.shape_grad(j, q) * JxW;
+                      mass(i, j) += fe.shape_value(i, q) * fe.shape_value(j, q) * JxW;
+                    }
+              }
             cell->get_dof_indices(dofs);
             constraints_phi.distribute_local_to_global(laplace, dofs, phi_laplace);
             constraints_p.distribute_local_to_global(mass, dofs, p_mass);

@@ -121,6 +121,9 @@ namespace valvefsi
       const double                c_s         = parameters.turbulence.smagorinsky_constant;
       std::vector<Tensor<2, dim>> grad_n(smagorinsky ? nq : 0), grad_nm1(smagorinsky ? nq : 0);
       double                      max_eddy_viscosity = 0.;
+      // axisymmetric: JxW times 2 pi r, the hoop terms nu u_r v_r / r^2, u_r / r in the
+      // divergence (skew-symmetric convection, pressure predictor) and in |S|
+      const bool axisymmetric = this->axisymmetric();
 
       // BDF coefficients: du/dt ~ (a0 u + a1 u^n + a2 u^{n-1}) / dt
       const double a0 = bdf2 ? 1.5 : 1.0, a1 = bdf2 ? -2.0 : -1.0, a2 = bdf2 ? 0.5 : 0.0;
@@ -189,20 +192,22 @@ namespace valvefsi
             cell_rhs    = 0;
             for (unsigned int q = 0; q < nq; ++q)
               {
-                const Tensor<1, dim> u_star   = bdf2 ? 2.0 * un[q] - unm1[q] : un[q];
-                const double         div_star = bdf2 ? 2.0 * div_n[q] - div_nm1[q] : div_n[q];
-                const double         p_sharp  = pn[q] + b1 * phin[q] + b2 * phinm1[q];
-                Tensor<1, dim>       f;
+                const Tensor<1, dim> u_star = bdf2 ? 2.0 * un[q] - unm1[q] : un[q];
+                const double inv_r     = axisymmetric ? 1. / fe.quadrature_point(q)[1] : 0.; // 1/r
+                const double hoop_star = u_star[axisymmetric ? 1 : 0] * inv_r; // u*_r / r
+                const double div_star = (bdf2 ? 2.0 * div_n[q] - div_nm1[q] : div_n[q]) + hoop_star;
+                const double p_sharp  = pn[q] + b1 * phin[q] + b2 * phinm1[q];
+                Tensor<1, dim> f;
                 for (unsigned int d = 0; d < dim; ++d)
                   f[d] = force[q][d];
                 const Tensor<1, dim> history = (-a1 * un[q] - a2 * unm1[q]) / dt;
-                const double         JxW     = fe.JxW(q);
+                const double         JxW     = fe.JxW(q) * volume_weight(fe.quadrature_point(q));
                 double               nu_q    = nu;
                 if (smagorinsky)
                   {
-                    const Tensor<2, dim> g    = bdf2 ? 2.0 * grad_n[q] - grad_nm1[q] : grad_n[q];
-                    const auto           S    = symmetrize(g);
-                    const double         nu_t = c_delta2 * std::sqrt(2. * (S * S));
+                    const Tensor<2, dim> g = bdf2 ? 2.0 * grad_n[q] - grad_nm1[q] : grad_n[q];
+                    const auto           S = symmetrize(g);
+                    const double nu_t = c_delta2 * std::sqrt(2. * (S * S + hoop_star * hoop_star));
                     nu_q += nu_t;
                     max_eddy_viscosity = std::max(max_eddy_viscosity, nu_t);
                   }
@@ -225,6 +230,15 @@ namespace valvefsi
                                     p_sharp * grad_c[i][component[i]]) *
                                    JxW;
                   }
+                if (axisymmetric)
+                  // the radial component: nu u_r v_r / r^2 and p# v_r / r
+                  for (const unsigned int i : same_component[1])
+                    {
+                      const double vi = value_c[i] * inv_r * JxW;
+                      for (const unsigned int j : same_component[1])
+                        cell_matrix(i, j) += nu_q * vi * value_c[j] * inv_r;
+                      cell_rhs(i) += p_sharp * vi;
+                    }
               }
             if (cell->at_boundary())
               for (const auto f : cell->face_indices())
@@ -240,9 +254,9 @@ namespace valvefsi
                       for (unsigned int q = 0; q < face_quadrature.size(); ++q)
                         {
                           // (nu grad u - p I) n = -P n: -int P/rho v.n on the right-hand side
-                          const double w =
-                            boundary_pressure(id, fe_face.quadrature_point(q), t_new) *
-                            fe_face.JxW(q);
+                          const Point<dim> &x = fe_face.quadrature_point(q);
+                          const double      w =
+                            boundary_pressure(id, x, t_new) * fe_face.JxW(q) * volume_weight(x);
                           const Tensor<1, dim> &normal = fe_face.normal_vector(q);
                           for (unsigned int i = 0; i < n; ++i)
                             cell_rhs(i) -= w * fe_face.shape_value(i, q) * normal[component[i]];
@@ -258,7 +272,8 @@ namespace valvefsi
                         const double normal_velocity = u_star * fe_face.normal_vector(q);
                         if (normal_velocity >= 0)
                           continue;
-                        const double w = -beta * normal_velocity * fe_face.JxW(q);
+                        const double w = -beta * normal_velocity * fe_face.JxW(q) *
+                                         volume_weight(fe_face.quadrature_point(q));
                         for (unsigned int i = 0; i < n; ++i)
                           {
                             const double vi = fe_face.shape_value(i, q);
@@ -399,13 +414,18 @@ namespace valvefsi
       // rhs_phi = -(c div u, q), rhs_div = (div u, q)
       TrilinosWrappers::MPI::Vector rhs_phi(owned_p, communicator), rhs_div(owned_p, communicator);
       const QGauss<dim>             quadrature(parameters.velocity_degree + 1);
-      FEValues<dim>      fe(mapping, fe_p, quadrature, update_values | update_JxW_values);
-      FEValues<dim>      fe_velocity(mapping, fe_u, quadrature, update_gradients);
+      FEValues<dim>                 fe(mapping,
+                       fe_p,
+                       quadrature,
+                       update_values | update_JxW_values | update_quadrature_points);
+      FEValues<dim>      fe_velocity(mapping, fe_u, quadrature, update_values | update_gradients);
       const unsigned int n  = fe_p.n_dofs_per_cell();
       const unsigned int nq = quadrature.size();
       const double       c  = bdf2 ? 1.5 / dt : 1.0 / dt;
       const FEValuesExtractors::Vector     velocity(0);
       std::vector<double>                  div(nq);
+      std::vector<Tensor<1, dim>>          u_values(nq);
+      const bool                           axisymmetric = this->axisymmetric();
       Vector<double>                       local_phi(n), local_div(n);
       std::vector<types::global_dof_index> dofs(n);
       for (const auto &cell : dof_p.active_cell_iterators())
@@ -415,15 +435,23 @@ namespace valvefsi
             const auto ucell = same_cell(cell, dof_u);
             fe_velocity.reinit(ucell);
             fe_velocity[velocity].get_function_divergences(u_trial, div);
+            if (axisymmetric)
+              fe_velocity[velocity].get_function_values(u_trial, u_values);
             local_phi = 0;
             local_div = 0;
             for (unsigned int q = 0; q < nq; ++q)
-              for (unsigned int i = 0; i < n; ++i)
-                {
-                  const double v = div[q] * fe.shape_value(i, q) * fe.JxW(q);
-                  local_phi(i) -= c * v;
-                  local_div(i) += v;
-                }
+              {
+                const Point<dim> &x = fe.quadrature_point(q);
+                // div u = du_z/dz + du_r/dr + u_r/r in the axisymmetric geometry
+                const double div_q = axisymmetric ? div[q] + u_values[q][1] / x[1] : div[q];
+                const double JxW   = fe.JxW(q) * volume_weight(x);
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    const double v = div_q * fe.shape_value(i, q) * JxW;
+                    local_phi(i) -= c * v;
+                    local_div(i) += v;
+                  }
+              }
             cell->get_dof_indices(dofs);
             constraints_phi.distribute_local_to_global(local_phi, dofs, rhs_phi);
             constraints_p.distribute_local_to_global(local_div, dofs, rhs_div);

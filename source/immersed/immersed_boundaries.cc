@@ -228,6 +228,10 @@ namespace valvefsi
     void
     ImmersedBoundaries<dim>::initialize(fluid::NavierStokes<dim> &solver)
     {
+      if (solver.axisymmetric())
+        throw InputError("subsection immersed: immersed surfaces are not implemented for "
+                         "'fluid/geometry = axisymmetric' (a polyline there would be a surface "
+                         "of revolution with weights 2 pi r); use a cartesian 2D or a 3D scene");
       Stopwatch   watch(seconds);
       const auto &tria = solver.get_triangulation();
       // a restart: the band cannot coarsen below the coarsest level of the loaded mesh

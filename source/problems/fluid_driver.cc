@@ -162,7 +162,8 @@ namespace valvefsi
             }
           const auto &t = parameters.time;
           out << "valvefsi: " << problem << ", scene '" << context.scene_name << "', dimension "
-              << dim << "\n  mesh: " << solver.mesh_description() << ", " << solver.n_cells()
+              << dim << (solver.axisymmetric() ? " (axisymmetric: x = z, y = r)" : "")
+              << "\n  mesh: " << solver.mesh_description() << ", " << solver.n_cells()
               << " cells\n  Q" << parameters.velocity_degree << "/Q"
               << parameters.velocity_degree - 1 << ": " << solver.n_velocity_dofs()
               << " velocity + " << solver.n_pressure_dofs()

@@ -42,7 +42,9 @@ namespace valvefsi
       // tank (thesis 4.2): uniform region of interest [roi_lower, roi_upper] stretched by tanh to
       // [lower, upper]
       std::vector<double> roi_lower, roi_upper;
-      // channel with obstacle: the box of removed cells (faces on grid lines)
+      // tensor grid: the cell sizes per direction (from 'grid x/y/z'); lower/upper set from them
+      std::vector<std::vector<double>> steps;
+      // channel with obstacle, tank, tensor grid: the box of removed cells (faces on grid lines)
       std::vector<double> obstacle_lower, obstacle_upper;
       double              stretching = 2.0; // tanh stretching strength
       // pipe (3D): radius, length along x, cells along the axis
@@ -84,6 +86,8 @@ namespace valvefsi
     struct BoundaryParameters
     {
       std::vector<unsigned int> no_slip, slip, traction_free;
+      // axisymmetric geometry: the symmetry axis r = 0 (u_r = 0, u_z free)
+      std::vector<unsigned int> axis;
       double backflow_beta = 1; // beta |min(u.n,0)| u on traction-free and pressure faces
       // periodic pairs: (id of the lower face, id of the upper face, direction 0..dim-1)
       std::vector<std::array<unsigned int, 3>> periodic;
@@ -163,13 +167,42 @@ namespace valvefsi
       double      smagorinsky_constant = 0.1;
     };
 
+    /**
+     * `subsection vortex rings`: cores of vortex rings on a meridional plane (postprocessor
+     * 'vortex rings'). The plane is spanned by the axis direction e_a and the radial direction
+     * e_r through the origin (the nozzle exit's centre); s is the axial, r the radial
+     * coordinate on it. In the axisymmetric geometry e_a = x, e_r = y.
+     */
+    struct VortexRingParameters
+    {
+      bool                enabled = false;
+      std::vector<double> origin, axis, radial;            // dim coordinates each
+      double              s_min = 0, s_max = 1, r_max = 1; // the sampled window
+      double              spacing           = 0.01;
+      double              peak_fraction     = 0.1;    // of the window's max |omega|
+      double              minimum_vorticity = 0;      // absolute floor of a core's peak
+      unsigned int        minimum_samples   = 9;      // of a core's region (|omega| >= peak/e)
+      double              match_radius      = 0;      // 0: 10 spacings
+      double              pinch_fraction    = 0.05;   // of the core's peak
+      std::string         signs             = "both"; // both | positive | negative
+    };
+
     struct FluidParameters
     {
-      unsigned int         dimension       = 2;
-      double               viscosity       = 1e-3; // kinematic
-      double               density         = 1;
-      unsigned int         velocity_degree = 2;
-      unsigned int         mapping_degree  = 0; // 0: velocity degree
+      unsigned int dimension       = 2;
+      double       viscosity       = 1e-3; // kinematic
+      double       density         = 1;
+      unsigned int velocity_degree = 2;
+      unsigned int mapping_degree  = 0; // 0: velocity degree
+      // cartesian | axisymmetric (dim = 2: x the axial coordinate z, y the radius r >= 0; the
+      // swirl-free equations in the r-weighted weak form; integrals are over the 3D body of
+      // revolution, 2 pi r dr dz)
+      std::string geometry = "cartesian";
+      bool
+      axisymmetric() const
+      {
+        return geometry == "axisymmetric";
+      }
       MeshParameters       mesh;
       BoundaryParameters   boundaries;
       TimeParameters       time;
@@ -185,6 +218,7 @@ namespace valvefsi
       std::string              exact_builtin    = "none";
       double                   womersley_radius = 1, womersley_amplitude = 1, womersley_omega = 1;
       Expression               body_force;
+      VortexRingParameters     vortex_rings;
       std::vector<std::string> postprocessors = {"automatic"}; // names, or "automatic"
       std::vector<Check>       checks;
       double                   check_start_time = 0; // max/min/strouhal use rows with t >= this

@@ -25,10 +25,15 @@ namespace valvefsi
     make_function(const Expression &e, unsigned int n_components);
 
     /// Womersley's pulsatile flow (see 'fluid/exact solution/built-in'): a pipe around the x
-    /// axis in 3D, a channel |y| < R in 2D; velocity components only.
+    /// axis in 3D (and in the axisymmetric half plane, r = y), a channel |y| < R in 2D; velocity
+    /// components only.
     template <int dim>
     std::unique_ptr<dealii::Function<dim>>
-    make_womersley_solution(double radius, double amplitude, double omega, double nu);
+    make_womersley_solution(double radius,
+                            double amplitude,
+                            double omega,
+                            double nu,
+                            bool   axisymmetric = false);
 
     /// The function of a boundary (@p n_components: dim for a velocity, 1 for a pressure) times
     /// its waveform (if any).

@@ -23,6 +23,8 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -164,6 +166,10 @@ namespace valvefsi
       /// The same through a caller-held search structure (set up by PointEvaluation::reinit).
       std::vector<dealii::Vector<double>>
       point_values(const PointEvaluation<dim> &points) const;
+      /// The velocity gradient (grad u)_ij = du_i/dx_j at @p points (NaN outside the mesh), on
+      /// every rank; the point search is cached like that of point_values(). Collective.
+      std::vector<dealii::Tensor<2, dim>>
+      velocity_gradients(const std::vector<dealii::Point<dim>> &points) const;
       /// Writes the fields (velocity, those computed by @p velocity_fields from the velocity,
       /// pressure, subdomain) as .pvtu with one .vtu per rank; returns the name of the .pvtu
       /// file (relative to @p directory).
@@ -235,6 +241,22 @@ namespace valvefsi
       {
         return parameters;
       }
+      /// Axisymmetric geometry (dim = 2; x axial, y = r): the weak forms carry 2 pi r.
+      bool
+      axisymmetric() const
+      {
+        return dim == 2 && parameters.axisymmetric();
+      }
+      /**
+       * The measure of the physical body per unit of the mesh's: 2 pi r (r = x[1]) in the
+       * axisymmetric geometry, 1 otherwise. Every volume and surface integral of the flow
+       * (weak forms, forces, fluxes, energies, norms) multiplies JxW by it.
+       */
+      double
+      volume_weight(const dealii::Point<dim> &x) const
+      {
+        return axisymmetric() ? 2. * M_PI * std::max(x[1], 0.) : 1.;
+      }
       MPI_Comm
       get_communicator() const
       {
@@ -304,6 +326,11 @@ namespace valvefsi
       /// The coarse mesh with manifolds, checked boundary ids and periodicity (no refinement).
       void
       make_coarse_grid();
+      void
+      check_axisymmetric_mesh() const;
+      /// The cached search of a point set (made on first use, dropped when the mesh changes).
+      const PointEvaluation<dim> &
+      search_for(const std::vector<dealii::Point<dim>> &points) const;
       void
       setup_dofs();
       /// Refinement and coarsening flags of the adaptation indicator (within the level limits).

@@ -43,7 +43,8 @@ namespace valvefsi
         FEFaceValues<dim>                face(s.get_mapping(),
                                dof.get_fe(),
                                quadrature,
-                               update_values | update_normal_vectors | update_JxW_values);
+                               update_values | update_normal_vectors | update_JxW_values |
+                                 update_quadrature_points);
         const FEValuesExtractors::Vector velocity(0);
         std::vector<Tensor<1, dim>>      u(quadrature.size());
         std::vector<double>              flux(ids.size(), 0.0);
@@ -59,7 +60,8 @@ namespace valvefsi
                   face[velocity].get_function_values(s.velocity(), u);
                   double sum = 0;
                   for (unsigned int q = 0; q < quadrature.size(); ++q)
-                    sum += u[q] * face.normal_vector(q) * face.JxW(q);
+                    sum += u[q] * face.normal_vector(q) * face.JxW(q) *
+                           s.volume_weight(face.quadrature_point(q));
                   flux[it - ids.begin()] += sum;
                 }
         Utilities::MPI::sum(flux, s.get_communicator(), flux);

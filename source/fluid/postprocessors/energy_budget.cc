@@ -59,7 +59,8 @@ namespace valvefsi
         FEValues<dim>         fe(s.get_mapping(),
                          dof_u.get_fe(),
                          cell_quadrature,
-                         update_gradients | update_JxW_values);
+                         update_values | update_gradients | update_JxW_values |
+                           update_quadrature_points);
         FEFaceValues<dim>     face(s.get_mapping(),
                                dof_u.get_fe(),
                                face_quadrature,
@@ -68,6 +69,8 @@ namespace valvefsi
         FEFaceValues<dim> face_p(s.get_mapping(), dof_p.get_fe(), face_quadrature, update_values);
         const FEValuesExtractors::Vector velocity(0);
         std::vector<Tensor<2, dim>>      grad(cell_quadrature.size());
+        std::vector<Tensor<1, dim>>      u_cell(cell_quadrature.size());
+        const bool                       axisymmetric = s.axisymmetric();
         std::vector<Tensor<1, dim>>      uf(face_quadrature.size());
         std::vector<Tensor<2, dim>>      gradf(face_quadrature.size());
         std::vector<double>              pf(face_quadrature.size());
@@ -78,8 +81,16 @@ namespace valvefsi
             {
               fe.reinit(cell);
               fe[velocity].get_function_gradients(s.velocity(), grad);
+              if (axisymmetric)
+                fe[velocity].get_function_values(s.velocity(), u_cell);
               for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
-                local[0] += rho * nu * scalar_product(grad[q], grad[q]) * fe.JxW(q);
+                {
+                  // the Laplacian form's dissipation; + nu (u_r / r)^2 in the axisymmetric one
+                  const Point<dim> &x    = fe.quadrature_point(q);
+                  const double      hoop = axisymmetric ? u_cell[q][1] / x[1] : 0.;
+                  local[0] += rho * nu * (scalar_product(grad[q], grad[q]) + hoop * hoop) *
+                              fe.JxW(q) * s.volume_weight(x);
+                }
               if (!cell->at_boundary())
                 continue;
               const typename DoFHandler<dim>::active_cell_iterator pcell(&s.get_triangulation(),
@@ -116,7 +127,8 @@ namespace valvefsi
                             if (given_pressure)
                               pow -= s.boundary_pressure(id, face.quadrature_point(q), t) * un;
                           }
-                        local[1] += rho * pow * face.JxW(q);
+                        local[1] +=
+                          rho * pow * face.JxW(q) * s.volume_weight(face.quadrature_point(q));
                       }
                   }
             }

@@ -13,6 +13,11 @@ namespace valvefsi
     class VortexFields : public DataPostprocessor<dim>
     {
     public:
+      // axisymmetric: the hoop strain u_r / r enters |S|^2 (the vorticity is azimuthal,
+      // du_r/dz - du_z/dr, the 2D formula)
+      explicit VortexFields(const bool axisymmetric)
+        : axisymmetric(axisymmetric)
+      {}
       void
       evaluate_vector_field(const DataPostprocessorInputs::Vector<dim> &in,
                             std::vector<Vector<double>>                &out) const override
@@ -33,7 +38,10 @@ namespace valvefsi
                 out[q](k++) = G[0][2] - G[2][0];
                 out[q](k++) = G[1][0] - G[0][1];
               }
-            out[q](k) = 0.5 * (scalar_product(W, W) - scalar_product(S, S));
+            double hoop = 0;
+            if (axisymmetric && in.evaluation_points[q][1] > 0)
+              hoop = in.solution_values[q][1] / in.evaluation_points[q][1];
+            out[q](k) = 0.5 * (scalar_product(W, W) - scalar_product(S, S) - hoop * hoop);
           }
       }
       std::vector<std::string>
@@ -56,15 +64,21 @@ namespace valvefsi
       UpdateFlags
       get_needed_update_flags() const override
       {
-        return update_gradients;
+        return axisymmetric ? update_values | update_gradients | update_quadrature_points
+                            : update_gradients;
       }
+
+    private:
+      bool axisymmetric;
     };
 
     template <int dim>
     class VortexFieldsPostprocessor : public Postprocessor<dim>
     {
     public:
-      explicit VortexFieldsPostprocessor(const FluidParameters &) {}
+      explicit VortexFieldsPostprocessor(const FluidParameters &p)
+        : fields(p.axisymmetric())
+      {}
       static bool
       implied(const FluidParameters &)
       {
