@@ -58,7 +58,9 @@ def read_rings(directory):
     if os.path.exists(path):
         with open(path) as f:
             events = list(csv.DictReader(f))
-    return {k: v for k, v in rings.items() if v}, events
+    # files of an earlier run in the same directory: only rings formed in this one
+    formed = {int(e["ring"]) for e in events if e["event"] == "formed"}
+    return {k: v for k, v in rings.items() if v and (not formed or k in formed)}, events
 
 
 def slope(ts, ss):
@@ -96,13 +98,16 @@ def periodic(rings, events, period, t_end):
     fi, fe = [], []
     n = 2
     while (n + 1) * period <= t_end + 1e-9:
+        # the leading ring of period n: the strongest ring born in it that lives for at least
+        # half a period (the tracker also follows short-lived shear-layer vortices)
         born = [(max(r["circulation"]), k) for k, r in rings.items()
-                if n * period <= r["t"][0] < (n + 1) * period and r["circulation"][0] > 0]
+                if n * period <= r["t"][0] < (n + 1) * period and r["circulation"][0] > 0
+                and r["t"][-1] - r["t"][0] >= 0.5 * period]
         if born:
             _, k = max(born)
             ring = rings[k]
             ts, ss = window(ring, n * period, (n + 1) * period)
-            if ts and ts[-1] - ts[0] > 0.5 * period:
+            if ts and ts[-1] - ts[0] > 0.25 * period:
                 fi.append(slope(ts, ss))
             if k in pinch and pinch[k] + period <= t_end:
                 ts, ss = window(ring, pinch[k], pinch[k] + period)

@@ -27,10 +27,12 @@ namespace valvefsi
                         "grid of the plane at every monitor row; cores are its local extrema, "
                         "each core's boundary is where |omega| falls to 1/e of its peak (the "
                         "Burgers-vortex criterion of thesis 3.1.1); rings keep an identity from "
-                        "row to row. Files vortex_ring_<id>.csv, vortex_ring_events.csv and, "
-                        "with the fields, vortex_plane_<step>.csv (the sampled omega_theta) "
-                        "(formation, pinch-off, merging, loss), columns ring_count and ring1_s, "
-                        "ring1_r, ring1_circulation, ring1_core_radius.");
+                        "row to row. Files vortex_ring_<id>.csv, vortex_ring_events.csv "
+                        "(formation, pinch-off, merging, loss) and, with the fields, "
+                        "vortex_plane_<step>.csv (the sampled omega_theta); columns ring_count "
+                        "and leading_ring_s, _r, _circulation, _core_radius (the ring farthest "
+                        "downstream among those with at least a quarter of the largest "
+                        "circulation).");
       prm.declare_entry("origin",
                         "0, 0, 0",
                         Anything(),
@@ -75,10 +77,12 @@ namespace valvefsi
                         "A core continues a ring of the previous row if it lies within this "
                         "distance of the ring's predicted position (0: 10 spacings).");
       prm.declare_entry("pinch-off fraction",
-                        "0.05",
+                        "0.3678794412",
                         Double(0, 1),
                         "A ring has pinched off once the region around its core where |omega| "
-                        "exceeds this fraction of its peak no longer reaches s <= 0.");
+                        "exceeds this fraction of its peak no longer reaches s <= 0 (default "
+                        "1/e: the Burgers core boundary disconnected from the nozzle, the "
+                        "criterion of thesis 4.4).");
       prm.declare_entry("signs",
                         "both",
                         Selection("both|positive|negative"),

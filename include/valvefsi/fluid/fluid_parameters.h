@@ -179,12 +179,12 @@ namespace valvefsi
       std::vector<double> origin, axis, radial;            // dim coordinates each
       double              s_min = 0, s_max = 1, r_max = 1; // the sampled window
       double              spacing           = 0.01;
-      double              peak_fraction     = 0.1;    // of the window's max |omega|
-      double              minimum_vorticity = 0;      // absolute floor of a core's peak
-      unsigned int        minimum_samples   = 9;      // of a core's region (|omega| >= peak/e)
-      double              match_radius      = 0;      // 0: 10 spacings
-      double              pinch_fraction    = 0.05;   // of the core's peak
-      std::string         signs             = "both"; // both | positive | negative
+      double              peak_fraction     = 0.1; // of the window's max |omega|
+      double              minimum_vorticity = 0;   // absolute floor of a core's peak
+      unsigned int        minimum_samples   = 9;   // of a core's region (|omega| >= peak/e)
+      double              match_radius      = 0;   // 0: 10 spacings
+      double              pinch_fraction    = 0.3678794412; // of the core's peak (1/e)
+      std::string         signs             = "both";       // both | positive | negative
     };
 
     struct FluidParameters

@@ -62,7 +62,11 @@ namespace valvefsi
       std::vector<std::string>
       columns() const override
       {
-        return {"ring_count", "ring1_s", "ring1_r", "ring1_circulation", "ring1_core_radius"};
+        return {"ring_count",
+                "leading_ring_s",
+                "leading_ring_r",
+                "leading_ring_circulation",
+                "leading_ring_core_radius"};
       }
       void
       execute(const NavierStokes<dim> &solver,
@@ -447,19 +451,30 @@ namespace valvefsi
       void
       push_columns(std::vector<double> &row) const
       {
-        const double nan   = std::numeric_limits<double>::quiet_NaN();
-        unsigned int count = 0;
+        // the leading ring: of the active rings with at least a quarter of the largest
+        // circulation among them, the one farthest downstream
+        const double nan     = std::numeric_limits<double>::quiet_NaN();
+        unsigned int count   = 0;
+        double       largest = 0;
         for (const auto &ring : rings)
-          count += ring.active;
+          if (ring.active && ring.history.back().t == last_time)
+            {
+              ++count;
+              largest = std::max(largest, std::abs(ring.history.back().circulation));
+            }
         row.push_back(count);
-        const Ring *first = rings.empty() ? nullptr : &rings.front();
-        if (first != nullptr && first->active && first->history.back().t == last_time)
+        const Core *lead = nullptr;
+        for (const auto &ring : rings)
+          if (ring.active && ring.history.back().t == last_time &&
+              std::abs(ring.history.back().circulation) >= 0.25 * largest &&
+              (lead == nullptr || ring.history.back().s > lead->s))
+            lead = &ring.history.back();
+        if (lead != nullptr)
           {
-            const Core &c = first->history.back();
-            row.push_back(c.s);
-            row.push_back(c.r);
-            row.push_back(c.circulation);
-            row.push_back(std::sqrt(c.area / M_PI));
+            row.push_back(lead->s);
+            row.push_back(lead->r);
+            row.push_back(lead->circulation);
+            row.push_back(std::sqrt(lead->area / M_PI));
           }
         else
           row.insert(row.end(), {nan, nan, nan, nan});
@@ -484,8 +499,8 @@ namespace valvefsi
       "vortex rings",
       85,
       "fluid/vortex rings/track = true",
-      "cores of vortex rings on a meridional plane: columns ring_count, ring1_s, ring1_r, "
-      "ring1_circulation, ring1_core_radius; files vortex_ring_<id>.csv and "
-      "vortex_ring_events.csv.")
+      "cores of vortex rings on a meridional plane: columns ring_count, leading_ring_s, "
+      "leading_ring_r, leading_ring_circulation, leading_ring_core_radius; files "
+      "vortex_ring_<id>.csv, vortex_ring_events.csv.")
   } // namespace fluid
 } // namespace valvefsi
