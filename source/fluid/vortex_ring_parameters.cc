@@ -32,7 +32,8 @@ namespace valvefsi
                         "vortex_plane_<step>.csv (the sampled omega_theta); columns ring_count "
                         "and leading_ring_s, _r, _circulation, _core_radius (the ring farthest "
                         "downstream among those with at least a quarter of the largest "
-                        "circulation).");
+                        "circulation), window_circulation_positive and _negative (the "
+                        "integral of omega_theta of each sign over the window).");
       prm.declare_entry("origin",
                         "0, 0, 0",
                         Anything(),

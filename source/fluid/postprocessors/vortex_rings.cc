@@ -66,7 +66,9 @@ namespace valvefsi
                 "leading_ring_s",
                 "leading_ring_r",
                 "leading_ring_circulation",
-                "leading_ring_core_radius"};
+                "leading_ring_core_radius",
+                "window_circulation_positive",
+                "window_circulation_negative"};
       }
       void
       execute(const NavierStokes<dim> &solver,
@@ -478,6 +480,13 @@ namespace valvefsi
           }
         else
           row.insert(row.end(), {nan, nan, nan, nan});
+        // the circulation of the window, of each sign: the integral of omega_theta over the
+        // sampled part of the meridional plane (midpoint rule on the samples)
+        double positive = 0, negative = 0;
+        for (const double x : omega)
+          (x > 0 ? positive : negative) += x * v.spacing * v.spacing;
+        row.push_back(positive);
+        row.push_back(negative);
       }
 
       const VortexRingParameters v;
@@ -500,7 +509,8 @@ namespace valvefsi
       85,
       "fluid/vortex rings/track = true",
       "cores of vortex rings on a meridional plane: columns ring_count, leading_ring_s, "
-      "leading_ring_r, leading_ring_circulation, leading_ring_core_radius; files "
+      "leading_ring_r, leading_ring_circulation, leading_ring_core_radius, window_circulation_positive, "
+      "window_circulation_negative; files "
       "vortex_ring_<id>.csv, vortex_ring_events.csv.")
   } // namespace fluid
 } // namespace valvefsi
