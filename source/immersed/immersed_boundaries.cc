@@ -393,7 +393,35 @@ namespace valvefsi
     {
       Stopwatch watch(seconds);
       locate(solver);
-      points_moved = rebuild_preconditioner;
+      points_moved = rebuild_preconditioner && moved_beyond_rebuild_distance(solver);
+    }
+
+    template <int dim>
+    bool
+    ImmersedBoundaries<dim>::moved_beyond_rebuild_distance(const fluid::NavierStokes<dim> &solver)
+    {
+      if (parameters.preconditioner_distance <= 0)
+        return true;
+      bool far = points_at_rebuild.size() != surfaces.size();
+      // offset: the fluid cell size near the surfaces (set with the quadrature)
+      const double limit = parameters.preconditioner_distance * offset;
+      for (unsigned int s = 0; s < surfaces.size() && !far; ++s)
+        {
+          const auto &x = surfaces[s]->quadrature_points();
+          if (x.size() != points_at_rebuild[s].size())
+            far = true;
+          for (std::size_t q = 0; q < x.size() && !far; ++q)
+            far = x[q].distance(points_at_rebuild[s][q]) > limit;
+        }
+      // every rank holds all points; the reduction keeps the ranks' decisions equal anyway
+      far = Utilities::MPI::logical_or(far, solver.get_communicator());
+      if (far)
+        {
+          points_at_rebuild.resize(surfaces.size());
+          for (unsigned int s = 0; s < surfaces.size(); ++s)
+            points_at_rebuild[s] = surfaces[s]->quadrature_points();
+        }
+      return far;
     }
 
     template <int dim>
@@ -411,10 +439,10 @@ namespace valvefsi
             moved = true;
           }
       time                   = t_new;
-      points_moved           = moved;
       grad_div_cells_current = false; // taken anew by the step's first location
       if (moved)
         locate(solver);
+      points_moved = moved && moved_beyond_rebuild_distance(solver);
     }
 
     template <int dim>
@@ -762,6 +790,7 @@ namespace valvefsi
     {
       out << std::setprecision(17) << "immersed " << surfaces.size() << " " << steps << "\n";
       scheme->save(out);
+      points_at_rebuild.clear(); // (see its declaration)
     }
 
     template <int dim>

@@ -52,6 +52,21 @@ namespace valvefsi
                           "Spacing of the surface quadrature points as a fraction of the "
                           "smallest fluid cell (diameter / velocity degree) the surface "
                           "crosses when the run starts: elements longer than that are split.");
+        prm.declare_entry(
+          "preconditioner rebuild distance",
+          "0",
+          Double(0),
+          "0: a surface that moves (prescribed or coupled motion) makes the fluid rebuild its "
+          "momentum preconditioner (ILU or AMG) at every step. d > 0: only once one of its "
+          "points has moved farther than d times the fluid cell size near the surfaces since "
+          "the last rebuild (or after the fluid's 'preconditioner rebuild interval'); in "
+          "between, the preconditioner of an earlier matrix is reused and GMRES still solves "
+          "the current matrix to the tolerance. Worth it for slowly moving surfaces (Wall's "
+          "flap at d = 0.25: 38 -> 23 s for its first 20 steps, 123 -> 131 momentum "
+          "iterations); costly where the penalty dominates the matrix (a hinged leaflet: 30 -> "
+          "300 iterations per step with a stale ILU). A checkpoint makes the next move rebuild "
+          "(a restarted run must), so a restart repeats a run that wrote the same checkpoints "
+          "bit for bit.");
         prm.declare_entry("inertia correction",
                           "true",
                           Bool(),
@@ -213,9 +228,10 @@ namespace valvefsi
     {
       ImmersedParameters p;
       prm.enter_subsection("immersed");
-      p.scheme             = prm.get("scheme");
-      p.point_spacing      = prm.get_double("point spacing");
-      p.inertia_correction = prm.get_bool("inertia correction");
+      p.scheme                  = prm.get("scheme");
+      p.point_spacing           = prm.get_double("point spacing");
+      p.preconditioner_distance = prm.get_double("preconditioner rebuild distance");
+      p.inertia_correction      = prm.get_bool("inertia correction");
       if (!(p.point_spacing > 0))
         throw InputError("immersed/point spacing must be > 0");
       prm.enter_subsection("refinement");

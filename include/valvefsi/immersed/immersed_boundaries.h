@@ -170,6 +170,11 @@ namespace valvefsi
 
       void
       locate(const fluid::NavierStokes<dim> &solver);
+      /// Whether the surfaces moved far enough since the last preconditioner rebuild to ask for
+      /// a new one ('preconditioner rebuild distance'); if so, their positions are recorded as
+      /// those of the new preconditioner.
+      bool
+      moved_beyond_rebuild_distance(const fluid::NavierStokes<dim> &solver);
       /// side_pressures() at the points @p points of surface @p s only.
       std::vector<std::array<double, 2>>
       side_pressures(const fluid::NavierStokes<dim>  &solver,
@@ -189,6 +194,10 @@ namespace valvefsi
       std::vector<std::unique_ptr<Surface<dim>>> surfaces;
       std::vector<dealii::Point<dim>>            centres;
       std::vector<CellPoints>                    located;
+      /// Surface quadrature points when the momentum preconditioner was last rebuilt for them.
+      /// Cleared by save(): the step after a checkpoint rebuilds, as the step after a restart
+      /// must, so that a continued run repeats the uninterrupted one bit for bit.
+      mutable std::vector<std::vector<dealii::Point<dim>>> points_at_rebuild;
       /// The cells of the grad-div term: those the surfaces cut at the first location of the
       /// step, kept through its coupling iterations (so that a point crossing a cell face in
       /// one iteration does not switch the term on or off: the coupled map stays smooth).

@@ -89,6 +89,9 @@ namespace valvefsi
       std::vector<SurfaceParameters> surfaces; // those with a type other than 'none'
       std::string                    scheme = "augmented lagrangian";
       double point_spacing = 0.5; // surface quadrature sub-element / smallest cell near it
+      // a moving surface asks for a new momentum preconditioner once a point moved this
+      // fraction of the cell size near the surfaces since the last one (0: at every move)
+      double               preconditioner_distance = 0;
       RefinementParameters refinement;
       bool                 inertia_correction = true; // closed moving bodies: + rho V a
       bool
