@@ -12,6 +12,13 @@
 #include <Eigen/Dense>
 
 #include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
 
 namespace valvefsi
 {
@@ -63,6 +70,48 @@ namespace valvefsi
 
     protected:
       double omega = 1;
+    };
+
+    /// Parameter 'name' (a relaxation factor in (0, 1]) of the schemes' subsections: declared
+    /// with default 0.5, read with a range check naming fsi/<scheme>/<name>.
+    void
+    declare_relaxation(dealii::ParameterHandler &prm,
+                       const std::string        &name,
+                       const std::string        &documentation);
+    double
+    get_relaxation(const dealii::ParameterHandler &prm,
+                   const std::string              &scheme,
+                   const std::string              &name);
+    /// Parameter 'filter' of the quasi-Newton schemes (QR filtering of the secant columns).
+    void
+    declare_filter(dealii::ParameterHandler &prm);
+    double
+    get_filter(const dealii::ParameterHandler &prm, const std::string &scheme);
+
+    /// QR factorisation of secant columns by modified Gram-Schmidt, in the order given (the
+    /// newest first), with the filter of Haelterman et al. (2016): a column whose part
+    /// orthogonal to the kept ones is below @p filter times its norm is dropped.
+    class FilteredQR
+    {
+    public:
+      FilteredQR(const std::vector<const Eigen::VectorXd *> &columns, double filter);
+      /// Indices (into the columns given) of the kept columns V.
+      const std::vector<std::size_t> &
+      kept() const
+      {
+        return kept_columns;
+      }
+      /// The least-squares coefficients c = V^+ r.
+      std::vector<double>
+      solve(const Eigen::VectorXd &r) const;
+      /// V^+ = R^{-1} Q^T as a dense matrix (kept columns x rows).
+      Eigen::MatrixXd
+      pseudo_inverse() const;
+
+    private:
+      std::vector<Eigen::VectorXd>     Q;
+      std::vector<std::vector<double>> R; // R[j][i], i <= j
+      std::vector<std::size_t>         kept_columns;
     };
   } // namespace fsi
 } // namespace valvefsi

@@ -20,10 +20,9 @@ namespace valvefsi
       static void
       declare_parameters(dealii::ParameterHandler &prm)
       {
-        prm.declare_entry("initial relaxation",
-                          "0.5",
-                          dealii::Patterns::Double(),
-                          "omega_0 in (0, 1] of the first iteration of every step.");
+        declare_relaxation(prm,
+                           "initial relaxation",
+                           "omega_0 in (0, 1] of the first iteration of every step.");
         prm.declare_entry("maximum relaxation",
                           "2",
                           dealii::Patterns::Double(),
@@ -31,12 +30,9 @@ namespace valvefsi
                           "point map contracts).");
       }
       explicit AitkenRelaxation(dealii::ParameterHandler &prm)
-        : omega_0(prm.get_double("initial relaxation"))
+        : omega_0(get_relaxation(prm, "aitken", "initial relaxation"))
         , omega_max(prm.get_double("maximum relaxation"))
       {
-        if (!(omega_0 > 0 && omega_0 <= 1))
-          throw InputError("fsi/aitken/initial relaxation = " + prm.get("initial relaxation") +
-                           " is out of range: it must lie in (0, 1]");
         if (!(omega_max >= omega_0))
           throw InputError("fsi/aitken/maximum relaxation must be >= the initial relaxation");
         omega = omega_0;

@@ -28,32 +28,20 @@ namespace valvefsi
       static void
       declare_parameters(dealii::ParameterHandler &prm)
       {
-        prm.declare_entry("initial relaxation",
-                          "0.5",
-                          dealii::Patterns::Double(),
-                          "omega_0 in (0, 1] of an iteration without secant information.");
+        declare_relaxation(prm,
+                           "initial relaxation",
+                           "omega_0 in (0, 1] of an iteration without secant information.");
         prm.declare_entry("reused steps",
                           "8",
                           dealii::Patterns::Integer(0, 100),
                           "q: the secant pairs of this many past steps enter the model.");
-        prm.declare_entry("filter",
-                          "1e-3",
-                          dealii::Patterns::Double(0, 1),
-                          "A column of V is dropped if the part of it orthogonal to the newer "
-                          "ones is below this fraction of its norm.");
+        declare_filter(prm);
       }
       explicit InterfaceQuasiNewton(dealii::ParameterHandler &prm)
-        : omega_0(prm.get_double("initial relaxation"))
+        : omega_0(get_relaxation(prm, "iqn-ils", "initial relaxation"))
         , reused(prm.get_integer("reused steps"))
-        , filter(prm.get_double("filter"))
-      {
-        if (!(omega_0 > 0 && omega_0 <= 1))
-          throw InputError("fsi/iqn-ils/initial relaxation = " + prm.get("initial relaxation") +
-                           " is out of range: it must lie in (0, 1]");
-        if (!(filter > 0))
-          throw InputError("fsi/iqn-ils/filter must be > 0 (a column with nothing left after "
-                           "the orthogonalisation cannot be kept)");
-      }
+        , filter(get_filter(prm, "iqn-ils"))
+      {}
       void
       begin_step() override
       {
@@ -77,47 +65,20 @@ namespace valvefsi
           for (auto it = step->rbegin(); it != step->rend(); ++it)
             if (it->dr.size() == r.size())
               columns.push_back(&*it);
-        // modified Gram-Schmidt with filtering: Q (orthonormal), R (upper), kept columns
-        std::vector<Eigen::VectorXd>     Q;
-        std::vector<const Pair *>        kept;
-        std::vector<std::vector<double>> R; // R[j][i], i <= j
+        std::vector<const Eigen::VectorXd *> dr;
         for (const Pair *p : columns)
-          {
-            Eigen::VectorXd     v    = p->dr;
-            const double        norm = v.norm();
-            std::vector<double> rj(Q.size() + 1, 0.0);
-            for (std::size_t i = 0; i < Q.size(); ++i)
-              {
-                rj[i] = Q[i].dot(v);
-                v -= rj[i] * Q[i];
-              }
-            const double rest = v.norm();
-            if (!(norm > 0) || rest < filter * norm)
-              continue;
-            rj.back() = rest;
-            Q.push_back(v / rest);
-            R.push_back(std::move(rj));
-            kept.push_back(p);
-          }
-        if (kept.empty())
+          dr.push_back(&p->dr);
+        const FilteredQR qr(dr, filter);
+        if (qr.kept().empty())
           {
             omega = omega_0;
             return x + omega_0 * r;
           }
-        // R c = -Q^T r by back substitution
-        const std::size_t   m = kept.size();
-        std::vector<double> c(m);
-        for (std::size_t i = 0; i < m; ++i)
-          c[i] = -Q[i].dot(r);
-        for (std::size_t ii = m; ii-- > 0;)
-          {
-            for (std::size_t j = ii + 1; j < m; ++j)
-              c[ii] -= R[j][ii] * c[j];
-            c[ii] /= R[ii][ii];
-          }
-        Eigen::VectorXd result = x_tilde;
-        for (std::size_t j = 0; j < m; ++j)
-          result += c[j] * kept[j]->dx;
+        // x_{k+1} = x~_k + W c with c = -V^+ r minimising |V c + r|
+        const std::vector<double> c      = qr.solve(r);
+        Eigen::VectorXd           result = x_tilde;
+        for (std::size_t j = 0; j < c.size(); ++j)
+          result -= c[j] * columns[qr.kept()[j]]->dx;
         // stagnation: the model proposes (almost) the input of this iteration again while the
         // residual is not small; the next pair would be zero and filtered out, so the same
         // input would come back forever. Seen when a rigid body sits on its stop and the
