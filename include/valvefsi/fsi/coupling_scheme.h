@@ -88,6 +88,48 @@ namespace valvefsi
     double
     get_filter(const dealii::ParameterHandler &prm, const std::string &scheme);
 
+    /// A secant pair of a quasi-Newton scheme: differences of residuals and of images.
+    struct SecantPair
+    {
+      Eigen::VectorXd dr, dx;
+    };
+
+    /// The secant pairs of the current step of a quasi-Newton scheme, from the iterates in the
+    /// order they come.
+    class StepSecants
+    {
+    public:
+      void
+      clear()
+      {
+        pairs.clear();
+        r_old.resize(0);
+        xt_old.resize(0);
+      }
+      /// The residual x~ - x of an iterate; records the pair it forms with the previous one.
+      Eigen::VectorXd
+      add(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde)
+      {
+        Eigen::VectorXd r = x_tilde - x;
+        if (r_old.size() == r.size())
+          pairs.push_back({r - r_old, x_tilde - xt_old});
+        r_old  = r;
+        xt_old = x_tilde;
+        return r;
+      }
+      /// The pair of the converged iterate (which the scheme's next() did not see).
+      void
+      add_last(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde)
+      {
+        if (r_old.size() == x.size())
+          pairs.push_back({(x_tilde - x) - r_old, x_tilde - xt_old});
+      }
+      std::vector<SecantPair> pairs;
+
+    private:
+      Eigen::VectorXd r_old, xt_old;
+    };
+
     /// QR factorisation of secant columns by modified Gram-Schmidt, in the order given (the
     /// newest first), with the filter of Haelterman et al. (2016): a column whose part
     /// orthogonal to the kept ones is below @p filter times its norm is dropped.

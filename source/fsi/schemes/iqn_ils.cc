@@ -45,24 +45,18 @@ namespace valvefsi
       void
       begin_step() override
       {
-        current.clear();
-        r_old.resize(0);
-        xt_old.resize(0);
+        step.clear();
       }
       Eigen::VectorXd
       next(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde) override
       {
-        const Eigen::VectorXd r = x_tilde - x;
-        if (r_old.size() == r.size())
-          current.push_back({r - r_old, x_tilde - xt_old});
-        r_old  = r;
-        xt_old = x_tilde;
+        const Eigen::VectorXd r = step.add(x, x_tilde);
         // columns newest first: this step's, then the past steps' newest first
         std::vector<const Pair *> columns;
-        for (auto it = current.rbegin(); it != current.rend(); ++it)
+        for (auto it = step.pairs.rbegin(); it != step.pairs.rend(); ++it)
           columns.push_back(&*it);
-        for (auto step = past.rbegin(); step != past.rend(); ++step)
-          for (auto it = step->rbegin(); it != step->rend(); ++it)
+        for (auto old = past.rbegin(); old != past.rend(); ++old)
+          for (auto it = old->rbegin(); it != old->rend(); ++it)
             if (it->dr.size() == r.size())
               columns.push_back(&*it);
         std::vector<const Eigen::VectorXd *> dr;
@@ -86,10 +80,8 @@ namespace valvefsi
         // relaxation step.
         if ((result - x).norm() <= 1e-8 * r.norm())
           {
-            current.clear();
+            step.clear();
             past.clear();
-            r_old.resize(0);
-            xt_old.resize(0);
             omega = omega_0;
             return x + omega_0 * r;
           }
@@ -100,21 +92,20 @@ namespace valvefsi
       end_step(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde) override
       {
         // the pair of the converged iteration, which next() did not see
-        if (r_old.size() == x.size())
-          current.push_back({(x_tilde - x) - r_old, x_tilde - xt_old});
+        step.add_last(x, x_tilde);
         if (reused == 0)
           past.clear(); // (pairs read from a checkpoint of a run that reused them)
-        if (reused == 0 || current.empty())
+        if (reused == 0 || step.pairs.empty())
           return; // a step converged in its first iteration adds no information
-        past.push_back(std::move(current));
-        current.clear();
+        past.push_back(std::move(step.pairs));
+        step.pairs.clear();
         while (past.size() > reused)
           past.pop_front();
       }
       void
       discard_step() override
       {
-        current.clear();
+        step.pairs.clear();
         past.clear();
       }
       void
@@ -161,16 +152,12 @@ namespace valvefsi
       }
 
     private:
-      struct Pair
-      {
-        Eigen::VectorXd dr, dx; // differences of residuals and of images
-      };
+      using Pair = SecantPair;
       const double                  omega_0;
       const unsigned int            reused;
       const double                  filter;
-      std::vector<Pair>             current;
+      StepSecants                   step;
       std::deque<std::vector<Pair>> past;
-      Eigen::VectorXd               r_old, xt_old;
     };
 
     VALVEFSI_REGISTER(CouplingScheme,

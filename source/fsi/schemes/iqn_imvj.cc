@@ -47,22 +47,16 @@ namespace valvefsi
       void
       begin_step() override
       {
-        current.clear();
-        r_old.resize(0);
-        xt_old.resize(0);
+        step.clear();
       }
       Eigen::VectorXd
       next(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde) override
       {
-        const Eigen::VectorXd r = x_tilde - x;
-        if (J.rows() != r.size())
+        if (J.rows() != x.size())
           J.resize(0, 0); // (the interface changed size: start afresh)
-        if (r_old.size() == r.size())
-          current.push_back({r - r_old, x_tilde - xt_old});
-        r_old                    = r;
-        xt_old                   = x_tilde;
-        const bool have_jacobian = J.rows() > 0;
-        if (current.empty() && !have_jacobian)
+        const Eigen::VectorXd r             = step.add(x, x_tilde);
+        const bool            have_jacobian = J.rows() > 0;
+        if (step.pairs.empty() && !have_jacobian)
           {
             omega = omega_0;
             return x + omega_0 * r;
@@ -75,7 +69,7 @@ namespace valvefsi
         const std::vector<double> c = qr.solve(r);
         for (std::size_t j = 0; j < c.size(); ++j)
           {
-            const Pair     &p      = *std::next(current.rbegin(), qr.kept()[j]);
+            const Pair     &p      = *std::next(step.pairs.rbegin(), qr.kept()[j]);
             Eigen::VectorXd column = p.dx;
             if (have_jacobian)
               column -= J * p.dr;
@@ -84,10 +78,8 @@ namespace valvefsi
         // stagnation (see iqn-ils): drop the Jacobian and relax
         if ((result - x).norm() <= 1e-8 * r.norm())
           {
-            current.clear();
+            step.clear();
             J.resize(0, 0);
-            r_old.resize(0);
-            xt_old.resize(0);
             omega = omega_0;
             return x + omega_0 * r;
           }
@@ -97,8 +89,7 @@ namespace valvefsi
       void
       end_step(const Eigen::VectorXd &x, const Eigen::VectorXd &x_tilde) override
       {
-        if (r_old.size() == x.size())
-          current.push_back({(x_tilde - x) - r_old, x_tilde - xt_old});
+        step.add_last(x, x_tilde);
         const auto       dr = columns();
         const FilteredQR qr(dr, filter);
         if (!qr.kept().empty())
@@ -111,17 +102,17 @@ namespace valvefsi
             Eigen::MatrixXd   A(n, m);
             for (std::size_t j = 0; j < m; ++j)
               {
-                const Pair &p = *std::next(current.rbegin(), qr.kept()[j]);
+                const Pair &p = *std::next(step.pairs.rbegin(), qr.kept()[j]);
                 A.col(j)      = p.dx - J * p.dr;
               }
             J.noalias() += A * qr.pseudo_inverse();
           }
-        current.clear();
+        step.pairs.clear();
       }
       void
       discard_step() override
       {
-        current.clear();
+        step.pairs.clear();
         J.resize(0, 0);
       }
       void
@@ -148,25 +139,21 @@ namespace valvefsi
       }
 
     private:
-      struct Pair
-      {
-        Eigen::VectorXd dr, dx; // differences of residuals and of images
-      };
+      using Pair = SecantPair;
       /// The residual differences of this step, newest first.
       std::vector<const Eigen::VectorXd *>
       columns() const
       {
         std::vector<const Eigen::VectorXd *> dr;
-        for (auto it = current.rbegin(); it != current.rend(); ++it)
+        for (auto it = step.pairs.rbegin(); it != step.pairs.rend(); ++it)
           dr.push_back(&it->dr);
         return dr;
       }
 
-      const double      omega_0;
-      const double      filter;
-      std::vector<Pair> current;
-      Eigen::MatrixXd   J; // d x~ / d r, empty before the first step has ended
-      Eigen::VectorXd   r_old, xt_old;
+      const double    omega_0;
+      const double    filter;
+      StepSecants     step;
+      Eigen::MatrixXd J; // d x~ / d r, empty before the first step has ended
     };
 
     VALVEFSI_REGISTER(CouplingScheme,
