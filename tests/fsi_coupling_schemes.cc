@@ -7,6 +7,8 @@
 // - the quasi-Newton schemes converge in at most N + 2 passes in the first step of the linear
 //   map (the secant property) and in 2 in the later ones, where their models from the past
 //   steps are exact; with eps = 0.05 in at most 2N and N; Aitken needs more than 4 times that;
+// - the same bounds hold for iqn-ils with the part of the residual outside the model relaxed by
+//   omega_c = 0.5 (the complement relaxation);
 // - iqn-imvj continued from a checkpoint of its state (the Jacobian) takes the same iterates as
 //   without the stop, bit for bit.
 #include <valvefsi/core/registry.h>
@@ -63,13 +65,16 @@ namespace
   }
 
   std::unique_ptr<CouplingScheme>
-  make_scheme(const std::string &name)
+  make_scheme(const std::string &name, const double complement_relaxation = 1)
   {
     // the scene's path: subsection fsi as the library declares it
     dealii::ParameterHandler prm;
     valvefsi::fsi::declare_fsi_parameters(prm);
     prm.enter_subsection("fsi");
     prm.set("coupling scheme", name);
+    prm.enter_subsection("iqn-ils");
+    prm.set("complement relaxation", complement_relaxation);
+    prm.leave_subsection();
     auto scheme = Registry<CouplingScheme>::instance().create(prm, "coupling scheme");
     prm.leave_subsection();
     return scheme;
@@ -103,16 +108,17 @@ main()
     {
       const Model model = make_model(eps);
       deallog << "eps = " << eps << ": passes per step" << std::endl;
-      for (const std::string name : {"aitken", "iqn-ils", "iqn-imvj"})
+      for (const std::string label : {"aitken", "iqn-ils", "iqn-ils omega_c 0.5", "iqn-imvj"})
         {
-          auto            scheme = make_scheme(name);
-          Eigen::VectorXd x      = Eigen::VectorXd::Zero(n);
-          std::string     counts;
-          int             later = 0, first = 0;
+          const std::string name   = label.substr(0, label.find(' '));
+          auto              scheme = make_scheme(name, label == name ? 1.0 : 0.5);
+          Eigen::VectorXd   x      = Eigen::VectorXd::Zero(n);
+          std::string       counts;
+          int               later = 0, first = 0;
           for (int s = 0; s < 8; ++s)
             {
               const int k = step(*scheme, model, s, x);
-              VALVEFSI_CHECK(k > 0, name << " did not converge in step " << s);
+              VALVEFSI_CHECK(k > 0, label << " did not converge in step " << s);
               counts += " " + std::to_string(k);
               if (s == 0)
                 first = k;
@@ -124,20 +130,20 @@ main()
                   const Eigen::VectorXd exact =
                     (Eigen::MatrixXd::Identity(n, n) - model.A).lu().solve(model.b(s));
                   VALVEFSI_CHECK((x - exact).norm() < 1e-6 * exact.norm(),
-                                 name << ": the fixed point of step " << s << " is off by "
-                                      << (x - exact).norm());
+                                 label << ": the fixed point of step " << s << " is off by "
+                                       << (x - exact).norm());
                 }
             }
-          deallog << "  " << name << ":" << counts << std::endl;
+          deallog << "  " << label << ":" << counts << std::endl;
           // linear: the secant property (at most N + 1 updates) and an exact model after
           // the first step; mildly nonlinear: bounds with room
           const int first_bound = eps == 0 ? n + 2 : 2 * n, later_bound = eps == 0 ? 2 : n;
           if (name != "aitken")
             {
               VALVEFSI_CHECK(first <= first_bound,
-                             name << " needs " << first << " passes in the first step");
+                             label << " needs " << first << " passes in the first step");
               VALVEFSI_CHECK(later <= later_bound,
-                             name << " needs up to " << later << " passes in the later steps");
+                             label << " needs up to " << later << " passes in the later steps");
             }
           else
             VALVEFSI_CHECK(later > 4 * later_bound,

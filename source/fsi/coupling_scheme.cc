@@ -31,9 +31,10 @@ namespace valvefsi
     void
     declare_relaxation(dealii::ParameterHandler &prm,
                        const std::string        &name,
-                       const std::string        &documentation)
+                       const std::string        &documentation,
+                       const std::string        &default_value)
     {
-      prm.declare_entry(name, "0.5", dealii::Patterns::Double(), documentation);
+      prm.declare_entry(name, default_value, dealii::Patterns::Double(), documentation);
     }
 
     double

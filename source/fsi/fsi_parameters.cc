@@ -18,11 +18,7 @@ namespace valvefsi
 {
   namespace fsi
   {
-    using dealii::Patterns::Anything;
-    using dealii::Patterns::Bool;
-    using dealii::Patterns::Double;
-    using dealii::Patterns::Integer;
-    using dealii::Patterns::Selection;
+    using namespace dealii::Patterns;
 
     void
     declare_fsi_parameters(dealii::ParameterHandler &prm)

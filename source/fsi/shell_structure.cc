@@ -102,8 +102,11 @@ namespace valvefsi
       s0.v.setZero(model->n_dofs());
       if (scene->initial_displacement)
         s0.u = model->l2_projection(scene->initial_displacement);
-      for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
-        s0.v.segment<3>(3 * v) = scene->initial_velocity;
+      if (scene->initial_velocity_field)
+        s0.v = model->l2_projection(scene->initial_velocity_field);
+      else
+        for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+          s0.v.segment<3>(3 * v) = scene->initial_velocity;
       for (const auto &[dof, value] : model->constrained_dofs())
         {
           s0.u[dof] = value;

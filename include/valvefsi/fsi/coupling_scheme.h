@@ -77,7 +77,8 @@ namespace valvefsi
     void
     declare_relaxation(dealii::ParameterHandler &prm,
                        const std::string        &name,
-                       const std::string        &documentation);
+                       const std::string        &documentation,
+                       const std::string        &default_value = "0.5");
     double
     get_relaxation(const dealii::ParameterHandler &prm,
                    const std::string              &scheme,

@@ -5,6 +5,14 @@
 // columns are orthogonalised newest first (modified Gram-Schmidt) and a column whose remaining
 // part is below 'filter' times its norm is dropped (QR filtering, Haelterman et al. 2016). With
 // no columns yet, x_{k+1} = x_k + omega_0 r_k.
+//
+// The part (I - V V^+) r_k of the residual that the model does not span gets the plain
+// fixed-point update in the standard method (the x~_k in the formula above). Where that
+// iteration is unstable (added mass: Aitken's factors of 0.1-0.3), the 'complement relaxation'
+// omega_c < 1 takes instead
+//   x_{k+1} = x_k - (W - V) c + omega_c (r_k - V c),   c = V^+ r_k,
+// the quasi-Newton step with the initial inverse Jacobian -omega_c I of the residual; with
+// omega_c = 1 this is x~_k - W c again.
 #include <valvefsi/core/exceptions.h>
 
 #include <valvefsi/fsi/coupling_scheme.h>
@@ -35,10 +43,16 @@ namespace valvefsi
                           "8",
                           dealii::Patterns::Integer(0, 100),
                           "q: the secant pairs of this many past steps enter the model.");
+        declare_relaxation(prm,
+                           "complement relaxation",
+                           "omega_c in (0, 1]: relaxation of the part of the residual outside "
+                           "the span of the secant model (1: the standard method).",
+                           "1");
         declare_filter(prm);
       }
       explicit InterfaceQuasiNewton(dealii::ParameterHandler &prm)
         : omega_0(get_relaxation(prm, "iqn-ils", "initial relaxation"))
+        , omega_c(get_relaxation(prm, "iqn-ils", "complement relaxation"))
         , reused(prm.get_integer("reused steps"))
         , filter(get_filter(prm, "iqn-ils"))
       {}
@@ -73,6 +87,14 @@ namespace valvefsi
         Eigen::VectorXd           result = x_tilde;
         for (std::size_t j = 0; j < c.size(); ++j)
           result -= c[j] * columns[qr.kept()[j]]->dx;
+        if (omega_c < 1)
+          {
+            // x~ - W c - (1 - omega_c)(r - V c) = x + (V - W) c + omega_c (r - V c)
+            Eigen::VectorXd complement = r;
+            for (std::size_t j = 0; j < c.size(); ++j)
+              complement -= c[j] * columns[qr.kept()[j]]->dr;
+            result -= (1 - omega_c) * complement;
+          }
         // stagnation: the model proposes (almost) the input of this iteration again while the
         // residual is not small; the next pair would be zero and filtered out, so the same
         // input would come back forever. Seen when a rigid body sits on its stop and the
@@ -154,6 +176,7 @@ namespace valvefsi
     private:
       using Pair = SecantPair;
       const double                  omega_0;
+      const double                  omega_c;
       const unsigned int            reused;
       const double                  filter;
       StepSecants                   step;
