@@ -8,10 +8,7 @@ namespace valvefsi
 {
   namespace contact
   {
-    using dealii::Patterns::Bool;
-    using dealii::Patterns::Double;
-    using dealii::Patterns::Integer;
-    using dealii::Patterns::Selection;
+    using namespace dealii::Patterns;
 
     void
     declare_parameters(dealii::ParameterHandler &prm)

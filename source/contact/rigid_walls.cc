@@ -18,10 +18,7 @@ namespace valvefsi
     void
     declare_wall_parameters(dealii::ParameterHandler &prm)
     {
-      using dealii::Patterns::Anything;
-      using dealii::Patterns::Bool;
-      using dealii::Patterns::Double;
-      using dealii::Patterns::Selection;
+      using namespace dealii::Patterns;
       prm.enter_subsection("wall");
       prm.declare_entry("shape",
                         "none",

@@ -15,10 +15,7 @@ namespace valvefsi
   {
     namespace
     {
-      using dealii::Patterns::Anything;
-      using dealii::Patterns::Bool;
-      using dealii::Patterns::Double;
-      using dealii::Patterns::Integer;
+      using namespace dealii::Patterns;
 
       constexpr unsigned int n_velocity_boundaries = 4;
       constexpr unsigned int n_pressure_boundaries = 2;

@@ -21,11 +21,7 @@ namespace valvefsi
   {
     namespace
     {
-      using dealii::Patterns::Anything;
-      using dealii::Patterns::Bool;
-      using dealii::Patterns::Double;
-      using dealii::Patterns::Integer;
-      using dealii::Patterns::Selection;
+      using namespace dealii::Patterns;
 
       void
       declare_expression(dealii::ParameterHandler &prm,

@@ -10,10 +10,7 @@ namespace valvefsi
 {
   namespace fluid
   {
-    using dealii::Patterns::Anything;
-    using dealii::Patterns::Bool;
-    using dealii::Patterns::Double;
-    using dealii::Patterns::Selection;
+    using namespace dealii::Patterns;
 
     void
     declare_vortex_ring_parameters(dealii::ParameterHandler &prm)

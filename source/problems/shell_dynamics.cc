@@ -129,8 +129,12 @@ namespace valvefsi
             if (scenes[b].initial_displacement)
               s0.u.segment(solver.offset(b), models[b]->n_dofs()) =
                 models[b]->l2_projection(scenes[b].initial_displacement);
-            for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
-              s0.v.segment<3>(solver.offset(b) + 3 * v) = scenes[b].initial_velocity;
+            if (scenes[b].initial_velocity_field)
+              s0.v.segment(solver.offset(b), models[b]->n_dofs()) =
+                models[b]->l2_projection(scenes[b].initial_velocity_field);
+            else
+              for (unsigned int v = 0; v < mesh.n_vertices(); ++v)
+                s0.v.segment<3>(solver.offset(b) + 3 * v) = scenes[b].initial_velocity;
             for (const auto &[dof, value] : models[b]->constrained_dofs())
               s0.u[solver.offset(b) + dof]                         = load_curve(0.) * value,
                                       s0.v[solver.offset(b) + dof] = 0.;

@@ -26,11 +26,7 @@ namespace valvefsi
 {
   namespace problems
   {
-    using dealii::Patterns::Anything;
-    using dealii::Patterns::Bool;
-    using dealii::Patterns::Double;
-    using dealii::Patterns::Integer;
-    using dealii::Patterns::Selection;
+    using namespace dealii::Patterns;
 
     namespace
     {

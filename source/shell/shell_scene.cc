@@ -18,11 +18,7 @@ namespace valvefsi
 {
   namespace shell
   {
-    using dealii::Patterns::Anything;
-    using dealii::Patterns::Bool;
-    using dealii::Patterns::Double;
-    using dealii::Patterns::Integer;
-    using dealii::Patterns::Selection;
+    using namespace dealii::Patterns;
 
     namespace
     {
@@ -68,7 +64,10 @@ namespace valvefsi
         prm.declare_entry("initial velocity",
                           "0, 0, 0",
                           Anything(),
-                          "Uniform initial velocity (m/s) of all control vertices.");
+                          "Initial velocity (m/s): three numbers (uniform, all control vertices) "
+                          "or three muParser expressions in x, y, z separated by ';' (a field, "
+                          "L2-projected onto the control net like the initial displacement; e.g. "
+                          "a bending mode to release a structure from a straight state).");
         prm.declare_entry("initial displacement",
                           "",
                           Anything(),
@@ -656,7 +655,12 @@ namespace valvefsi
       scene.density             = prm.get_double("density");
       scene.damping             = prm.get_double("damping");
       scene.nodal_damping       = prm.get_double("nodal damping");
-      scene.initial_velocity = parse_vector(prm.get("initial velocity"), sec + "/initial velocity");
+      if (prm.get("initial velocity").find(';') != std::string::npos)
+        scene.initial_velocity_field =
+          vector_expression(prm.get("initial velocity"), sec + "/initial velocity");
+      else
+        scene.initial_velocity =
+          parse_vector(prm.get("initial velocity"), sec + "/initial velocity");
       if (!prm.get("initial displacement").empty())
         scene.initial_displacement =
           vector_expression(prm.get("initial displacement"), sec + "/initial displacement");

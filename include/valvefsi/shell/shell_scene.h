@@ -48,6 +48,9 @@ namespace valvefsi
       // dynamics
       double          density = 0., damping = 0., nodal_damping = 0.;
       Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
+      /// A velocity field instead of the uniform initial_velocity (L2-projected like the
+      /// initial displacement), if 'initial velocity' gives three expressions.
+      std::function<Eigen::Vector3d(const Eigen::Vector3d &)> initial_velocity_field;
       std::function<Eigen::Vector3d(const Eigen::Vector3d &)> initial_displacement;
     };
 
