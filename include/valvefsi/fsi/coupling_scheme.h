@@ -69,6 +69,24 @@ namespace valvefsi
       load(std::istream &in);
 
     protected:
+      /// The relaxation step x + w r, with w recorded as the last relaxation factor.
+      Eigen::VectorXd
+      relaxed(const Eigen::VectorXd &x, const Eigen::VectorXd &r, const double w)
+      {
+        omega = w;
+        return x + w * r;
+      }
+      /// A quasi-Newton update that proposes (almost) the input @p x again while the residual
+      /// @p r is not small: the next secant pair would be zero and filtered out, so the same
+      /// input would come back forever (seen when a rigid body sits on its stop and the reused
+      /// secant information describes its free motion). The scheme then drops its history and
+      /// relaxes.
+      static bool
+      stagnates(const Eigen::VectorXd &proposal, const Eigen::VectorXd &x, const Eigen::VectorXd &r)
+      {
+        return (proposal - x).norm() <= 1e-8 * r.norm();
+      }
+
       double omega = 1;
     };
 

@@ -78,10 +78,7 @@ namespace valvefsi
           dr.push_back(&p->dr);
         const FilteredQR qr(dr, filter);
         if (qr.kept().empty())
-          {
-            omega = omega_0;
-            return x + omega_0 * r;
-          }
+          return relaxed(x, r, omega_0);
         // x_{k+1} = x~_k + W c with c = -V^+ r minimising |V c + r|
         const std::vector<double> c      = qr.solve(r);
         Eigen::VectorXd           result = x_tilde;
@@ -95,17 +92,11 @@ namespace valvefsi
               complement -= c[j] * columns[qr.kept()[j]]->dr;
             result -= (1 - omega_c) * complement;
           }
-        // stagnation: the model proposes (almost) the input of this iteration again while the
-        // residual is not small; the next pair would be zero and filtered out, so the same
-        // input would come back forever. Seen when a rigid body sits on its stop and the
-        // reused columns of past steps describe its free motion. Drop the history and take a
-        // relaxation step.
-        if ((result - x).norm() <= 1e-8 * r.norm())
+        if (stagnates(result, x, r))
           {
             step.clear();
             past.clear();
-            omega = omega_0;
-            return x + omega_0 * r;
+            return relaxed(x, r, omega_0);
           }
         omega = 1;
         return result;

@@ -57,10 +57,7 @@ namespace valvefsi
         const Eigen::VectorXd r             = step.add(x, x_tilde);
         const bool            have_jacobian = J.rows() > 0;
         if (step.pairs.empty() && !have_jacobian)
-          {
-            omega = omega_0;
-            return x + omega_0 * r;
-          }
+          return relaxed(x, r, omega_0);
         Eigen::VectorXd result = x_tilde;
         if (have_jacobian)
           result -= J * r;
@@ -75,13 +72,11 @@ namespace valvefsi
               column -= J * p.dr;
             result -= c[j] * column;
           }
-        // stagnation (see iqn-ils): drop the Jacobian and relax
-        if ((result - x).norm() <= 1e-8 * r.norm())
+        if (stagnates(result, x, r))
           {
             step.clear();
             J.resize(0, 0);
-            omega = omega_0;
-            return x + omega_0 * r;
+            return relaxed(x, r, omega_0);
           }
         omega = 1;
         return result;
