@@ -4,6 +4,9 @@
 #include <valvefsi/core/problem.h>
 #include <valvefsi/core/version.h>
 
+#include <valvefsi/fluid/fluid_parameters.h>
+#include <valvefsi/fluid/ring_tracker.h>
+
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -27,6 +30,12 @@ namespace
          "  valvefsi scene.prm                 run the scene\n"
          "  mpirun -np N valvefsi scene.prm    run in parallel\n"
          "  valvefsi --validate scene.prm      check the scene file and its inputs, run nothing\n"
+         "  valvefsi --retrack scene.prm [run directory]\n"
+         "                                     run the vortex-ring tracker again, with the\n"
+         "                                     scene's 'fluid/vortex rings' settings, on the planes\n"
+         "                                     a run recorded (vortex_planes.bin of the run\n"
+         "                                     directory, default the scene's output directory);\n"
+         "                                     writes vortex_ring_*.csv into that directory\n"
          "  valvefsi --print-parameters        every parameter with its documentation (.prm)\n"
          "  valvefsi --help | --version\n\n"
          "Exit status: 0 success, 1 usage error, 2 bad input, 3 solver failure,\n"
@@ -40,6 +49,39 @@ namespace
   {
     declare_global_parameters(prm);
     ModuleParameters::declare_all(prm);
+  }
+
+  int
+  retrack(const std::string &file, std::string directory, const bool is_root)
+  {
+    if (!std::filesystem::exists(file))
+      throw InputError(file + ": no such parameter file");
+    unsigned int dimension = 3;
+    {
+      dealii::ParameterHandler pre;
+      pre.declare_entry("dimension", "3", dealii::Patterns::Integer(2, 3), "");
+      pre.parse_input(file, "", true);
+      dimension = pre.get_integer("dimension");
+    }
+    dealii::ParameterHandler prm;
+    declare_everything(prm);
+    prm.parse_input(file);
+    if (directory.empty())
+      directory = prm.get("output directory");
+    if (directory.empty())
+      directory = "output/" + std::filesystem::path(file).stem().string();
+    set_scene_directory(std::filesystem::path(file).parent_path().string());
+    const auto fluid = fluid::parse_fluid_parameters(prm, dimension);
+    if (!fluid.vortex_rings.enabled)
+      throw InputError(file + ": 'fluid/vortex rings/track' is false: nothing to retrack");
+    if (is_root)
+      {
+        const unsigned int n =
+          fluid::retrack_recorded_planes(fluid.vortex_rings, directory, directory);
+        std::cout << "valvefsi: tracked " << n << " recorded planes of " << directory
+                  << "; ring files written there" << std::endl;
+      }
+    return 0;
   }
 
   int
@@ -111,8 +153,8 @@ main(int argc, char **argv)
   dealii::deal_II_exceptions::disable_abort_on_exception();
 
   std::vector<std::string> args(argv + 1, argv + argc);
-  bool                     validate = false;
-  std::string              file;
+  bool                     validate = false, retrack_mode = false;
+  std::string              file, directory;
   for (const auto &a : args)
     {
       if (a == "--help" || a == "-h")
@@ -137,6 +179,8 @@ main(int argc, char **argv)
         }
       if (a == "--validate")
         validate = true;
+      else if (a == "--retrack")
+        retrack_mode = true;
       else if (!a.empty() && a[0] == '-')
         {
           if (is_root)
@@ -145,6 +189,8 @@ main(int argc, char **argv)
         }
       else if (file.empty())
         file = a;
+      else if (retrack_mode && directory.empty())
+        directory = a;
       else
         {
           if (is_root)
@@ -161,7 +207,8 @@ main(int argc, char **argv)
 
   try
     {
-      return run(file, validate, is_root, n_ranks);
+      return retrack_mode ? retrack(file, directory, is_root)
+                          : run(file, validate, is_root, n_ranks);
     }
   catch (const valvefsi::InputError &e)
     {

@@ -72,6 +72,16 @@ def slope(ts, ss):
     return sum((t - mt) * (s - ms) for t, s in zip(ts, ss)) / stt if stt > 0 else math.nan
 
 
+ORIGIN = os.environ.get("FI_ORIGIN") == "1"
+
+
+def origin_slope(ts, ss, t0):
+    """S/(t - t0) in the least-squares sense: the line through S = 0 at the pulse's start."""
+    num = sum((t - t0) * s for t, s in zip(ts, ss))
+    den = sum((t - t0) ** 2 for t in ts)
+    return num / den if den > 0 else math.nan
+
+
 def window(ring, t0, t1, s_max=4.0):
     ts, ss = [], []
     for t, s in zip(ring["t"], ring["s"]):
@@ -93,28 +103,52 @@ def isolated(rings, stroke):
     return slope(ts, ss), (k, ts[0] if ts else math.nan, ts[-1] if ts else math.nan)
 
 
-def periodic(rings, events, period, t_end):
-    pinch = {int(e["ring"]): float(e["t"]) for e in events if e["event"] == "pinch-off"}
-    fi, fe = [], []
+def pulse_ring(rings, n, period, stroke):
+    """The ring of pulse n when the tracker followed the formation ('attached' column): of the
+    rings first seen near the nozzle (S < 0.5) between a quarter period before the pulse and
+    the end of its stroke, the one that lives longest (the shear layer also sheds short-lived
+    pieces)."""
+    best = None
+    for k, r in rings.items():
+        t0 = r["t"][0]
+        if n * period - 0.25 * period <= t0 <= n * period + stroke and r["s"][0] < 0.5 \
+                and r["circulation"][0] > 0:
+            life = r["t"][-1] - t0
+            if best is None or life > best[0]:
+                best = (life, k)
+    return best[1] if best else None
+
+
+def periodic(rings, events, period, t_end, stroke):
+    pinch = {}
+    for e in events:
+        if e["event"] == "pinch-off":
+            pinch.setdefault(int(e["ring"]), float(e["t"]))
+    follows_formation = any("attached" in r for r in rings.values())
+    fi, fe, used = [], [], []
     n = 2
     while (n + 1) * period <= t_end + 1e-9:
-        # the leading ring of period n: the strongest ring born in it that lives for at least
-        # half a period (the tracker also follows short-lived shear-layer vortices)
-        born = [(max(r["circulation"]), k) for k, r in rings.items()
-                if n * period <= r["t"][0] < (n + 1) * period and r["circulation"][0] > 0
-                and r["t"][-1] - r["t"][0] >= 0.5 * period]
-        if born:
-            _, k = max(born)
+        if follows_formation:
+            k = pulse_ring(rings, n, period, stroke)
+        else:
+            # the leading ring of period n: the strongest ring born in it that lives for at
+            # least half a period (the tracker also follows short-lived shear-layer vortices)
+            born = [(max(r["circulation"]), k) for k, r in rings.items()
+                    if n * period <= r["t"][0] < (n + 1) * period and r["circulation"][0] > 0
+                    and r["t"][-1] - r["t"][0] >= 0.5 * period]
+            k = max(born)[1] if born else None
+        if k is not None:
             ring = rings[k]
+            used.append(k)
             ts, ss = window(ring, n * period, (n + 1) * period)
             if ts and ts[-1] - ts[0] > 0.25 * period:
-                fi.append(slope(ts, ss))
+                fi.append(origin_slope(ts, ss, n * period) if ORIGIN else slope(ts, ss))
             if k in pinch and pinch[k] + period <= t_end:
                 ts, ss = window(ring, pinch[k], pinch[k] + period)
                 if ts and ts[-1] - ts[0] > 0.5 * period:
                     fe.append(slope(ts, ss))
         n += 1
-    return fi, fe
+    return fi, fe, used
 
 
 def mean(v):
@@ -163,7 +197,7 @@ def main():
                 curves[case] = (rings[info[0]]["t"], rings[info[0]]["s"], 1.0)
         else:
             t_end = max(max(r["t"]) for r in rings.values()) if rings else 0
-            fi, fe = periodic(rings, events, t_jet, t_end)
+            fi, fe, used = periodic(rings, events, t_jet, t_end, t_jet * ratio)
             (a, a0, a1), (b, b0, b1) = mean(fi), mean(fe)
             print(f"| {case} | {re_jet} | {t_jet:g} | {ratio:g} | {a:.3f} ({a0:.3f}-{a1:.3f}) | {fi_ref} "
                   f"| {b:.3f} ({b0:.3f}-{b1:.3f}) | {fe_ref} | {len(fi)} / {len(fe)} | {wall_text} |")

@@ -86,6 +86,28 @@ namespace valvefsi
                         Selection("both|positive|negative"),
                         "Which cores to track by the sign of omega_theta (positive: the "
                         "leading rings of a jet along +e_a; negative: stopping vortices).");
+      prm.declare_entry("follow formation",
+                        "false",
+                        Bool(),
+                        "Follow a ring from the start of its pulse: while it is the shear layer "
+                        "rolling up at the nozzle's lip, without a vorticity maximum of its own "
+                        "(the lip's wall maximum is not a core), the ring is the region of "
+                        "|omega| above the core threshold ('peak fraction', 'minimum "
+                        "vorticity') downstream of s = 0 that touches a wall within two "
+                        "samples of the exit plane; its centre is that region's circulation "
+                        "centroid, its circulation the region's (column 'attached' = 1 in "
+                        "vortex_ring_<id>.csv). Once the region holds a core's peak, that core "
+                        "continues the ring. Needed for the formation-included speed (FI) of "
+                        "thesis 4.4 at low Reynolds numbers, where the roll-up has no maximum "
+                        "of its own until it pinches off.");
+      prm.declare_entry("record planes",
+                        "false",
+                        Bool(),
+                        "Append every sampled plane to vortex_planes.bin (a text header line, "
+                        "then per sample its time as a double and omega_theta at the ns x nr "
+                        "samples as float32, s-major, NaN outside the fluid), so that the "
+                        "tracker can be run again on a finished run with other settings "
+                        "(valvefsi-retrack). About 4 ns nr bytes per monitor row.");
       prm.leave_subsection();
     }
 
@@ -153,6 +175,8 @@ namespace valvefsi
       v.minimum_samples   = prm.get_integer("minimum core samples");
       v.pinch_fraction    = prm.get_double("pinch-off fraction");
       v.signs             = prm.get("signs");
+      v.record_planes     = prm.get_bool("record planes");
+      v.follow_formation  = prm.get_bool("follow formation");
       prm.leave_subsection();
       if (v.enabled)
         {

@@ -185,6 +185,8 @@ namespace valvefsi
       double              match_radius      = 0;   // 0: 10 spacings
       double              pinch_fraction    = 0.3678794412; // of the core's peak (1/e)
       std::string         signs             = "both";       // both | positive | negative
+      bool                record_planes     = false; // append every sample to vortex_planes.bin
+      bool                follow_formation  = false; // the forming ring attached to the nozzle
     };
 
     struct FluidParameters
