@@ -244,6 +244,20 @@ main()
         replace(fluid_scene, "set kinematic viscosity = 0.01", "set kinematic viscosity = 0") +
           "end\n");
   check("zero viscosity", "fluid_viscosity.prm", 2, "kinematic viscosity");
+  write("fluid_region.prm",
+        fluid_scene +
+          "  subsection monitors\n    set vorticity regions = core : 0.5, 0.5 : 0.4, 0.9\n  "
+          "end\nend\n");
+  check("vorticity region with its corners swapped",
+        "fluid_region.prm",
+        2,
+        "vorticity regions': entry");
+  write("fluid_retrack.prm",
+        fluid_scene + "  subsection vortex rings\n    set track = true\n  end\nend\n");
+  check("retrack without recorded planes",
+        "--retrack fluid_retrack.prm bad_output_nowhere",
+        2,
+        "no recorded planes");
   write("fluid_check.prm",
         fluid_scene + "  subsection checks\n    set values = c_D : 1 : 0.1\n  end\nend\n");
   check("check of a missing monitor", "fluid_check.prm", 2, "no monitor column 'c_D'");

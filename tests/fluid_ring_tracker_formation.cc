@@ -4,9 +4,10 @@
 // half-width 0.015, centred on r = 0.52) joins it to the lip, then the stroke ends and the
 // layer is gone. Checked:
 // - with 'follow formation' one ring carries the core from the first row to the last; it is
-//   the forming (attached) ring exactly while the layer joins it to the nozzle, with the
-//   circulation centroid of the field above the threshold as its centre; it pinches off at the
-//   first row after t_p and then sits on the Gaussian's centre;
+//   the forming (attached) ring exactly while the layer joins it to the nozzle; its centre is
+//   the circulation centroid of the field above the threshold while the maximum sits at the
+//   wall (t = 0), then the core's own maximum; it pinches off at the first row after t_p and
+//   then sits on the Gaussian's centre;
 // - without it the ring appears only when the maximum leaves the wall's neighbourhood;
 // - planes written to vortex_planes.bin (float32, with a restart's repeated rows) and tracked
 //   again by retrack_recorded_planes give the same files as the tracker fed the same values.
@@ -110,31 +111,36 @@ main()
       fluid::RingTracker  tracker(parameters(formation));
       std::vector<double> w;
       std::vector<char>   out;
-      double              centroid_error = 0;
+      double              centroid_error = 1, head_error = 0;
       for (unsigned int n = 0; n < n_rows; ++n)
         {
           plane(tracker, time(n), w, out, false);
           tracker.add_sample(time(n), w, out);
           if (formation && time(n) < t_p)
-            {
-              // the circulation centroid of the field above the threshold 1 downstream of s = 0
-              // (one connected region here)
-              double g = 0, gs = 0;
-              for (unsigned int i = 0; i < tracker.n_s(); ++i)
-                for (unsigned int j = 0; j < tracker.n_r(); ++j)
-                  {
-                    const double x = w[i * tracker.n_r() + j];
-                    if (tracker.s_of(i) >= -1e-9 && x >= 1)
-                      {
-                        g += x;
-                        gs += x * tracker.s_of(i);
-                      }
-                  }
-              for (const auto &ring : tracker.rings())
-                if (ring.history.back().t == time(n) && ring.history.back().attached)
-                  centroid_error =
-                    std::max(centroid_error, std::abs(ring.history.back().s - gs / g));
-            }
+            for (const auto &ring : tracker.rings())
+              if (ring.history.back().t == time(n) && ring.history.back().attached)
+                {
+                  const auto &c = ring.history.back();
+                  if (n == 0)
+                    {
+                      // the maximum is at the wall: the circulation centroid of the field
+                      // above the threshold 1 downstream of s = 0 (one connected region)
+                      double g = 0, gs = 0;
+                      for (unsigned int i = 0; i < tracker.n_s(); ++i)
+                        for (unsigned int j = 0; j < tracker.n_r(); ++j)
+                          {
+                            const double x = w[i * tracker.n_r() + j];
+                            if (tracker.s_of(i) >= -1e-9 && x >= 1)
+                              {
+                                g += x;
+                                gs += x * tracker.s_of(i);
+                              }
+                          }
+                      centroid_error = std::abs(c.s - gs / g);
+                    }
+                  else // the roll-up's own maximum heads the forming ring
+                    head_error = std::max(head_error, std::hypot(c.s - core_s(c.t), c.r - r_core));
+                }
         }
       // the ring of the core: the longest-lived one
       const fluid::RingTracker::Ring *ring = nullptr;
@@ -165,13 +171,17 @@ main()
                       << std::endl;
       if (formation)
         {
-          dealii::deallog << "attached phase: centre = circulation centroid "
-                          << (centroid_error < 1e-12 ? "to 1e-12" : "NOT MET") << std::endl;
+          dealii::deallog << "attached phase: at t = 0 the centre is the circulation centroid "
+                          << (centroid_error < 1e-12 ? "to 1e-12" : "NOT MET")
+                          << ", then the core's maximum to " << std::setprecision(2)
+                          << std::scientific << head_error << std::fixed << std::setprecision(8)
+                          << std::endl;
           VALVEFSI_CHECK(ring->history.size() == n_rows && ring->history.front().t == 0,
                          "one ring from the first row to the last");
           VALVEFSI_CHECK(attached == 11 && first_attached_rows == 11,
                          "attached exactly in the rows t < t_p");
-          VALVEFSI_CHECK(centroid_error < 1e-12, "the forming ring's centre is the centroid");
+          VALVEFSI_CHECK(centroid_error < 1e-12, "without a maximum the centre is the centroid");
+          VALVEFSI_CHECK(head_error < 2e-3, "with a maximum the centre is the roll-up's peak");
         }
       else
         {

@@ -2,7 +2,7 @@
 """Ring speeds of the pulsed-jet cases of thesis Table 4.1 from the vortex-ring tracker's files.
 
   vortex_ring_study.py [--run] [--np 2] [--cases 1,3] [--dirs output] [--suffix ""]
-                       [--plot doc/figures/vortex_rings.png]
+                       [--plot doc/figures/vortex_rings.png] [--fit doc/figures/scaling.png]
 
 --run runs build/valvefsi on parameters/vortex/case_NN<suffix>.prm first (written by
 scripts/vortex-cases), each into output/case_NN<suffix>. Then, per case, from
@@ -104,18 +104,22 @@ def isolated(rings, stroke):
 
 
 def pulse_ring(rings, n, period, stroke):
-    """The ring of pulse n when the tracker followed the formation ('attached' column): of the
-    rings first seen near the nozzle (S < 0.5) between a quarter period before the pulse and
-    the end of its stroke, the one that lives longest (the shear layer also sheds short-lived
-    pieces)."""
+    """The ring of pulse n when the tracker followed the formation ('attached' column): at the
+    end of the pulse's stroke, the ring nearest to the nozzle (S >= 0) among those that live on
+    for at least half a period (the shear layer also sheds short-lived pieces, and the nozzle's
+    inner boundary layer gives cores at S < 0)."""
+    t_ref = n * period + stroke
     best = None
     for k, r in rings.items():
-        t0 = r["t"][0]
-        if n * period - 0.25 * period <= t0 <= n * period + stroke and r["s"][0] < 0.5 \
-                and r["circulation"][0] > 0:
-            life = r["t"][-1] - t0
-            if best is None or life > best[0]:
-                best = (life, k)
+        if r["circulation"][0] <= 0 or not (r["t"][0] <= t_ref + 1e-9 <= r["t"][-1] + 2e-9):
+            continue
+        if r["t"][-1] - t_ref < 0.5 * period:
+            continue
+        i = min(range(len(r["t"])), key=lambda j: abs(r["t"][j] - t_ref))
+        if r["s"][i] < 0:
+            continue
+        if best is None or r["s"][i] < best[0]:
+            best = (r["s"][i], k)
     return best[1] if best else None
 
 
@@ -125,7 +129,7 @@ def periodic(rings, events, period, t_end, stroke):
         if e["event"] == "pinch-off":
             pinch.setdefault(int(e["ring"]), float(e["t"]))
     follows_formation = any("attached" in r for r in rings.values())
-    fi, fe, used = [], [], []
+    fi, fe, used, tracks = [], [], [], []
     n = 2
     while (n + 1) * period <= t_end + 1e-9:
         if follows_formation:
@@ -143,12 +147,56 @@ def periodic(rings, events, period, t_end, stroke):
             ts, ss = window(ring, n * period, (n + 1) * period)
             if ts and ts[-1] - ts[0] > 0.25 * period:
                 fi.append(origin_slope(ts, ss, n * period) if ORIGIN else slope(ts, ss))
+                tracks.append(([t - n * period for t in ts], ss))
             if k in pinch and pinch[k] + period <= t_end:
                 ts, ss = window(ring, pinch[k], pinch[k] + period)
                 if ts and ts[-1] - ts[0] > 0.5 * period:
                     fe.append(slope(ts, ss))
         n += 1
-    return fi, fe, used
+    return fi, fe, used, tracks
+
+
+def fit_power_law(points):
+    """c, a, b of thesis eq. 4.4, U_v/U_jet = c T*^(a Re^b), by least squares on
+    ln U = ln c + a Re^b ln T* (linear in ln c and a for each b; b on a fine grid) from
+    points (Re_ave, T*_ave, U). Returns c, a, b and R^2 of ln U."""
+    best = None
+    for i in range(-2000, 501):
+        b = i / 2000.0
+        rows = [(1.0, re ** b * math.log(t)) for re, t, u in points]
+        y = [math.log(u) for re, t, u in points]
+        s11 = sum(r[0] * r[0] for r in rows)
+        s12 = sum(r[0] * r[1] for r in rows)
+        s22 = sum(r[1] * r[1] for r in rows)
+        det = s11 * s22 - s12 * s12
+        if abs(det) < 1e-14:
+            continue
+        g1 = sum(r[0] * v for r, v in zip(rows, y))
+        g2 = sum(r[1] * v for r, v in zip(rows, y))
+        lnc = (s22 * g1 - s12 * g2) / det
+        a = (s11 * g2 - s12 * g1) / det
+        res = sum((lnc + a * r[1] - v) ** 2 for r, v in zip(rows, y))
+        if best is None or res < best[0]:
+            best = (res, math.exp(lnc), a, b)
+    res, c, a, b = best
+    my = sum(math.log(u) for _, _, u in points) / len(points)
+    tot = sum((math.log(u) - my) ** 2 for _, _, u in points)
+    return c, a, b, 1 - res / tot if tot > 0 else math.nan
+
+
+def collapse(tracks, law):
+    """R^2 of the scaled locations about the zero-error line of eq. 4.7: y = S/D over
+    c T*^(1 + a Re^b), x = t/T_s, R^2 = 1 - sum (y - x)^2 / sum (y - mean y)^2."""
+    c, a, b = law
+    xs, ys = [], []
+    for re, t_ave, stroke, ts, ss in tracks:
+        scale = c * t_ave ** (1 + a * re ** b)
+        for t, s in zip(ts, ss):
+            xs.append(t / stroke)
+            ys.append(s / scale)
+    my = sum(ys) / len(ys)
+    tot = sum((y - my) ** 2 for y in ys)
+    return 1 - sum((y - x) ** 2 for x, y in zip(xs, ys)) / tot, xs, ys
 
 
 def mean(v):
@@ -164,6 +212,8 @@ def main():
     ap.add_argument("--dirs", default=os.path.join(ROOT, "output"))
     ap.add_argument("--suffix", default="")
     ap.add_argument("--plot", default="")
+    ap.add_argument("--fit", default="", help="fit eq. 4.4 to the periodic cases' FI speeds and "
+                    "plot S/D against t/T_s before and after the scaling of eq. 4.7 into this PNG")
     args = ap.parse_args()
     table = load_table()
     cases = [int(c) for c in args.cases.split(",")]
@@ -172,6 +222,7 @@ def main():
           "| periods used | wall [s] |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     curves = {}
+    fitted, all_tracks = [], []
     for case in cases:
         name = f"case_{case:02d}{args.suffix}"
         directory = os.path.join(args.dirs, name)
@@ -197,10 +248,60 @@ def main():
                 curves[case] = (rings[info[0]]["t"], rings[info[0]]["s"], 1.0)
         else:
             t_end = max(max(r["t"]) for r in rings.values()) if rings else 0
-            fi, fe, used = periodic(rings, events, t_jet, t_end, t_jet * ratio)
+            fi, fe, used, tracks = periodic(rings, events, t_jet, t_end, t_jet * ratio)
             (a, a0, a1), (b, b0, b1) = mean(fi), mean(fe)
+            if not math.isnan(a):
+                fitted.append((case, re_ave, t_ave, a, fi_ref))
+                for ts, ss in tracks:
+                    all_tracks.append((case, re_ave, t_ave, t_jet * ratio, ts, ss))
             print(f"| {case} | {re_jet} | {t_jet:g} | {ratio:g} | {a:.3f} ({a0:.3f}-{a1:.3f}) | {fi_ref} "
                   f"| {b:.3f} ({b0:.3f}-{b1:.3f}) | {fe_ref} | {len(fi)} / {len(fe)} | {wall_text} |")
+    if args.fit and len(fitted) >= 3:
+        ours = fit_power_law([(re, t, u) for _, re, t, u, _ in fitted])
+        theirs = fit_power_law([(re, t, u) for _, re, t, _, u in fitted])
+        tr = [(re, t, st, ts, ss) for _, re, t, st, ts, ss in all_tracks]
+        r2_ours, xs, ys = collapse(tr, ours[:3])
+        r2_thesis, xt, yt = collapse(tr, (0.27, 1.31, -0.2))
+        print()
+        print("| eq. 4.4 fit to (U_v/U_jet)_FI | c | a | b | R^2 of ln U | R^2 of the collapse (eq. 4.7) |")
+        print("|---|---|---|---|---|---|")
+        print(f"| valvefsi, {len(fitted)} cases | {ours[0]:.3f} | {ours[1]:.3f} | {ours[2]:.3f} "
+              f"| {ours[3]:.3f} | {r2_ours:.3f} |")
+        print(f"| thesis' law on valvefsi's tracks | 0.27 | 1.31 | -0.2 | - | {r2_thesis:.3f} |")
+        print(f"| fit to the thesis' FI of the same cases | {theirs[0]:.3f} | {theirs[1]:.3f} "
+              f"| {theirs[2]:.3f} | {theirs[3]:.3f} | - |")
+        print("| thesis (18 periodic cases) | 0.27 | 1.31 | -0.2 | - | 0.98 |")
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+        cmap = plt.get_cmap("tab20")
+        seen = {}
+        for case, re, t_ave, stroke, ts, ss in all_tracks:
+            colour = cmap(sorted({c for c, *_ in all_tracks}).index(case) % 20)
+            scale = ours[0] * t_ave ** (1 + ours[1] * re ** ours[2])
+            label = None if case in seen else f"case {case} (Re {re:g}, T* {t_ave:g})"
+            seen[case] = True
+            axes[0].plot([t / stroke for t in ts], ss, color=colour, lw=1, label=label)
+            axes[1].plot([t / stroke for t in ts], [x / scale for x in ss], color=colour, lw=1)
+        x_max = max(xs) if xs else 1
+        axes[1].plot([0, x_max], [0, x_max], "k--", lw=1, label="zero-error line")
+        axes[0].set_xlabel("t / T_s (from the start of the ring's pulse)")
+        axes[0].set_ylabel("S / D")
+        axes[0].set_title("ring core locations, periods 2 onwards")
+        axes[1].set_xlabel("t / T_s")
+        axes[1].set_ylabel("(S / D) / (c T*^(1 + a Re^b))")
+        axes[1].set_title(f"scaled with c {ours[0]:.2f}, a {ours[1]:.2f}, b {ours[2]:.2f}: "
+                          f"R² {r2_ours:.2f} (thesis law {r2_thesis:.2f})", fontsize=9)
+        axes[0].legend(fontsize=6)
+        axes[1].legend(fontsize=7)
+        for ax in axes:
+            ax.grid(True, alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(args.fit, dpi=120)
+        print("wrote", args.fit)
     if args.plot and curves:
         import matplotlib
 

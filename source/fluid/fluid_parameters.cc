@@ -401,6 +401,20 @@ namespace valvefsi
                             "budget'): viscous dissipation rate and power of the boundary "
                             "conditions, and their time integrals.");
           prm.declare_entry("interval", "1", Integer(1), "Write a monitor row every N steps.");
+          prm.declare_entry("vorticity regions",
+                            "",
+                            Anything(),
+                            "'name : x,y : x,y ; ...' axis-parallel boxes (lower and upper "
+                            "corner, 3 coordinates in 3D) whose vorticity integrals go into the "
+                            "monitor (postprocessor 'vorticity regions'). 2D and axisymmetric: "
+                            "<name>_circulation (int omega_z dx dy over the box in the plane; in "
+                            "the axisymmetric geometry the circulation of the meridional "
+                            "region, int omega_theta dr dz), its positive and negative parts "
+                            "_circulation_positive/_negative, and <name>_enstrophy (1/2 int "
+                            "|omega|^2 dV, over the body of revolution when axisymmetric). 3D: "
+                            "<name>_enstrophy and <name>_vorticity_x/_y/_z (int omega dV). "
+                            "Integrated at the velocity quadrature points inside the box (exact "
+                            "for boxes on cell faces).");
           prm.declare_entry("line samples",
                             "",
                             Anything(),
@@ -774,6 +788,34 @@ namespace valvefsi
                              "' needs an integer number of points >= 2");
           line.n_points = static_cast<unsigned int>(n);
           mo.lines.push_back(line);
+        }
+      for (const auto &item : split(prm.get("vorticity regions"), ';'))
+        {
+          const std::string key   = "fluid/monitors/vorticity regions";
+          const auto        parts = split(item, ':');
+          if (parts.size() != 3)
+            throw InputError("parameter '" + key + "': entry '" + item +
+                             "' must read 'name : lower corner : upper corner'");
+          MonitorParameters::Region region;
+          region.name = parts[0];
+          if (region.name.empty() || region.name.find_first_of(" ,\t") != std::string::npos)
+            throw InputError("parameter '" + key + "': entry '" + item +
+                             "' needs a name without blanks or commas");
+          for (const auto &other : mo.vorticity_regions)
+            if (other.name == region.name)
+              throw InputError("parameter '" + key + "': the name '" + region.name +
+                               "' is given twice");
+          const auto a = parse_points(parts[1], key, dim), b = parse_points(parts[2], key, dim);
+          if (a.size() != 1 || b.size() != 1)
+            throw InputError("parameter '" + key + "': entry '" + item +
+                             "' needs one lower and one upper corner");
+          for (unsigned int d = 0; d < dim; ++d)
+            if (!(b[0][d] > a[0][d]))
+              throw InputError("parameter '" + key + "': entry '" + item +
+                               "': every coordinate of the upper corner must exceed the lower's");
+          region.lower = a[0];
+          region.upper = b[0];
+          mo.vorticity_regions.push_back(region);
         }
       for (const auto &item : split(prm.get("profile references"), ';'))
         {

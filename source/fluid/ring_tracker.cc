@@ -98,9 +98,11 @@ namespace valvefsi
       // (s >= 0) that touch a wall within two samples of it, i.e. the shear layer leaving the
       // nozzle's lip and rolling up. Extrema inside such a region whose own 1/e region still
       // reaches the nozzle (the roll-up before it pinches off, and the wiggles of the
-      // discrete vorticity along the layer) are part of the forming ring, not cores; the
-      // forming ring's centre is the region's circulation centroid. Once a core in the region
-      // has pinched off, the region is that core's trailing layer and no forming ring.
+      // discrete vorticity along the layer) are part of the forming ring, not cores. The
+      // forming ring's centre is the one of them with the largest circulation (the roll-up;
+      // the wiggles hold little) or, while the region has no extremum of its own, the
+      // region's circulation centroid. A core that has pinched off is a core of its own, also
+      // inside the region.
       std::vector<int>                       region_of(w_.size(), -1);
       std::vector<std::vector<unsigned int>> regions;
       if (v.follow_formation)
@@ -126,7 +128,7 @@ namespace valvefsi
                   regions.push_back(fill(k, threshold, x > 0, &region_of, regions.size(), true));
               }
           }
-      std::vector<char> region_owned(regions.size(), 0);
+      std::vector<Core> region_head(regions.size()); // attached = false: none yet
 
       std::vector<int> label(w_.size(), -1);
       for (const unsigned int c : candidates)
@@ -162,11 +164,16 @@ namespace valvefsi
                 break;
               }
           core.pinched = !reaches;
-          if (region_of[c] >= 0)
+          if (region_of[c] >= 0 && !core.pinched)
             {
-              if (!core.pinched)
-                continue; // still forming: part of the forming ring
-              region_owned[region_of[c]] = 1;
+              // still forming: part of the forming ring, whose core it may be
+              auto &head = region_head[region_of[c]];
+              if (!head.attached || std::abs(core.circulation) > std::abs(head.circulation))
+                {
+                  head          = core;
+                  head.attached = true;
+                }
+              continue;
             }
           cores.push_back(core);
         }
@@ -174,8 +181,15 @@ namespace valvefsi
       for (std::size_t g = 0; g < regions.size(); ++g)
         {
           const auto &region = regions[g];
-          if (region_owned[g] || region.size() < v.minimum_samples)
+          if (region.size() < v.minimum_samples)
             continue;
+          if (region_head[g].attached)
+            {
+              // the roll-up has a maximum of its own: the one with the largest circulation is
+              // the forming ring's core (the others are wiggles along the layer)
+              cores.push_back(region_head[g]);
+              continue;
+            }
           Core   core;
           double ws = 0, wr = 0;
           for (const unsigned int m : region)

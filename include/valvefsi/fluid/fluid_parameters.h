@@ -143,6 +143,12 @@ namespace valvefsi
         unsigned int        n_points = 101;
       };
       std::vector<Line> lines; // sampled into profile_<name>.csv at every field output
+      struct Region
+      {
+        std::string         name;
+        std::vector<double> lower, upper; // an axis-parallel box
+      };
+      std::vector<Region> vorticity_regions; // postprocessor "vorticity regions"
       struct ProfileReference
       {
         std::string line, component; // ux, uy, uz or p

@@ -22,9 +22,10 @@ namespace valvefsi
      * boundary the connected region where |omega| >= |peak| / e (the Burgers criterion of
      * thesis 3.1.1); its centre the peak refined by parabolas; its circulation the integral of
      * omega over the region. With 'follow formation', a ring that is still the rolling-up
-     * shear layer of the nozzle (no extremum of its own yet) is represented by the region of
-     * |omega| above the core threshold connected to the walls at the exit plane: its centre
-     * is that region's circulation centroid, its circulation the region's. Rings are matched
+     * shear layer of the nozzle is represented by the region of |omega| above the core
+     * threshold connected to the walls at the exit plane: its centre is the extremum in that
+     * region, not yet pinched off, with the largest circulation or, without one, the region's
+     * circulation centroid (then its circulation is the region's). Rings are matched
      * to the previous row's by their predicted positions; formation, pinch-off, merging and
      * loss are events.
      */
