@@ -13,6 +13,7 @@
 //   again by retrack_recorded_planes give the same files as the tracker fed the same values.
 #include <valvefsi/fluid/ring_tracker.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -190,6 +191,33 @@ main()
         }
       VALVEFSI_CHECK(std::abs(pinch - 0.55) < 1e-12, "pinch-off at the first row after t_p");
       VALVEFSI_CHECK(position_error < 2e-3, "the pinched core sits on the Gaussian's centre");
+    }
+
+  // a ring missing for two rows (blank planes at t = 0.7, 0.75): lost and formed again
+  // without 'gap rows', the same ring with gap rows = 2
+  for (const unsigned int gap : {0u, 2u})
+    {
+      auto p     = parameters(true);
+      p.gap_rows = gap;
+      fluid::RingTracker  tracker(p);
+      std::vector<double> w;
+      std::vector<char>   out;
+      for (unsigned int n = 0; n < n_rows; ++n)
+        {
+          plane(tracker, time(n), w, out, false);
+          if (n == 14 || n == 15)
+            std::fill(w.begin(), w.end(), 0.);
+          tracker.add_sample(time(n), w, out);
+        }
+      std::size_t longest = 0;
+      for (const auto &r : tracker.rings())
+        longest = std::max(longest, r.history.size());
+      dealii::deallog << "core missing for two rows, gap rows " << gap << ": "
+                      << tracker.rings().size() << " rings, the longest with " << longest << " rows"
+                      << std::endl;
+      VALVEFSI_CHECK((gap == 0 && tracker.rings().size() == 2) ||
+                       (gap == 2 && tracker.rings().size() == 1 && longest == n_rows - 2),
+                     "a missing core ends a ring only after 'gap rows' rows");
     }
 
   // record and replay: the planes as float32 in vortex_planes.bin, the last three rows

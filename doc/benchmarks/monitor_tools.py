@@ -29,4 +29,12 @@ def wall_time(directory):
         m = re.findall(r'wall time ([0-9.e+]+) s', text)
         if m:
             return float(m[-1])
+    # summary.txt of the run: 'wall time <seconds>'
+    try:
+        with open(os.path.join(directory, 'summary.txt')) as f:
+            m = re.findall(r'^wall time ([0-9.e+]+)', f.read(), re.M)
+        if m:
+            return float(m[-1])
+    except OSError:
+        pass
     return None

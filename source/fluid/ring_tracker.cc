@@ -318,11 +318,18 @@ namespace valvefsi
             {
               const Core &c = cores[core_of_ring[k]];
               ring.history.push_back(c);
+              ring.missed = 0;
               if (c.pinched && !ring.pinched)
                 {
                   ring.pinched = true;
                   events_.push_back({t, ring.id, "pinch-off", 0, c.s, c.r});
                 }
+              continue;
+            }
+          // missing: still expected for a few rows
+          if (ring.missed < v.gap_rows)
+            {
+              ++ring.missed;
               continue;
             }
           // lost: merged into a ring of the same sign close to where this one was expected
@@ -462,7 +469,7 @@ namespace valvefsi
       for (const auto &ring : rings_)
         {
           out << ring.id << " " << ring.sign << " " << ring.active << " " << ring.pinched << " "
-              << ring.history.size() << "\n";
+              << ring.missed << " " << ring.history.size() << "\n";
           for (const auto &c : ring.history)
             out << c.t << " " << c.s << " " << c.r << " " << c.peak << " " << c.circulation << " "
                 << c.area << " " << c.pinched << " " << c.attached << "\n";
@@ -486,7 +493,7 @@ namespace valvefsi
       for (auto &ring : rings_)
         {
           std::size_t n = 0;
-          in >> ring.id >> ring.sign >> ring.active >> ring.pinched >> n;
+          in >> ring.id >> ring.sign >> ring.active >> ring.pinched >> ring.missed >> n;
           ring.history.resize(n);
           for (auto &c : ring.history)
             in >> c.t >> c.s >> c.r >> c.peak >> c.circulation >> c.area >> c.pinched >> c.attached;

@@ -100,6 +100,15 @@ namespace valvefsi
                         "continues the ring. Needed for the formation-included speed (FI) of "
                         "thesis 4.4 at low Reynolds numbers, where the roll-up has no maximum "
                         "of its own until it pinches off.");
+      prm.declare_entry("gap rows",
+                        "0",
+                        dealii::Patterns::Integer(0, 100),
+                        "A ring that no core continues stays expected for up to this many "
+                        "monitor rows, its position extrapolated with its last velocity, "
+                        "before it is lost or merged; this bridges rows where its core dips "
+                        "below the "
+                        "threshold or lies inside a stronger neighbour's 1/e region (the "
+                        "trailing layer of a pulsed jet after the stroke). 0: lost at once.");
       prm.declare_entry("record planes",
                         "false",
                         Bool(),
@@ -177,6 +186,7 @@ namespace valvefsi
       v.signs             = prm.get("signs");
       v.record_planes     = prm.get_bool("record planes");
       v.follow_formation  = prm.get_bool("follow formation");
+      v.gap_rows          = prm.get_integer("gap rows");
       prm.leave_subsection();
       if (v.enabled)
         {

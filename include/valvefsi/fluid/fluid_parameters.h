@@ -193,6 +193,7 @@ namespace valvefsi
       std::string         signs             = "both";       // both | positive | negative
       bool                record_planes     = false; // append every sample to vortex_planes.bin
       bool                follow_formation  = false; // the forming ring attached to the nozzle
+      unsigned int        gap_rows          = 0;     // rows a ring may be missing before it is lost
     };
 
     struct FluidParameters

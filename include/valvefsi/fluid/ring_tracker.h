@@ -48,6 +48,7 @@ namespace valvefsi
         unsigned int      id     = 0;
         int               sign   = 1;
         bool              active = true, pinched = false;
+        unsigned int      missed = 0; ///< rows without a core since the last one
         std::vector<Core> history;
       };
       struct Event
