@@ -104,22 +104,20 @@ def isolated(rings, stroke):
 
 
 def pulse_ring(rings, n, period, stroke):
-    """The ring of pulse n when the tracker followed the formation ('attached' column): at the
-    end of the pulse's stroke, the ring nearest to the nozzle (S >= 0) among those that live on
-    for at least half a period (the shear layer also sheds short-lived pieces, and the nozzle's
-    inner boundary layer gives cores at S < 0)."""
-    t_ref = n * period + stroke
+    """The ring of pulse n when the tracker followed the formation ('attached' column): of the
+    rings first seen near the nozzle (0 <= S < 0.5) between a quarter period before the pulse
+    and the end of its stroke, the one that lives longest (the shear layer also sheds
+    short-lived pieces, and the nozzle's inner boundary layer gives cores at S < 0)."""
     best = None
     for k, r in rings.items():
-        if r["circulation"][0] <= 0 or not (r["t"][0] <= t_ref + 1e-9 <= r["t"][-1] + 2e-9):
+        t0 = r["t"][0]
+        if not (n * period - 0.25 * period <= t0 <= n * period + stroke):
             continue
-        if r["t"][-1] - t_ref < 0.5 * period:
+        if not (0 <= r["s"][0] < 0.5) or r["circulation"][0] <= 0:
             continue
-        i = min(range(len(r["t"])), key=lambda j: abs(r["t"][j] - t_ref))
-        if r["s"][i] < 0:
-            continue
-        if best is None or r["s"][i] < best[0]:
-            best = (r["s"][i], k)
+        life = r["t"][-1] - t0
+        if best is None or life > best[0]:
+            best = (life, k)
     return best[1] if best else None
 
 
