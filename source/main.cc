@@ -51,11 +51,19 @@ namespace
     ModuleParameters::declare_all(prm);
   }
 
-  int
-  retrack(const std::string &file, std::string directory, const bool is_root)
+  /// Checks that @p file can be read, then reads its dimension (it decides which
+  /// instantiation is built, so it comes before everything else) and the whole scene into
+  /// @p prm. Returns the dimension.
+  unsigned int
+  read_scene(const std::string &file, dealii::ParameterHandler &prm)
   {
     if (!std::filesystem::exists(file))
       throw InputError(file + ": no such parameter file");
+    {
+      std::ifstream probe(file);
+      if (!probe)
+        throw InputError(file + ": cannot be read");
+    }
     unsigned int dimension = 3;
     {
       dealii::ParameterHandler pre;
@@ -63,9 +71,16 @@ namespace
       pre.parse_input(file, "", true);
       dimension = pre.get_integer("dimension");
     }
-    dealii::ParameterHandler prm;
     declare_everything(prm);
     prm.parse_input(file);
+    return dimension;
+  }
+
+  int
+  retrack(const std::string &file, std::string directory, const bool is_root)
+  {
+    dealii::ParameterHandler prm;
+    const unsigned int       dimension = read_scene(file, prm);
     if (directory.empty())
       directory = prm.get("output directory");
     if (directory.empty())
@@ -90,24 +105,8 @@ namespace
       const bool         is_root,
       const unsigned int n_ranks)
   {
-    if (!std::filesystem::exists(file))
-      throw InputError(file + ": no such parameter file");
-    {
-      std::ifstream probe(file);
-      if (!probe)
-        throw InputError(file + ": cannot be read");
-    }
-    // the dimension decides which instantiation is built: read it before everything else
-    unsigned int dimension = 3;
-    {
-      dealii::ParameterHandler pre;
-      pre.declare_entry("dimension", "3", dealii::Patterns::Integer(2, 3), "");
-      pre.parse_input(file, "", true);
-      dimension = pre.get_integer("dimension");
-    }
     dealii::ParameterHandler prm;
-    declare_everything(prm);
-    prm.parse_input(file);
+    const unsigned int       dimension = read_scene(file, prm);
 
     RunContext context;
     context.parameter_file   = file;

@@ -47,6 +47,31 @@ namespace valvefsi
         return points;
       }
 
+      /// An entry 'name : point : point [: more]' of a list parameter, with @p n_parts parts.
+      struct NamedTwoPoints
+      {
+        std::string              name;
+        std::vector<double>      a, b;
+        std::vector<std::string> rest;
+      };
+      NamedTwoPoints
+      named_two_points(const std::string &item,
+                       const std::string &key,
+                       const unsigned int n_parts,
+                       const std::string &form,
+                       const unsigned int dim)
+      {
+        const auto parts = split(item, ':');
+        if (parts.size() != n_parts)
+          throw InputError("parameter '" + key + "': entry '" + item + "' must read '" + form +
+                           "'");
+        const auto a = parse_points(parts[1], key, dim), b = parse_points(parts[2], key, dim);
+        if (a.size() != 1 || b.size() != 1)
+          throw InputError("parameter '" + key + "': entry '" + item +
+                           "' needs exactly one point in each of its two point fields");
+        return {parts[0], a[0], b[0], std::vector<std::string>(parts.begin() + 3, parts.end())};
+      }
+
       void
       declare(dealii::ParameterHandler &prm)
       {
@@ -769,20 +794,14 @@ namespace valvefsi
       mo.energy_budget = prm.get_bool("energy budget");
       for (const auto &item : split(prm.get("line samples"), ';'))
         {
-          const std::string key   = "fluid/monitors/line samples";
-          const auto        parts = split(item, ':');
-          if (parts.size() != 4)
-            throw InputError("parameter '" + key + "': entry '" + item +
-                             "' must read 'name : point : point : number of points'");
+          const std::string key = "fluid/monitors/line samples";
+          const auto        parts =
+            named_two_points(item, key, 4, "name : point : point : number of points", dim);
           MonitorParameters::Line line;
-          line.name    = parts[0];
-          const auto a = parse_points(parts[1], key, dim), b = parse_points(parts[2], key, dim);
-          if (a.size() != 1 || b.size() != 1)
-            throw InputError("parameter '" + key + "': entry '" + item +
-                             "' needs one start and one end point");
-          line.a         = a[0];
-          line.b         = b[0];
-          const double n = parse_double(parts[3], key);
+          line.name      = parts.name;
+          line.a         = parts.a;
+          line.b         = parts.b;
+          const double n = parse_double(parts.rest[0], key);
           if (n < 2 || n != std::floor(n))
             throw InputError("parameter '" + key + "': entry '" + item +
                              "' needs an integer number of points >= 2");
@@ -791,13 +810,11 @@ namespace valvefsi
         }
       for (const auto &item : split(prm.get("vorticity regions"), ';'))
         {
-          const std::string key   = "fluid/monitors/vorticity regions";
-          const auto        parts = split(item, ':');
-          if (parts.size() != 3)
-            throw InputError("parameter '" + key + "': entry '" + item +
-                             "' must read 'name : lower corner : upper corner'");
+          const std::string key = "fluid/monitors/vorticity regions";
+          const auto        parts =
+            named_two_points(item, key, 3, "name : lower corner : upper corner", dim);
           MonitorParameters::Region region;
-          region.name = parts[0];
+          region.name = parts.name;
           if (region.name.empty() || region.name.find_first_of(" ,\t") != std::string::npos)
             throw InputError("parameter '" + key + "': entry '" + item +
                              "' needs a name without blanks or commas");
@@ -805,16 +822,12 @@ namespace valvefsi
             if (other.name == region.name)
               throw InputError("parameter '" + key + "': the name '" + region.name +
                                "' is given twice");
-          const auto a = parse_points(parts[1], key, dim), b = parse_points(parts[2], key, dim);
-          if (a.size() != 1 || b.size() != 1)
-            throw InputError("parameter '" + key + "': entry '" + item +
-                             "' needs one lower and one upper corner");
           for (unsigned int d = 0; d < dim; ++d)
-            if (!(b[0][d] > a[0][d]))
+            if (!(parts.b[d] > parts.a[d]))
               throw InputError("parameter '" + key + "': entry '" + item +
                                "': every coordinate of the upper corner must exceed the lower's");
-          region.lower = a[0];
-          region.upper = b[0];
+          region.lower = parts.a;
+          region.upper = parts.b;
           mo.vorticity_regions.push_back(region);
         }
       for (const auto &item : split(prm.get("profile references"), ';'))
