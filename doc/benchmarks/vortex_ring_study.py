@@ -121,6 +121,9 @@ def pulse_ring(rings, n, period, stroke):
     return best[1] if best else None
 
 
+LAST_PERIOD = None  # --last-period: periods n <= this only (to compare runs of different length)
+
+
 def periodic(rings, events, period, t_end, stroke):
     pinch = {}
     for e in events:
@@ -129,7 +132,7 @@ def periodic(rings, events, period, t_end, stroke):
     follows_formation = any("attached" in r for r in rings.values())
     fi, fe, used, tracks = [], [], [], []
     n = 2
-    while (n + 1) * period <= t_end + 1e-9:
+    while (n + 1) * period <= t_end + 1e-9 and (LAST_PERIOD is None or n <= LAST_PERIOD):
         if follows_formation:
             k = pulse_ring(rings, n, period, stroke)
         else:
@@ -212,7 +215,11 @@ def main():
     ap.add_argument("--plot", default="")
     ap.add_argument("--fit", default="", help="fit eq. 4.4 to the periodic cases' FI speeds and "
                     "plot S/D against t/T_s before and after the scaling of eq. 4.7 into this PNG")
+    ap.add_argument("--last-period", type=int, default=None,
+                    help="use the periods n = 2 .. this one only (FE needs the next one too)")
     args = ap.parse_args()
+    global LAST_PERIOD
+    LAST_PERIOD = args.last_period
     table = load_table()
     cases = [int(c) for c in args.cases.split(",")]
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
