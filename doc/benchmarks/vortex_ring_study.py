@@ -72,7 +72,7 @@ def slope(ts, ss):
     return sum((t - mt) * (s - ms) for t, s in zip(ts, ss)) / stt if stt > 0 else math.nan
 
 
-ORIGIN = os.environ.get("FI_ORIGIN") == "1"
+ORIGIN = False  # --fi-through-origin
 
 
 def origin_slope(ts, ss, t0):
@@ -217,9 +217,13 @@ def main():
                     "plot S/D against t/T_s before and after the scaling of eq. 4.7 into this PNG")
     ap.add_argument("--last-period", type=int, default=None,
                     help="use the periods n = 2 .. this one only (FE needs the next one too)")
+    ap.add_argument("--fi-through-origin", action="store_true",
+                    help="FI as the least-squares S/(t - nT), the line through S = 0 at the "
+                    "pulse's start, instead of the slope with an intercept")
     args = ap.parse_args()
-    global LAST_PERIOD
+    global LAST_PERIOD, ORIGIN
     LAST_PERIOD = args.last_period
+    ORIGIN = args.fi_through_origin
     table = load_table()
     cases = [int(c) for c in args.cases.split(",")]
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")

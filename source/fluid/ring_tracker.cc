@@ -537,12 +537,12 @@ namespace valvefsi
             << " ('axial range', 'radial extent' and 'spacing' must be those of the run)";
           throw InputError(m.str());
         }
-      const std::size_t   n = std::size_t(n_s) * n_r;
-      std::vector<float>  buffer(n);
-      std::vector<double> omega(n);
-      std::vector<char>   outside(n);
-      unsigned int        count = 0;
-      double              last  = -std::numeric_limits<double>::infinity();
+      const std::size_t       n = std::size_t(n_s) * n_r;
+      std::vector<float>      buffer(n);
+      std::vector<double>     omega(n);
+      const std::vector<char> outside(n, 0);
+      unsigned int            count = 0;
+      double                  last  = -std::numeric_limits<double>::infinity();
       while (true)
         {
           double t = 0;
@@ -553,11 +553,8 @@ namespace valvefsi
           if (!(t > last))
             continue; // written again after a restart
           last = t;
-          for (std::size_t k = 0; k < n; ++k)
-            {
-              outside[k] = !std::isfinite(buffer[k]);
-              omega[k]   = outside[k] ? 0. : double(buffer[k]);
-            }
+          // NaN marks the samples outside the fluid, which add_sample ignores
+          std::copy(buffer.begin(), buffer.end(), omega.begin());
           tracker.add_sample(t, omega, outside);
           ++count;
         }

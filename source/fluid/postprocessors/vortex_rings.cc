@@ -81,8 +81,8 @@ namespace valvefsi
                                       : (g[dim - 1][1] - g[1][dim - 1]) * e_normal[0] +
                                           (g[0][dim - 1] - g[dim - 1][0]) * e_normal[1] +
                                           (g[1][0] - g[0][1]) * e_normal[dim - 1];
-            omega[k]       = std::isfinite(w) ? w : 0.;
-            outside[k]     = !std::isfinite(w);
+            omega[k]       = w;
+            outside[k]     = !std::isfinite(w); // add_sample ignores these samples
           }
         tracker.add_sample(t, omega, outside);
         if (v.record_planes)
