@@ -260,6 +260,26 @@ namespace valvefsi
                             "preconditioner is rebuilt at the first step: the continued run is "
                             "bitwise that of the run without a stop when the checkpoint falls "
                             "on a rebuild step, otherwise it agrees to the solver tolerances.");
+          prm.declare_entry(
+            "convection",
+            "implicit",
+            Selection("implicit|explicit"),
+            "Time discretization of the convection term. implicit: the extrapolated velocity "
+            "u* = 2u^n - u^(n-1) convects the unknown (linearized Oseen form): the momentum matrix "
+            "is assembled and its preconditioner rebuilt every few steps, CFL up to about 1-2. "
+            "explicit: the convection (u*.grad)u* + (div u*)u*/2 goes to the right-hand side "
+            "(IMEX BDF2 with second-order extrapolation), so that the momentum operator "
+            "a0/dt M + nu K (plus the immersed penalty) is constant: assembled once per mesh and "
+            "time step, preconditioner built once, solved by CG; each step assembles a right-hand "
+            "side only. Stable for CFL below about 0.5-0.6 (h = cell diameter / degree); the "
+            "eddy viscosity of a turbulence model and the outflow stabilization are explicit too.");
+          prm.declare_entry("explicit convection CFL limit",
+                            "0.5",
+                            Double(0),
+                            "With 'convection = explicit': a step whose extrapolated velocity "
+                            "gives max dt |u*| degree / diameter above this value over a cell "
+                            "(or an explicit eddy-viscosity diffusion number dt nu_t (degree / "
+                            "diameter)^2 above 0.5) stops the run with exit 3.");
           prm.leave_subsection();
 
           prm.enter_subsection("initial condition");
@@ -615,6 +635,11 @@ namespace valvefsi
         }
       if (!(t.time_step > 0))
         throw InputError("parameter 'fluid/time stepping/time step': must be > 0");
+      t.convection = prm.get("convection");
+      t.cfl_limit  = prm.get_double("explicit convection CFL limit");
+      if (t.convection == "explicit" && !(t.cfl_limit > 0))
+        throw InputError(
+          "parameter 'fluid/time stepping/explicit convection CFL limit': must be > 0");
       prm.leave_subsection();
 
       prm.enter_subsection("initial condition");

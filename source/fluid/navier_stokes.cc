@@ -372,7 +372,18 @@ namespace valvefsi
                                    const IndexSet                  &relevant,
                                    TrilinosWrappers::SparseMatrix  &matrix) {
         DynamicSparsityPattern dsp(relevant);
-        DoFTools::make_sparsity_pattern(dof, dsp, c, false);
+        if (dof.get_fe().n_components() > 1 && !full_velocity_coupling)
+          {
+            // the velocity components couple only with themselves (vector Laplacian,
+            // convection, mass): a third of the entries in 3D
+            Table<2, DoFTools::Coupling> coupling(dim, dim);
+            for (unsigned int c1 = 0; c1 < dim; ++c1)
+              for (unsigned int c2 = 0; c2 < dim; ++c2)
+                coupling[c1][c2] = c1 == c2 ? DoFTools::always : DoFTools::none;
+            DoFTools::make_sparsity_pattern(dof, coupling, dsp, c, false);
+          }
+        else
+          DoFTools::make_sparsity_pattern(dof, dsp, c, false);
         SparsityTools::distribute_sparsity_pattern(dsp, owned, communicator, relevant);
         matrix.reinit(owned, owned, dsp, communicator);
       };
@@ -381,6 +392,11 @@ namespace valvefsi
       make_matrix(dof_p, constraints_p, owned_p, relevant_p, p_mass);
       momentum_preconditioner.reset();
       steps_since_amg = 0;
+      // explicit convection: the constant operator and the cached right-hand side are of the
+      // old mesh; the operator's cost is measured anew
+      momentum_operator.clear();
+      operator_valid = system_matrix_valid = explicit_rhs_valid = false;
+      operator_apply_seconds                                    = -1;
 
       for (auto *v : {&u_n, &u_nm1, &u_nm2, &u_trial})
         v->reinit(owned_u, relevant_u, communicator);
@@ -729,6 +745,7 @@ namespace valvefsi
       last_relative_change = s.relative_change;
       steps_since_amg      = s.steps_since_preconditioner;
       step_prepared = step_solved = false;
+      explicit_rhs_valid          = false;
     }
 
     template class NavierStokes<2>;

@@ -44,8 +44,9 @@ namespace valvefsi
         make_velocity_constraints(step_context.time, constraints_u);
       }
       body_force->set_time(step_context.time);
-      step_prepared = true;
-      step_solved   = false;
+      step_prepared      = true;
+      step_solved        = false;
+      explicit_rhs_valid = false;
     }
 
     template <int dim>
@@ -98,6 +99,11 @@ namespace valvefsi
     void
     NavierStokes<dim>::assemble_and_solve_momentum(StepStatistics &stats)
     {
+      if (parameters.time.convection == "explicit")
+        {
+          solve_explicit_momentum(stats);
+          return;
+        }
       const double       dt    = step_context.time_step;
       const bool         bdf2  = step_context.bdf2;
       const double       t_new = step_context.time;
@@ -332,28 +338,45 @@ namespace valvefsi
       rhs.compress(VectorOperation::add);
 
       assembly_scope.stop();
+      if (operator_apply_seconds < 0)
+        time_operator_application(momentum_matrix);
+      // ILU and AMG are built from the matrix of this step and reused for the next few steps,
+      // whose matrices differ only by the change of the convecting velocity
+      const bool rebuild =
+        parameters.solver.momentum_preconditioner == "jacobi" || !momentum_preconditioner ||
+        steps_since_amg >= parameters.solver.preconditioner_rebuild_interval ||
+        std::any_of(forcing_terms.begin(), forcing_terms.end(), [](const auto *term) {
+          return term->matrix_changed();
+        });
+      solve_momentum_system(momentum_matrix, rhs, rebuild, false, stats);
+    }
+
+    template <int dim>
+    void
+    NavierStokes<dim>::solve_momentum_system(const TrilinosWrappers::SparseMatrix &matrix,
+                                             TrilinosWrappers::MPI::Vector        &rhs,
+                                             const bool                            rebuild,
+                                             const bool                            symmetric,
+                                             StepStatistics                       &stats)
+    {
+      const double       dt    = step_context.time_step;
+      const bool         bdf2  = step_context.bdf2;
+      const double       t_new = step_context.time;
       TimerOutput::Scope preconditioner_scope(timer_output, "momentum preconditioner");
-      // preconditioner: ILU/Jacobi every step (cheap); AMG rebuilt every few steps
       const std::string &kind = parameters.solver.momentum_preconditioner;
-      if (kind == "jacobi")
+      if (rebuild)
         {
-          auto jacobi = std::make_unique<TrilinosWrappers::PreconditionJacobi>();
-          jacobi->initialize(momentum_matrix);
-          momentum_preconditioner = std::move(jacobi);
-        }
-      else if (!momentum_preconditioner ||
-               steps_since_amg >= parameters.solver.preconditioner_rebuild_interval ||
-               std::any_of(forcing_terms.begin(), forcing_terms.end(), [](const auto *term) {
-                 return term->matrix_changed();
-               }))
-        {
-          // ILU and AMG are built from the matrix of this step and reused for the next few
-          // steps, whose matrices differ only by the change of the convecting velocity
-          if (kind == "amg")
+          if (kind == "jacobi")
+            {
+              auto jacobi = std::make_unique<TrilinosWrappers::PreconditionJacobi>();
+              jacobi->initialize(matrix);
+              momentum_preconditioner = std::move(jacobi);
+            }
+          else if (kind == "amg")
             {
               auto amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
               TrilinosWrappers::PreconditionAMG::AdditionalData data;
-              data.elliptic              = false;
+              data.elliptic              = symmetric;
               data.higher_order_elements = true;
               data.smoother_type         = "Chebyshev";
               data.smoother_sweeps       = 2;
@@ -361,17 +384,20 @@ namespace valvefsi
               std::vector<std::vector<bool>> modes;
               DoFTools::extract_constant_modes(dof_u, ComponentMask(), modes);
               data.constant_modes = modes;
-              amg->initialize(momentum_matrix, data);
+              amg->initialize(matrix, data);
               momentum_preconditioner = std::move(amg);
             }
           else
             {
               auto ilu = std::make_unique<TrilinosWrappers::PreconditionILU>();
-              ilu->initialize(momentum_matrix);
+              ilu->initialize(matrix);
               momentum_preconditioner = std::move(ilu);
             }
-          steps_since_amg   = 0;
-          stats.amg_rebuilt = true;
+          if (kind != "jacobi")
+            {
+              steps_since_amg   = 0;
+              stats.amg_rebuilt = true;
+            }
         }
       preconditioner_scope.stop();
       TimerOutput::Scope solve_scope(timer_output, "momentum solve");
@@ -404,17 +430,26 @@ namespace valvefsi
                             false);
       try
         {
-          TrilinosWrappers::SolverGMRES::AdditionalData gmres_data(false, 50);
-          TrilinosWrappers::SolverGMRES                 gmres(control, gmres_data);
-          gmres.solve(momentum_matrix, u, rhs, *momentum_preconditioner);
+          if (symmetric)
+            {
+              TrilinosWrappers::SolverCG cg(control);
+              cg.solve(matrix, u, rhs, *momentum_preconditioner);
+            }
+          else
+            {
+              TrilinosWrappers::SolverGMRES::AdditionalData gmres_data(false, 50);
+              TrilinosWrappers::SolverGMRES                 gmres(control, gmres_data);
+              gmres.solve(matrix, u, rhs, *momentum_preconditioner);
+            }
         }
       catch (const std::exception &e)
         {
           std::ostringstream what;
           what << "momentum step " << step + 1 << " (t = " << t_new
-               << "): GMRES did not converge in " << control.last_step() << " iterations (residual "
-               << std::scientific << std::setprecision(3) << control.last_value() << ", target "
-               << control.tolerance() << " = " << parameters.solver.momentum_tolerance
+               << "): " << (symmetric ? "CG" : "GMRES") << " did not converge in "
+               << control.last_step() << " iterations (residual " << std::scientific
+               << std::setprecision(3) << control.last_value() << ", target " << control.tolerance()
+               << " = " << parameters.solver.momentum_tolerance
                << " x |rhs|); reduce the time step, raise fluid/linear solvers/momentum "
                   "tolerance or try another momentum preconditioner";
           throw SolverError(what.str());
@@ -598,9 +633,14 @@ namespace valvefsi
   template StepStatistics NavierStokes<dim>::advance();                                          \
   template void           NavierStokes<dim>::assemble_and_solve_momentum(StepStatistics &);      \
   template void           NavierStokes<dim>::project_and_update_pressure(StepStatistics &);      \
-  template void           NavierStokes<dim>::check_finite(const TrilinosWrappers::MPI::Vector &, \
-                                                const TrilinosWrappers::MPI::Vector &, \
-                                                unsigned int,                          \
+  template void NavierStokes<dim>::solve_momentum_system(const TrilinosWrappers::SparseMatrix &, \
+                                                         TrilinosWrappers::MPI::Vector &,        \
+                                                         bool,                                   \
+                                                         bool,                                   \
+                                                         StepStatistics &);                      \
+  template void NavierStokes<dim>::check_finite(const TrilinosWrappers::MPI::Vector &,           \
+                                                const TrilinosWrappers::MPI::Vector &,           \
+                                                unsigned int,                                    \
                                                 double) const;
     VALVEFSI_INSTANTIATE(2)
     VALVEFSI_INSTANTIATE(3)

@@ -13,6 +13,7 @@
 #include <deal.II/grid/grid_tools_cache.h>
 #include <deal.II/numerics/rtree.h>
 
+#include <algorithm>
 #include <chrono>
 #include <climits>
 #include <cmath>
@@ -312,6 +313,7 @@ namespace valvefsi
       const unsigned int n    = fe.n_dofs_per_cell();
       const MPI_Comm     comm = solver.get_communicator();
       const int          rank = Utilities::MPI::this_mpi_process(comm);
+      ++n_locations;
       located.clear();
       component.resize(n);
       for (unsigned int k = 0; k < n; ++k)
@@ -446,12 +448,38 @@ namespace valvefsi
     }
 
     template <int dim>
+    bool
+    ImmersedBoundaries<dim>::couples_velocity_components() const
+    {
+      return scheme->grad_div() > 0;
+    }
+
+    template <int dim>
     void
     ImmersedBoundaries<dim>::add_to_momentum(const fluid::NavierStokes<dim> &solver,
-                                             const fluid::StepContext &,
+                                             const fluid::StepContext       &context,
                                              TrilinosWrappers::SparseMatrix &matrix,
                                              TrilinosWrappers::MPI::Vector  &rhs)
     {
+      // with the solver's matrix kept (constant operator), the right-hand side only; the local
+      // matrices resolve inhomogeneous Dirichlet values
+      const auto distribute = [&](const FullMatrix<double>                   &cell_matrix,
+                                  const Vector<double>                       &cell_rhs,
+                                  const std::vector<types::global_dof_index> &dofs) {
+        if (context.assemble_matrix)
+          solver.velocity_constraints().distribute_local_to_global(cell_matrix,
+                                                                   cell_rhs,
+                                                                   dofs,
+                                                                   matrix,
+                                                                   rhs);
+        else
+          solver.velocity_constraints().distribute_local_to_global(cell_rhs,
+                                                                   dofs,
+                                                                   rhs,
+                                                                   cell_matrix);
+      };
+      if (context.assemble_matrix)
+        n_locations_in_matrix = n_locations;
       Stopwatch                            watch(seconds);
       const auto                          &fe    = solver.velocity_dof_handler().get_fe();
       const unsigned int                   n     = fe.n_dofs_per_cell();
@@ -490,15 +518,18 @@ namespace valvefsi
                 }
             }
           cp.cell->get_dof_indices(dofs);
-          solver.velocity_constraints().distribute_local_to_global(cell_matrix,
-                                                                   cell_rhs,
-                                                                   dofs,
-                                                                   matrix,
-                                                                   rhs);
+          distribute(cell_matrix, cell_rhs, dofs);
         }
       if (gamma > 0)
         for (const auto &cell : grad_div_cells)
           {
+            cell->get_dof_indices(dofs);
+            // a zero right-hand side: only the Dirichlet values could add anything
+            if (!context.assemble_matrix &&
+                std::none_of(dofs.begin(), dofs.end(), [&](const types::global_dof_index i) {
+                  return solver.velocity_constraints().is_inhomogeneously_constrained(i);
+                }))
+              continue;
             cell_matrix = 0;
             cell_rhs    = 0;
             values.reinit(cell);
@@ -509,12 +540,7 @@ namespace valvefsi
                   for (unsigned int j = 0; j < n; ++j)
                     cell_matrix(i, j) += gamma * di * values[velocity].divergence(j, k);
                 }
-            cell->get_dof_indices(dofs);
-            solver.velocity_constraints().distribute_local_to_global(cell_matrix,
-                                                                     cell_rhs,
-                                                                     dofs,
-                                                                     matrix,
-                                                                     rhs);
+            distribute(cell_matrix, cell_rhs, dofs);
           }
     }
 

@@ -16,6 +16,7 @@
 #include <valvefsi/problems/fluid_driver.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
 
 #include <algorithm>
 #include <chrono>
@@ -85,6 +86,7 @@ namespace valvefsi
                                                                     parameters.density,
                                                                     scale,
                                                                     parameters.velocity_degree);
+              solver.set_velocity_component_coupling(immersed->couples_velocity_components());
             }
           // a restart builds its mesh from the checkpoint
           if (parameters.time.restart_file.empty())
@@ -168,7 +170,8 @@ namespace valvefsi
               << parameters.velocity_degree - 1 << ": " << solver.n_velocity_dofs()
               << " velocity + " << solver.n_pressure_dofs()
               << " pressure DoFs\n  nu = " << parameters.viscosity << ", dt = " << t.time_step
-              << ", end time = " << t.end_time << ", scheme " << t.scheme << std::endl;
+              << ", end time = " << t.end_time << ", scheme " << t.scheme
+              << (t.convection == "explicit" ? ", explicit convection" : "") << std::endl;
           if (parameters.turbulence.model != "none")
             out << "  turbulence: " << parameters.turbulence.model
                 << ", C_s = " << parameters.turbulence.smagorinsky_constant << std::endl;
@@ -290,9 +293,13 @@ namespace valvefsi
             }
 
           unsigned int total_momentum = 0, total_pressure = 0;
-          bool         steady      = false;
-          bool         cfl_warning = false;
-          const bool   has_cfl =
+          // the wall time at the end of the second step of this run: the steps after it have
+          // their preconditioners (and, with explicit convection, the operator) set up
+          const unsigned int first_step          = solver.step_number();
+          double             wall_at_second_step = -1;
+          bool               steady              = false;
+          bool               cfl_warning         = false;
+          const bool         has_cfl =
             std::find(columns.begin(), columns.end(), "max_cfl") != columns.end();
           while (clock.running(solver.time(), solver.step_number()))
             {
@@ -330,6 +337,8 @@ namespace valvefsi
                                      double(stats.projection_iterations),
                                      stats.amg_rebuilt ? 1.0 : 0.0,
                                      solver.relative_change()});
+              if (solver.step_number() == first_step + 2)
+                wall_at_second_step = wall();
               total_momentum += stats.momentum_iterations;
               total_pressure += stats.pressure_iterations;
               const unsigned int n    = solver.step_number();
@@ -400,6 +409,29 @@ namespace valvefsi
             out << "  wall time " << format(wall(), 4) << " s, " << solver.step_number()
                 << " steps, momentum iterations " << total_momentum << ", pressure iterations "
                 << total_pressure << std::endl;
+          // per step after the second, and the peak resident memory of all ranks
+          const unsigned int later_steps = solver.step_number() - first_step;
+          const double       per_step    = later_steps > 2 && wall_at_second_step > 0
+                                             ? (wall() - wall_at_second_step) / (later_steps - 2)
+                                             : -1;
+          dealii::Utilities::System::MemoryStats memory;
+          dealii::Utilities::System::get_memory_stats(memory);
+          const double peak_kb = dealii::Utilities::MPI::sum(double(memory.VmHWM), MPI_COMM_WORLD);
+          const double n_dofs  = double(solver.n_velocity_dofs() + solver.n_pressure_dofs());
+          if (!context.test_mode && per_step > 0)
+            out << "  " << format(per_step, 4) << " s per step after the second; peak memory "
+                << format(peak_kb / 1024., 4) << " MB (" << format(peak_kb / n_dofs, 3)
+                << " kB per DoF)" << std::endl;
+          if (!context.test_mode && solver.velocity_operator_time() > 0 && solver.step_number() > 0)
+            out << "  one momentum matrix product "
+                << format(1e3 * solver.velocity_operator_time(), 3) << " ms: a step costs "
+                << format(wall() / solver.step_number() / solver.velocity_operator_time(), 3)
+                << " products"
+                << (t.convection == "explicit"
+                      ? ", the constant operator was assembled " +
+                          std::to_string(solver.n_operator_assemblies()) + " times"
+                      : std::string())
+                << std::endl;
           for (const auto &p : postprocessors)
             {
               const std::string line = p->summary(solver);
@@ -426,7 +458,10 @@ namespace valvefsi
                 << solver.n_pressure_dofs() << "\nsteps " << solver.step_number() << "\ntime "
                 << format(solver.time(), 10) << "\nmpi ranks " << context.n_ranks << "\nwall time "
                 << format(wall(), 5) << "\nmomentum iterations " << total_momentum
-                << "\npressure iterations " << total_pressure << "\n";
+                << "\npressure iterations " << total_pressure << "\nwall time per step "
+                << format(per_step, 5) << "\npeak memory kB " << format(peak_kb, 6)
+                << "\nmomentum product seconds " << format(solver.velocity_operator_time(), 4)
+                << "\n";
               for (std::size_t i = 0; i < columns.size(); ++i)
                 s << columns[i] << " " << format(row[i], 10) << "\n";
               write_file_atomically(context.output_directory + "/summary.txt", s.str());

@@ -108,6 +108,11 @@ namespace valvefsi
       double       steady_tolerance    = 0; // stop when max|u^{n+1}-u^n|/(dt max|u|) falls below
       unsigned int checkpoint_interval = 0; // steps; 0: no checkpoints
       std::string  restart_file;            // checkpoint prefix to continue from ("": none)
+      // implicit: the extrapolated velocity convects the unknown one (Oseen matrix every step);
+      // explicit: the convection of the extrapolated velocity goes to the right-hand side
+      // (IMEX), the momentum operator a0/dt M + nu K stays constant
+      std::string convection = "implicit";
+      double      cfl_limit  = 0.5; // explicit convection: a step above it stops the run
     };
 
     struct SolverParameters

@@ -26,6 +26,11 @@ namespace valvefsi
       bool         bdf2            = false;
       unsigned int step            = 0; ///< n + 1
       unsigned int solve_index     = 0; ///< 0 for the first solve_step() of the step, 1, ...
+      /// false: the solver keeps the matrix of the previous solve (constant operator of the
+      /// explicit convection, and no term reported matrix_entries_changed()); the term adds
+      /// to the right-hand side only, resolving inhomogeneous Dirichlet values with its local
+      /// matrix (the four-argument distribute_local_to_global with a local matrix).
+      bool assemble_matrix = true;
     };
 
     /**
@@ -35,10 +40,11 @@ namespace valvefsi
      * (distribute_local_to_global), so that hanging nodes and Dirichlet rows stay consistent;
      * matrix entries go in together with the right-hand side (the five-argument form, with a
      * zero local vector if need be), so that inhomogeneous Dirichlet values are accounted for;
-     * entries must lie in the cell-coupling sparsity of the velocity DoFs (any coupling within
-     * one cell does). The solver compresses matrix and vector after all terms have added.
-     * Terms that add to the matrix should keep it symmetric where they can, so that the
-     * momentum preconditioners keep working.
+     * entries must lie in the cell-coupling sparsity of the velocity DoFs: between DoFs of one
+     * cell and of the same velocity component, or of any two components once the solver was
+     * told so by set_velocity_component_coupling(true). The solver compresses matrix and vector
+     * after all terms have added. Terms that add to the matrix should keep it symmetric where they
+     * can, so that the momentum preconditioners keep working.
      */
     template <int dim>
     class ForcingTerm
@@ -60,6 +66,16 @@ namespace valvefsi
       matrix_changed() const
       {
         return false;
+      }
+
+      /// Whether the matrix entries this term would add differ from those it added at its last
+      /// call with context.assemble_matrix (any motion of a surface through the cells counts).
+      /// With a constant momentum operator the solver reassembles the system matrix only then.
+      /// Default: yes (always reassembled).
+      virtual bool
+      matrix_entries_changed() const
+      {
+        return true;
       }
 
       /// Optionally adds to the right-hand side of the pressure-increment Poisson problem
@@ -89,6 +105,12 @@ namespace valvefsi
                       const StepContext                      &context,
                       dealii::TrilinosWrappers::SparseMatrix &matrix,
                       dealii::TrilinosWrappers::MPI::Vector  &rhs) override;
+      /// Adds to the right-hand side only.
+      bool
+      matrix_entries_changed() const override
+      {
+        return false;
+      }
 
     private:
       dealii::Function<dim> &force;

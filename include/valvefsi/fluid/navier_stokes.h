@@ -39,7 +39,9 @@ namespace valvefsi
     {
       unsigned int momentum_iterations = 0, pressure_iterations = 0, projection_iterations = 0;
       double       momentum_residual = 0, pressure_residual = 0; // final, absolute l2
-      bool         amg_rebuilt = false; // momentum preconditioner rebuilt this step
+      bool         amg_rebuilt      = false; // momentum preconditioner rebuilt this step
+      bool         matrix_assembled = true;  // explicit convection: false when the matrix was kept
+      double       convective_cfl   = -1;    // explicit convection: max dt |u*| degree / diameter
     };
 
     /// Integral quantities of the current state (monitors).
@@ -129,6 +131,16 @@ namespace valvefsi
       trial_pressure() const
       {
         return p_trial;
+      }
+
+      /// Whether the momentum matrix has entries between different velocity components (a
+      /// grad-div term, e.g. the immersed layer's); without them (the default) its sparsity
+      /// holds the couplings of each component with itself only. Call before
+      /// setup_and_initialize() or load_checkpoint().
+      void
+      set_velocity_component_coupling(const bool full)
+      {
+        full_velocity_coupling = full;
       }
 
       /// Attaches a forcing term (not owned; it must outlive the solver's use of it).
@@ -332,8 +344,60 @@ namespace valvefsi
         return largest_eddy_viscosity;
       }
 
+      /// Wall time [s] of one product with the momentum matrix (measured once per mesh on the
+      /// first assembled matrix; -1 before): the unit in which the cost of a step is counted.
+      double
+      velocity_operator_time() const
+      {
+        return operator_apply_seconds;
+      }
+      /// Explicit convection: assemblies of the constant momentum operator so far (once per
+      /// mesh and BDF coefficient).
+      unsigned int
+      n_operator_assemblies() const
+      {
+        return operator_assemblies;
+      }
+
     private:
       double last_eddy_viscosity = 0., largest_eddy_viscosity = 0.;
+      double operator_apply_seconds = -1;
+      bool   full_velocity_coupling = false;
+      /// Times one product with @p matrix (average of a few) into operator_apply_seconds.
+      void
+      time_operator_application(const dealii::TrilinosWrappers::SparseMatrix &matrix);
+
+      // explicit convection (IMEX): the constant momentum operator a0/dt M + nu K (in
+      // momentum_matrix itself when no forcing term is attached), its BDF
+      // coefficient and time step, the right-hand side of the open step (the same for all
+      // solves of a step: it depends on u^n, u^{n-1} only) and whether momentum_matrix holds
+      // operator + forcing terms of the last solve
+      dealii::TrilinosWrappers::SparseMatrix momentum_operator;
+      double                                 operator_a0 = 0, operator_dt = 0;
+      bool                                   operator_valid = false, system_matrix_valid = false;
+      bool operator_separate = false; // operator in momentum_operator (forcing terms attached)
+      unsigned int                          operator_assemblies = 0;
+      dealii::TrilinosWrappers::MPI::Vector explicit_rhs;
+      bool                                  explicit_rhs_valid = false;
+      double                                explicit_rhs_cfl   = 0;
+      void
+      assemble_constant_momentum_operator(double a0, double dt);
+      /// The explicit right-hand side; returns the largest CFL number dt |u*| degree / diameter
+      /// and diffusion number dt nu_t (degree / diameter)^2 of the cells.
+      std::pair<double, double>
+      assemble_explicit_momentum_rhs(dealii::TrilinosWrappers::MPI::Vector &rhs);
+      /// Explicit convection: the momentum system from the constant operator, the cached
+      /// right-hand side and the forcing terms; solved by CG.
+      void
+      solve_explicit_momentum(StepStatistics &stats);
+      /// Preconditioner (rebuilt if @p rebuild) and Krylov solve of @p matrix u = @p rhs into
+      /// u_trial (GMRES or, for a symmetric matrix, CG).
+      void
+      solve_momentum_system(const dealii::TrilinosWrappers::SparseMatrix &matrix,
+                            dealii::TrilinosWrappers::MPI::Vector        &rhs,
+                            bool                                          rebuild,
+                            bool                                          symmetric,
+                            StepStatistics                               &stats);
       /// The coarse mesh with manifolds, checked boundary ids and periodicity (no refinement).
       void
       make_coarse_grid();

@@ -96,6 +96,16 @@ namespace valvefsi
       {
         return points_moved;
       }
+      /// True if the points were located anew since the matrix entries were last added.
+      bool
+      matrix_entries_changed() const override
+      {
+        return n_locations != n_locations_in_matrix;
+      }
+
+      /// Whether the forcing adds entries between velocity components (the grad-div term).
+      bool
+      couples_velocity_components() const;
 
       unsigned int
       n_surfaces() const
@@ -194,6 +204,8 @@ namespace valvefsi
       std::vector<std::unique_ptr<Surface<dim>>> surfaces;
       std::vector<dealii::Point<dim>>            centres;
       std::vector<CellPoints>                    located;
+      /// Calls of locate(), and their count when add_to_momentum() last added matrix entries.
+      unsigned long n_locations = 0, n_locations_in_matrix = static_cast<unsigned long>(-1);
       /// Surface quadrature points when the momentum preconditioner was last rebuilt for them.
       /// Cleared by save(): the step after a checkpoint rebuilds, as the step after a restart
       /// must, so that a continued run repeats the uninterrupted one bit for bit.
