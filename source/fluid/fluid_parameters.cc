@@ -80,6 +80,15 @@ namespace valvefsi
             "weighted by 2 pi r and carries the hoop terms nu u_r/r^2 and u_r/r in the "
             "divergence (doc/theory/fluid.md). The axis r = 0 needs the boundary condition "
             "'axis'. Forces, fluxes, energies and norms are those of the 3D body.");
+          prm.declare_entry(
+            "grad-div stabilization",
+            "0",
+            Double(0),
+            "gamma [m^2/s] of the term gamma (div u, div v) added to the momentum equation "
+            "(Olshanskii & Reusken 2004): it penalizes the pointwise divergence that the "
+            "Taylor-Hood pair leaves in the velocity, which grows in convection-dominated flows "
+            "on coarse meshes. Couples the velocity components (the momentum matrix gets all "
+            "component couplings). A common choice is gamma ~ |u| h; 0 switches it off.");
           prm.declare_entry("mapping degree",
                             "0",
                             Integer(0, 4),
@@ -459,6 +468,7 @@ namespace valvefsi
       f.turbulence.smagorinsky_constant = prm.get_double("smagorinsky constant");
       prm.leave_subsection();
       f.velocity_degree = prm.get_integer("velocity degree");
+      f.grad_div        = prm.get_double("grad-div stabilization");
       f.mapping_degree  = prm.get_integer("mapping degree");
       f.geometry        = prm.get("geometry");
       if (f.axisymmetric() && dim != 2)

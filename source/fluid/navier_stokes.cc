@@ -372,7 +372,8 @@ namespace valvefsi
                                    const IndexSet                  &relevant,
                                    TrilinosWrappers::SparseMatrix  &matrix) {
         DynamicSparsityPattern dsp(relevant);
-        if (dof.get_fe().n_components() > 1 && !full_velocity_coupling)
+        if (dof.get_fe().n_components() > 1 && !full_velocity_coupling &&
+            !(parameters.grad_div > 0))
           {
             // the velocity components couple only with themselves (vector Laplacian,
             // convection, mass): a third of the entries in 3D

@@ -1,16 +1,17 @@
 // Explicit (IMEX) convection for the pressure-correction scheme ('fluid/time stepping/convection
 // = explicit'). The momentum step of navier_stokes.cc's header becomes
 //
-//   (a0/dt) u + nu K u = f + history - N(u*) + grad p#,   N(w) = (w.grad) w + (div w) w / 2,
+//   (a0/dt) u + nu K u = f + history - (u*.grad) u* + grad p#,
 //
-// with u* = 2u^n - u^{n-1} (BDF2) or u^n (BDF1): the operator a0/dt M + nu K (with the hoop
+// with u* = 2u^n - u^{n-1} (u^n in the first step): the operator a0/dt M + nu K (with the hoop
 // term nu u_r/r^2 in the axisymmetric geometry) does not change between steps. It is assembled
 // once per mesh and BDF coefficient, its preconditioner is built once, and the symmetric system
 // is solved by CG. A step assembles a right-hand side only; cells with inhomogeneous Dirichlet
 // values also evaluate their (cheap) local operator matrix to lift those values. The
 // Smagorinsky eddy viscosity and the outflow (backflow) stabilization are evaluated with u* on
-// the right-hand side as well. Stability needs CFL = dt |u*| degree / diameter below about
-// 0.5-0.6; every step checks it against 'explicit convection CFL limit'.
+// the right-hand side as well. Stability needs a small CFL number dt |u*| degree / diameter,
+// the smaller the larger the cell Reynolds number (doc/theory/fluid.md: 1.4 at cell Reynolds
+// number 0.3, 0.1-0.2 at 50); every step checks it against 'explicit convection CFL limit'.
 #include <valvefsi/core/exceptions.h>
 
 #include <valvefsi/fluid/dynamic_smagorinsky.h>
@@ -45,6 +46,7 @@ namespace valvefsi
                      const double                                  mass_factor,
                      const double                                  nu,
                      const bool                                    axisymmetric,
+                     const double                                  grad_div,
                      FullMatrix<double>                           &cell_matrix)
       {
         cell_matrix          = 0;
@@ -61,6 +63,22 @@ namespace valvefsi
                   cell_matrix(i, j) +=
                     mass_factor * vi * fe.shape_value(j, q) + nu * (gi * fe.shape_grad(j, q)) * JxW;
               }
+            if (grad_div > 0)
+              // gamma (div u, div v), all components (div u = du_r/dr + u_r/r + du_z/dz)
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  const unsigned int ci = component[i];
+                  const double       di = fe.shape_grad(i, q)[ci] +
+                                    (axisymmetric && ci == 1 ? fe.shape_value(i, q) / x[1] : 0.);
+                  for (unsigned int j = 0; j < n; ++j)
+                    {
+                      const unsigned int cj = component[j];
+                      const double       dj =
+                        fe.shape_grad(j, q)[cj] +
+                        (axisymmetric && cj == 1 ? fe.shape_value(j, q) / x[1] : 0.);
+                      cell_matrix(i, j) += grad_div * di * dj * JxW;
+                    }
+                }
             if (axisymmetric)
               {
                 const double inv_r2 = 1. / (x[1] * x[1]);
@@ -140,6 +158,7 @@ namespace valvefsi
                            a0 / dt,
                            parameters.viscosity,
                            axisymmetric(),
+                           parameters.grad_div,
                            cell_matrix);
             cell->get_dof_indices(dofs);
             constraints_u.distribute_local_to_global(cell_matrix, dofs, op);
@@ -166,6 +185,12 @@ namespace valvefsi
       // pressure predictor p# = p^n + (b1 phi^n + b2 phi^{n-1}), as in the implicit form
       const double b1 = bdf2 ? 2.0 * psi_factor_n / dt : psi_factor_n / dt;
       const double b2 = bdf2 ? -0.5 * psi_factor_nm1 / dt : 0.0;
+      // extrapolation of the convected velocity u* = e0 u^n + e1 u^{n-1}: second
+      // order (u^n in the first step). Third order (3, -3, 1), which unlike EXT2 is stable on
+      // the imaginary axis (|lambda dt| < 0.63 with BDF2), blew up earlier on the ABC flow
+      // (doc/fluid-benchmarks.md): the growing modes there are not those of pure transport.
+      const double e0 = step == 0 ? 1. : 2.;
+      const double e1 = step == 0 ? 0. : -1.;
       body_force->set_time(t_new);
       rhs = 0;
 
@@ -238,8 +263,8 @@ namespace valvefsi
                     for (unsigned int q = 0; q < nq; ++q)
                       {
                         const Point<dim> &x = fe.quadrature_point(q);
-                        const auto        u = bdf2 ? 2.0 * un[q] - unm1[q] : un[q];
-                        const auto        g = bdf2 ? 2.0 * grad_n[q] - grad_nm1[q] : grad_n[q];
+                        const auto        u = e0 * un[q] + e1 * unm1[q];
+                        const auto        g = e0 * grad_n[q] + e1 * grad_nm1[q];
                         const auto g3 = gradient_3d(g, x, dim == 2 ? u[dim - 1] : 0., axisymmetric);
                         u_dyn[q]      = Tensor<1, 3>();
                         for (unsigned int d = 0; d < dim; ++d)
@@ -257,14 +282,16 @@ namespace valvefsi
             double cell_nu_t = 0;
             for (unsigned int q = 0; q < nq; ++q)
               {
-                const Point<dim>    &x        = fe.quadrature_point(q);
-                const Tensor<1, dim> u_star   = bdf2 ? 2.0 * un[q] - unm1[q] : un[q];
-                const Tensor<2, dim> g_star   = bdf2 ? 2.0 * grad_n[q] - grad_nm1[q] : grad_n[q];
-                const double         inv_r    = axisymmetric ? 1. / x[1] : 0.;
-                const double         hoop     = u_star[axisymmetric ? 1 : 0] * inv_r; // u*_r / r
-                const double         div_star = trace(g_star) + hoop;
-                // skew-symmetric convection (u*.grad) u* + (div u*) u* / 2
-                const Tensor<1, dim> convection = g_star * u_star + 0.5 * div_star * u_star;
+                const Point<dim>    &x      = fe.quadrature_point(q);
+                const Tensor<1, dim> u_star = e0 * un[q] + e1 * unm1[q];
+                const Tensor<2, dim> g_star = e0 * grad_n[q] + e1 * grad_nm1[q];
+                const double         inv_r  = axisymmetric ? 1. / x[1] : 0.;
+                const double         hoop   = u_star[axisymmetric ? 1 : 0] * inv_r; // u*_r / r
+                // convective form (u*.grad) u*: explicit, the skew-symmetric form's
+                // (div u*) u* / 2 conserves no energy either, and it feeds the pointwise
+                // divergence of the Taylor-Hood velocity back into the momentum (the ABC
+                // flow blew up after 27 instead of 77 steps with it)
+                const Tensor<1, dim> convection = g_star * u_star;
                 const double         p_sharp    = pn[q] + b1 * phin[q] + b2 * phinm1[q];
                 Tensor<1, dim>       f;
                 for (unsigned int d = 0; d < dim; ++d)
@@ -324,9 +351,8 @@ namespace valvefsi
                           traction -= boundary_pressure(id, x, t_new) * normal;
                         if (stabilized)
                           {
-                            const Tensor<1, dim> u_star =
-                              bdf2 ? 2.0 * un_face[q] - unm1_face[q] : un_face[q];
-                            const double normal_velocity = u_star * normal;
+                            const Tensor<1, dim> u_star = e0 * un_face[q] + e1 * unm1_face[q];
+                            const double         normal_velocity = u_star * normal;
                             if (normal_velocity < 0)
                               traction += beta * normal_velocity * u_star;
                           }
@@ -345,6 +371,7 @@ namespace valvefsi
                                a0 / dt,
                                parameters.viscosity,
                                axisymmetric,
+                               parameters.grad_div,
                                cell_matrix);
                 constraints_u.distribute_local_to_global(cell_rhs, dofs, rhs, cell_matrix);
               }

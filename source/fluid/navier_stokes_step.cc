@@ -153,7 +153,7 @@ namespace valvefsi
       std::vector<Vector<double>>            force(nq, Vector<double>(dim));
       std::vector<double>                    value_c(n);
       std::vector<Tensor<1, dim>>            grad_c(n);
-      std::vector<double>                    conv_c(n);
+      std::vector<double>                    conv_c(n), div_c(n);
       std::vector<unsigned int>              component(n);
       std::vector<std::vector<unsigned int>> same_component(dim);
       for (unsigned int k = 0; k < n; ++k)
@@ -265,6 +265,16 @@ namespace valvefsi
                     cell_rhs(i) += ((f[component[i]] + history[component[i]]) * value_c[i] +
                                     p_sharp * grad_c[i][component[i]]) *
                                    JxW;
+                  }
+                if (parameters.grad_div > 0)
+                  {
+                    // gamma (div u, div v), all components
+                    for (unsigned int k = 0; k < n; ++k)
+                      div_c[k] = grad_c[k][component[k]] +
+                                 (axisymmetric && component[k] == 1 ? value_c[k] * inv_r : 0.);
+                    for (unsigned int i = 0; i < n; ++i)
+                      for (unsigned int j = 0; j < n; ++j)
+                        cell_matrix(i, j) += parameters.grad_div * div_c[i] * div_c[j] * JxW;
                   }
                 if (axisymmetric)
                   // the radial component: nu u_r v_r / r^2 and p# v_r / r

@@ -206,6 +206,7 @@ namespace valvefsi
       double       density         = 1;
       unsigned int velocity_degree = 2;
       unsigned int mapping_degree  = 0; // 0: velocity degree
+      double       grad_div = 0; // gamma [m^2/s] of gamma (div u, div v) in the momentum step
       // cartesian | axisymmetric (dim = 2: x the axial coordinate z, y the radius r >= 0; the
       // swirl-free equations in the r-weighted weak form; integrals are over the 3D body of
       // revolution, 2 pi r dr dz)
