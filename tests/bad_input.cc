@@ -291,6 +291,23 @@ main()
                 "set type = cavity\n    set boundary id boxes = 7 : 1, 0.5 ; 1, 1") +
           "end\n");
   check("malformed boundary id box", "fluid_box_malformed.prm", 2, "is not 'id : lower corner");
+  // explicit convection: a zero CFL limit, an unknown convection treatment
+  write("fluid_cfl_limit.prm",
+        replace(fluid_scene,
+                "set end time = 0.05",
+                "set end time = 0.05\n    set convection = explicit\n"
+                "    set explicit convection CFL limit = 0") +
+          "end\n");
+  check("explicit convection with a zero CFL limit",
+        "fluid_cfl_limit.prm",
+        2,
+        "explicit convection CFL limit': must be > 0");
+  write("fluid_convection.prm",
+        replace(fluid_scene,
+                "set end time = 0.05",
+                "set end time = 0.05\n    set convection = upwind") +
+          "end\n");
+  check("unknown convection treatment", "fluid_convection.prm", 2, "convection");
   // hemodynamics: unknown model, negative constant, no inflow, inflow through a wall,
   // activation with mesh adaptation
   {

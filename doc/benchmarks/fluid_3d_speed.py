@@ -104,7 +104,7 @@ def first_run_wall(exe, text, name, ranks, steps):
     doubled = text.replace("set end time = %g" % (0.005 * steps),
                            "set end time = %g" % (0.01 * steps))
     if "Beltrami" in text:
-        doubled = doubled.replace("set end time   = 1", "set end time   = 2")
+        doubled = doubled.replace("set end time   = 0.5", "set end time   = 1")
     b = run(exe, doubled, name + "_2n", ranks)
     try:
         n_a, n_b = int(a["steps"]), int(b["steps"])
