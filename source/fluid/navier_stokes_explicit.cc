@@ -14,9 +14,7 @@
 // number 0.3, 0.1-0.2 at 50); every step checks it against 'explicit convection CFL limit'.
 #include <valvefsi/core/exceptions.h>
 
-#include <valvefsi/fluid/dynamic_smagorinsky.h>
 #include <valvefsi/fluid/navier_stokes.h>
-#include <valvefsi/fluid/shear_stress.h>
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
@@ -27,6 +25,8 @@
 #include <iomanip>
 #include <set>
 #include <sstream>
+
+#include "momentum_terms.h"
 
 namespace valvefsi
 {
@@ -209,7 +209,6 @@ namespace valvefsi
       component_tables(fe_u, component, same_component);
       const bool         dynamic      = parameters.turbulence.model == "dynamic smagorinsky";
       const bool         smagorinsky  = parameters.turbulence.model == "smagorinsky" || dynamic;
-      const double       c_s          = parameters.turbulence.smagorinsky_constant;
       const bool         axisymmetric = this->axisymmetric();
       const unsigned int degree       = parameters.velocity_degree;
 
@@ -220,16 +219,10 @@ namespace valvefsi
       std::vector<Tensor<2, dim>>          grad_n(nq), grad_nm1(nq);
       std::vector<double>                  pn(nq), phin(nq), phinm1(nq);
       std::vector<Vector<double>>          force(nq, Vector<double>(dim));
-      std::vector<Tensor<1, 3>>            u_dyn(dynamic ? nq : 0);
-      std::vector<Tensor<2, 3>>            S_dyn(dynamic ? nq : 0);
-      std::vector<double>                  w_dyn(dynamic ? nq : 0);
       double                               max_cfl = 0, max_diffusion = 0, max_eddy = 0;
 
-      const double                 beta = parameters.boundaries.backflow_beta;
-      std::set<types::boundary_id> open(parameters.boundaries.traction_free.begin(),
-                                        parameters.boundaries.traction_free.end());
-      for (const auto &v : parameters.boundaries.pressure)
-        open.insert(v.ids.begin(), v.ids.end());
+      const double                beta = parameters.boundaries.backflow_beta;
+      const auto                  open = internal::open_boundary_ids(parameters);
       const QGauss<dim - 1>       face_quadrature(degree + 1);
       FEFaceValues<dim>           fe_face(mapping,
                                 fe_u,
@@ -252,31 +245,18 @@ namespace valvefsi
             fe_pressure.get_function_values(phi_n, phin);
             fe_pressure.get_function_values(phi_nm1, phinm1);
             body_force->vector_value_list(fe.get_quadrature_points(), force);
-            const double inv_h    = degree / cell->diameter();
-            double       c_delta2 = 0.; // (C_s Delta)^2
-            if (smagorinsky)
-              {
-                const double delta = std::pow(cell->measure(), 1. / dim) / degree;
-                c_delta2           = (c_s * delta) * (c_s * delta);
-                if (dynamic)
-                  {
-                    for (unsigned int q = 0; q < nq; ++q)
-                      {
-                        const Point<dim> &x = fe.quadrature_point(q);
-                        const auto        u = e0 * un[q] + e1 * unm1[q];
-                        const auto        g = e0 * grad_n[q] + e1 * grad_nm1[q];
-                        const auto g3 = gradient_3d(g, x, dim == 2 ? u[dim - 1] : 0., axisymmetric);
-                        u_dyn[q]      = Tensor<1, 3>();
-                        for (unsigned int d = 0; d < dim; ++d)
-                          u_dyn[q][d] = u[d];
-                        S_dyn[q] = 0.5 * (g3 + transpose(g3));
-                        w_dyn[q] = fe.JxW(q) * volume_weight(x);
-                      }
-                    c_delta2 =
-                      germano_lilly_coefficient(u_dyn, S_dyn, w_dyn, delta, degree, c_s * c_s) *
-                      delta * delta;
-                  }
-              }
+            const double inv_h = degree / cell->diameter();
+            // (C_s Delta)^2
+            const double c_delta2 = smagorinsky ? internal::subgrid_length_squared(parameters,
+                                                                                   fe,
+                                                                                   cell->measure(),
+                                                                                   un,
+                                                                                   unm1,
+                                                                                   grad_n,
+                                                                                   grad_nm1,
+                                                                                   e0,
+                                                                                   e1)
+                                                : 0.;
 
             cell_rhs         = 0;
             double cell_nu_t = 0;

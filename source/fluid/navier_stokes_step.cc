@@ -4,9 +4,7 @@
 // accept_step() shifts them. The formulas are those of navier_stokes.cc's header.
 #include <valvefsi/core/exceptions.h>
 
-#include <valvefsi/fluid/dynamic_smagorinsky.h>
 #include <valvefsi/fluid/navier_stokes.h>
-#include <valvefsi/fluid/shear_stress.h>
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -20,6 +18,8 @@
 #include <iomanip>
 #include <set>
 #include <sstream>
+
+#include "momentum_terms.h"
 
 namespace valvefsi
 {
@@ -127,12 +127,8 @@ namespace valvefsi
       // Smagorinsky: nu_t = (C_s Delta)^2 |S(u*)|, Delta = volume^(1/dim) / degree
       // dynamic: C = (C_s)^2 of the cell from the Germano-Lilly procedure (cell-mean test
       // filter), at most smagorinsky_constant^2
-      const bool   dynamic     = parameters.turbulence.model == "dynamic smagorinsky";
-      const bool   smagorinsky = parameters.turbulence.model == "smagorinsky" || dynamic;
-      const double c_s         = parameters.turbulence.smagorinsky_constant;
-      std::vector<Tensor<1, 3>>   u_dyn(dynamic ? nq : 0);
-      std::vector<Tensor<2, 3>>   S_dyn(dynamic ? nq : 0);
-      std::vector<double>         w_dyn(dynamic ? nq : 0);
+      const bool dynamic     = parameters.turbulence.model == "dynamic smagorinsky";
+      const bool smagorinsky = parameters.turbulence.model == "smagorinsky" || dynamic;
       std::vector<Tensor<2, dim>> grad_n(smagorinsky ? nq : 0), grad_nm1(smagorinsky ? nq : 0);
       double                      max_eddy_viscosity = 0.;
       // axisymmetric: JxW times 2 pi r, the hoop terms nu u_r v_r / r^2, u_r / r in the
@@ -164,11 +160,8 @@ namespace valvefsi
 
       // open faces: outflow stabilization beta |min(u*.n, 0)| u on traction-free and pressure
       // faces; the traction -P^{n+1}/rho n on pressure faces
-      const double                 beta = parameters.boundaries.backflow_beta;
-      std::set<types::boundary_id> open(parameters.boundaries.traction_free.begin(),
-                                        parameters.boundaries.traction_free.end());
-      for (const auto &v : parameters.boundaries.pressure)
-        open.insert(v.ids.begin(), v.ids.end());
+      const double                beta = parameters.boundaries.backflow_beta;
+      const auto                  open = internal::open_boundary_ids(parameters);
       const QGauss<dim - 1>       face_quadrature(parameters.velocity_degree + 1);
       FEFaceValues<dim>           fe_face(mapping,
                                 fe_u,
@@ -193,31 +186,15 @@ namespace valvefsi
               {
                 fe[velocity].get_function_gradients(u_n, grad_n);
                 fe[velocity].get_function_gradients(u_nm1, grad_nm1);
-                const double delta =
-                  std::pow(cell->measure(), 1. / dim) / parameters.velocity_degree;
-                c_delta2 = (c_s * delta) * (c_s * delta);
-                if (dynamic)
-                  {
-                    for (unsigned int q = 0; q < nq; ++q)
-                      {
-                        const Point<dim> &x = fe.quadrature_point(q);
-                        const auto        u = bdf2 ? 2.0 * un[q] - unm1[q] : un[q];
-                        const auto        g = bdf2 ? 2.0 * grad_n[q] - grad_nm1[q] : grad_n[q];
-                        const auto g3 = gradient_3d(g, x, dim == 2 ? u[dim - 1] : 0., axisymmetric);
-                        u_dyn[q]      = Tensor<1, 3>();
-                        for (unsigned int d = 0; d < dim; ++d)
-                          u_dyn[q][d] = u[d];
-                        S_dyn[q] = 0.5 * (g3 + transpose(g3));
-                        w_dyn[q] = fe.JxW(q) * volume_weight(x);
-                      }
-                    c_delta2 = germano_lilly_coefficient(u_dyn,
-                                                         S_dyn,
-                                                         w_dyn,
-                                                         delta,
-                                                         parameters.velocity_degree,
-                                                         c_s * c_s) *
-                               delta * delta;
-                  }
+                c_delta2 = internal::subgrid_length_squared(parameters,
+                                                            fe,
+                                                            cell->measure(),
+                                                            un,
+                                                            unm1,
+                                                            grad_n,
+                                                            grad_nm1,
+                                                            bdf2 ? 2.0 : 1.0,
+                                                            bdf2 ? -1.0 : 0.0);
               }
             fe_pressure.get_function_values(p_n, pn);
             fe_pressure.get_function_values(phi_n, phin);
