@@ -274,14 +274,16 @@ namespace valvefsi
             "implicit",
             Selection("implicit|explicit"),
             "Time discretization of the convection term. implicit: the extrapolated velocity "
-            "u* = 2u^n - u^(n-1) convects the unknown (linearized Oseen form): the momentum matrix "
-            "is assembled and its preconditioner rebuilt every few steps, CFL up to about 1-2. "
-            "explicit: the convection (u*.grad)u* + (div u*)u*/2 goes to the right-hand side "
-            "(IMEX BDF2 with second-order extrapolation), so that the momentum operator "
-            "a0/dt M + nu K (plus the immersed penalty) is constant: assembled once per mesh and "
-            "time step, preconditioner built once, solved by CG; each step assembles a right-hand "
-            "side only. Stable for CFL below about 0.5-0.6 (h = cell diameter / degree); the "
-            "eddy viscosity of a turbulence model and the outflow stabilization are explicit too.");
+            "u* = 2u^n - u^(n-1) convects the unknown (linearized Oseen form, skew-symmetric): "
+            "the momentum matrix is assembled every step and its preconditioner rebuilt every "
+            "few steps; runs at CFL 1-2. explicit: the convection (u*.grad)u* goes to the "
+            "right-hand side (IMEX BDF2), so that the momentum operator a0/dt M + nu K (plus "
+            "grad-div and the immersed penalty) is constant: assembled once per mesh and time "
+            "step, preconditioner built once, solved by CG; each step assembles a right-hand "
+            "side only (3.8-7x faster per step in 3D, doc/fluid-benchmarks.md). Its stable CFL "
+            "number falls with the cell Reynolds number |u|h/nu: 1.4 at 0.3, 0.1-0.2 at 50 "
+            "(doc/theory/fluid.md). The eddy viscosity of a turbulence model and the outflow "
+            "stabilization are explicit too.");
           prm.declare_entry("explicit convection CFL limit",
                             "0.5",
                             Double(0),
