@@ -32,6 +32,47 @@ namespace valvefsi
         return open;
       }
 
+      /// The velocity component of each shape function of @p fe (FE_Q^dim is primitive) and,
+      /// per component, its shape functions.
+      template <int dim>
+      void
+      component_tables(const dealii::FiniteElement<dim>       &fe,
+                       std::vector<unsigned int>              &component,
+                       std::vector<std::vector<unsigned int>> &same_component)
+      {
+        const unsigned int n = fe.n_dofs_per_cell();
+        component.resize(n);
+        same_component.assign(dim, {});
+        for (unsigned int k = 0; k < n; ++k)
+          {
+            component[k] = fe.system_to_component_index(k).first;
+            same_component[component[k]].push_back(k);
+          }
+      }
+
+      /// Adds @p factor (div phi_i)(div phi_j) at quadrature point @p q to @p cell_matrix (all
+      /// components; div u = du_r/dr + u_r/r + du_z/dz in the axisymmetric geometry), with
+      /// @p divergence as scratch of the cell's size.
+      template <int dim>
+      void
+      add_grad_div(const dealii::FEValues<dim>     &fe,
+                   const unsigned int               q,
+                   const std::vector<unsigned int> &component,
+                   const bool                       axisymmetric,
+                   const double                     factor,
+                   std::vector<double>             &divergence,
+                   dealii::FullMatrix<double>      &cell_matrix)
+      {
+        const unsigned int n     = component.size();
+        const double       inv_r = axisymmetric ? 1. / fe.quadrature_point(q)[1] : 0.;
+        for (unsigned int k = 0; k < n; ++k)
+          divergence[k] = fe.shape_grad(k, q)[component[k]] +
+                          (axisymmetric && component[k] == 1 ? fe.shape_value(k, q) * inv_r : 0.);
+        for (unsigned int i = 0; i < n; ++i)
+          for (unsigned int j = 0; j < n; ++j)
+            cell_matrix(i, j) += factor * divergence[i] * divergence[j];
+      }
+
       /**
        * (C_s Delta)^2 of the cell @p fe was reinitialized for, Delta = volume^(1/dim) / degree:
        * with the constant of 'smagorinsky', or for 'dynamic smagorinsky' the Germano-Lilly

@@ -49,8 +49,9 @@ namespace valvefsi
                      const double                                  grad_div,
                      FullMatrix<double>                           &cell_matrix)
       {
-        cell_matrix          = 0;
-        const unsigned int n = fe.get_fe().n_dofs_per_cell();
+        cell_matrix           = 0;
+        const unsigned int  n = fe.get_fe().n_dofs_per_cell();
+        std::vector<double> divergence(grad_div > 0 ? n : 0);
         for (unsigned int q = 0; q < fe.n_quadrature_points; ++q)
           {
             const Point<dim> &x = fe.quadrature_point(q);
@@ -64,21 +65,13 @@ namespace valvefsi
                     mass_factor * vi * fe.shape_value(j, q) + nu * (gi * fe.shape_grad(j, q)) * JxW;
               }
             if (grad_div > 0)
-              // gamma (div u, div v), all components (div u = du_r/dr + u_r/r + du_z/dz)
-              for (unsigned int i = 0; i < n; ++i)
-                {
-                  const unsigned int ci = component[i];
-                  const double       di = fe.shape_grad(i, q)[ci] +
-                                    (axisymmetric && ci == 1 ? fe.shape_value(i, q) / x[1] : 0.);
-                  for (unsigned int j = 0; j < n; ++j)
-                    {
-                      const unsigned int cj = component[j];
-                      const double       dj =
-                        fe.shape_grad(j, q)[cj] +
-                        (axisymmetric && cj == 1 ? fe.shape_value(j, q) / x[1] : 0.);
-                      cell_matrix(i, j) += grad_div * di * dj * JxW;
-                    }
-                }
+              internal::add_grad_div(fe,
+                                     q,
+                                     component,
+                                     axisymmetric,
+                                     grad_div * JxW,
+                                     divergence,
+                                     cell_matrix);
             if (axisymmetric)
               {
                 const double inv_r2 = 1. / (x[1] * x[1]);
@@ -90,21 +83,6 @@ namespace valvefsi
           }
       }
 
-      template <int dim>
-      void
-      component_tables(const FiniteElement<dim>               &fe,
-                       std::vector<unsigned int>              &component,
-                       std::vector<std::vector<unsigned int>> &same_component)
-      {
-        const unsigned int n = fe.n_dofs_per_cell();
-        component.resize(n);
-        same_component.assign(dim, {});
-        for (unsigned int k = 0; k < n; ++k)
-          {
-            component[k] = fe.system_to_component_index(k).first;
-            same_component[component[k]].push_back(k);
-          }
-      }
     } // namespace
 
     template <int dim>
@@ -145,7 +123,7 @@ namespace valvefsi
       const unsigned int                     n = fe_u.n_dofs_per_cell();
       std::vector<unsigned int>              component;
       std::vector<std::vector<unsigned int>> same_component;
-      component_tables(fe_u, component, same_component);
+      internal::component_tables(fe_u, component, same_component);
       FullMatrix<double>                   cell_matrix(n, n);
       std::vector<types::global_dof_index> dofs(n);
       for (const auto &cell : dof_u.active_cell_iterators())
@@ -206,7 +184,7 @@ namespace valvefsi
       const FEValuesExtractors::Vector       velocity(0);
       std::vector<unsigned int>              component;
       std::vector<std::vector<unsigned int>> same_component;
-      component_tables(fe_u, component, same_component);
+      internal::component_tables(fe_u, component, same_component);
       const bool         dynamic      = parameters.turbulence.model == "dynamic smagorinsky";
       const bool         smagorinsky  = parameters.turbulence.model == "smagorinsky" || dynamic;
       const bool         axisymmetric = this->axisymmetric();

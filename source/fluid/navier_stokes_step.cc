@@ -150,13 +150,9 @@ namespace valvefsi
       std::vector<double>                    value_c(n);
       std::vector<Tensor<1, dim>>            grad_c(n);
       std::vector<double>                    conv_c(n), div_c(n);
-      std::vector<unsigned int>              component(n);
-      std::vector<std::vector<unsigned int>> same_component(dim);
-      for (unsigned int k = 0; k < n; ++k)
-        {
-          component[k] = fe_u.system_to_component_index(k).first;
-          same_component[component[k]].push_back(k);
-        }
+      std::vector<unsigned int>              component;
+      std::vector<std::vector<unsigned int>> same_component;
+      internal::component_tables(fe_u, component, same_component);
 
       // open faces: outflow stabilization beta |min(u*.n, 0)| u on traction-free and pressure
       // faces; the traction -P^{n+1}/rho n on pressure faces
@@ -244,15 +240,13 @@ namespace valvefsi
                                    JxW;
                   }
                 if (parameters.grad_div > 0)
-                  {
-                    // gamma (div u, div v), all components
-                    for (unsigned int k = 0; k < n; ++k)
-                      div_c[k] = grad_c[k][component[k]] +
-                                 (axisymmetric && component[k] == 1 ? value_c[k] * inv_r : 0.);
-                    for (unsigned int i = 0; i < n; ++i)
-                      for (unsigned int j = 0; j < n; ++j)
-                        cell_matrix(i, j) += parameters.grad_div * div_c[i] * div_c[j] * JxW;
-                  }
+                  internal::add_grad_div(fe,
+                                         q,
+                                         component,
+                                         axisymmetric,
+                                         parameters.grad_div * JxW,
+                                         div_c,
+                                         cell_matrix);
                 if (axisymmetric)
                   // the radial component: nu u_r v_r / r^2 and p# v_r / r
                   for (const unsigned int i : same_component[1])
