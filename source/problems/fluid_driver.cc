@@ -422,10 +422,12 @@ namespace valvefsi
             out << "  " << format(per_step, 4) << " s per step after the second; peak memory "
                 << format(peak_kb / 1024., 4) << " MB (" << format(peak_kb / n_dofs, 3)
                 << " kB per DoF)" << std::endl;
-          if (!context.test_mode && solver.velocity_operator_time() > 0 && solver.step_number() > 0)
+          if (!context.test_mode && solver.velocity_operator_time() > 0 && later_steps > 0)
             out << "  one momentum matrix product "
                 << format(1e3 * solver.velocity_operator_time(), 3) << " ms: a step costs "
-                << format(wall() / solver.step_number() / solver.velocity_operator_time(), 3)
+                << format((per_step > 0 ? per_step : wall() / later_steps) /
+                            solver.velocity_operator_time(),
+                          3)
                 << " products"
                 << (t.convection == "explicit"
                       ? ", the constant operator was assembled " +
