@@ -17,6 +17,9 @@ Cases:
                     the error is the relative L2 velocity error at t = 1)
   dfg1z             parameters/fluid/dfg_3d_1z.prm at refinement 1 (94 248 velocity DoFs),
                     BDF2, dt = 0.005, a fixed number of steps from rest (time per step)
+  dfg2z             the same at Re 100 (DFG 3D-2Z, Um = 2.25), started impulsively
+  wom3, wom4        parameters/fluid/womersley_pipe.prm at refinement 3 or 4 (exact solution,
+                    curved pipe, periodic), dt = 0.01 from the exact state, --steps steps
 
 Columns: velocity DoFs; steps; s/step (wall time per step after the second, i.e. without
 setup and the first preconditioners); momentum and pressure iterations per step; relative
@@ -25,6 +28,7 @@ momentum matrix [ms] and the step's cost in such products. Runs build/valvefsi f
 repository root; prints a Markdown table.
 """
 import argparse
+import re
 import os
 import shutil
 import subprocess
@@ -57,6 +61,18 @@ def scene(case, steps):
                             "set end time = %g" % (0.005 * steps))
         text = text.replace("set values = c_D : 6.18533 : 0.01", "set values =")
         return text
+    if case == "dfg2z":
+        # DFG 3D-2Z: the same channel at Re 100 (Um = 2.25, steady inflow, periodic shedding
+        # once developed), started impulsively; a fixed number of steps (time per step)
+        return scene("dfg1z", steps).replace("Um = 0.45", "Um = 2.25")
+    if case.startswith("wom"):
+        # the Womersley pipe (exact solution, curved mapping, periodic slice) at refinement
+        # 3 or 4, dt = 0.01 from the exact state, 'steps' steps (error at their end)
+        with open(os.path.join(ROOT, "parameters", "fluid", "womersley_pipe.prm")) as f:
+            text = f.read()
+        text = text.replace("set initial refinement = 3", "set initial refinement = " + case[3:])
+        text = text.replace("set end time  = 1", "set end time = %g" % (0.01 * steps))
+        return text.replace("set values = max(max_velocity_error) : 0 : 0.01", "set values =")
     raise SystemExit("unknown case " + case)
 
 
@@ -101,10 +117,8 @@ def run(exe, text, name, ranks):
 def first_run_wall(exe, text, name, ranks, steps):
     """Per-step time of a binary without 'wall time per step': two runs, N and 2N steps."""
     a = run(exe, text, name + "_n", ranks)
-    doubled = text.replace("set end time = %g" % (0.005 * steps),
-                           "set end time = %g" % (0.01 * steps))
-    if "Beltrami" in text:
-        doubled = doubled.replace("set end time   = 0.5", "set end time   = 1")
+    doubled = re.sub(r"set end time( *)= *([0-9.eE+-]+)",
+                     lambda m: "set end time = %g" % (2 * float(m.group(2))), text)
     b = run(exe, doubled, name + "_2n", ranks)
     try:
         n_a, n_b = int(a["steps"]), int(b["steps"])
@@ -170,7 +184,7 @@ def main():
     parser.add_argument("--cases", default="abc3,abc4,dfg1z")
     parser.add_argument("--paths", default=",".join(PATHS))
     parser.add_argument("--old", default="")
-    parser.add_argument("--steps", type=int, default=40, help="dfg1z: steps per run")
+    parser.add_argument("--steps", type=int, default=40, help="dfg, wom: steps per run")
     args = parser.parse_args()
     exe = os.path.join(ROOT, "build", "valvefsi")
     old_exe = build_old(args.old) if args.old else None

@@ -4,10 +4,14 @@
 # Reynolds number, time step and elements, on this machine in one run. step-35 is built from the
 # Debian package libdeal.ii-doc in a temporary directory (nothing of it is kept in the repository).
 # Usage: doc/benchmarks/step35_comparison.sh [build directory of valvefsi] [number of steps]
+#        [paths: comma-separated implicit (Oseen matrix per step, GMRES + ILU) and/or explicit
+#        (IMEX convection, constant operator, CG + Jacobi, matrix-free right-hand sides);
+#        default both]
 set -e
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../../build}
 steps=${2:-400}
+paths=${3:-implicit,explicit}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 src=/usr/share/doc/libdeal.ii-doc/examples/step-35
 if [ ! -f $src/step-35.cc ]; then
@@ -21,8 +25,8 @@ sed -e "s/set final_time   = 10./set final_time   = $end_time/" \
     $src/parameter-file.prm > $work/parameter-file.prm
 (cd $work && cmake -DCMAKE_BUILD_TYPE=Release . > /dev/null && make -j2 > /dev/null)
 
-scene=$work/valvefsi_nsbench2.prm
-cat > $scene <<PRM
+write_scene() {
+cat > $work/valvefsi_$1.prm <<PRM
 set dimension = 2
 set problem = fluid
 set output directory = $work/valvefsi_output
@@ -36,6 +40,7 @@ subsection fluid
   subsection time stepping
     set time step = 5e-3
     set end time = $end_time
+    set convection = $1
   end
   subsection boundary conditions
     set no slip = 1, 4
@@ -48,12 +53,16 @@ subsection fluid
   subsection linear solvers
     set momentum tolerance = 1e-8
     set pressure tolerance = 1e-8
+    set momentum preconditioner = $2
   end
   subsection monitors
     set interval = 100000
   end
 end
 PRM
+}
+write_scene implicit ilu
+write_scene explicit jacobi
 
 echo "step-35 (serial), $steps steps:"
 start=$(date +%s.%N)
@@ -63,27 +72,31 @@ t35=$(python3 -c "print(f'{$end - $start:.2f}')")
 cells35=$(grep -m1 "Number of active cells" $work/step35.log | sed 's/.*: //')
 echo "  wall $t35 s, $cells35 cells"
 declare -A tv
-for np in 1 2; do
-  start=$(date +%s.%N)
-  mpirun -np $np --oversubscribe $build/valvefsi $scene > $work/valvefsi_$np.log 2>&1
-  end=$(date +%s.%N)
-  tv[$np]=$(python3 -c "print(f'{$end - $start:.2f}')")
-  echo "valvefsi, $np MPI rank(s): wall ${tv[$np]} s"
+for path in ${paths//,/ }; do
+  for np in 1 2; do
+    start=$(date +%s.%N)
+    mpirun -np $np --oversubscribe $build/valvefsi $work/valvefsi_$path.prm \
+      > $work/valvefsi_${path}_$np.log 2>&1
+    end=$(date +%s.%N)
+    tv[$path$np]=$(python3 -c "print(f'{$end - $start:.2f}')")
+    echo "valvefsi $path, $np MPI rank(s): wall ${tv[$path$np]} s"
+  done
 done
-dofs=$(grep "DoFs" $work/valvefsi_1.log | sed 's/.*: //')
-cells=$(grep "mesh:" $work/valvefsi_1.log | sed "s/.*, //; s/ cells//")
+first=${paths%%,*}
+dofs=$(grep "DoFs" $work/valvefsi_${first}_1.log | sed 's/.*: //')
+cells=$(grep "mesh:" $work/valvefsi_${first}_1.log | sed "s/.*, //; s/ cells//")
 echo
 echo "nsbench2.inp, 3 refinements, Re 100, dt = 5e-3, $steps steps, Q2/Q1 ($dofs), whole runs"
 echo "(setup, all steps, no field output), $(date -u +%Y-%m-%d), $(nproc --all) cores:"
 echo
 echo "| code | MPI ranks | cells | wall [s] | per step [ms] | speed-up vs step-35 |"
 echo "|---|---|---|---|---|---|"
-python3 - "$t35" "${tv[1]}" "${tv[2]}" "$steps" "$cells35" "$cells" <<'PY'
-import sys
-t35, t1, t2 = map(float, sys.argv[1:4]); steps = int(sys.argv[4])
-print(f"| step-35 (deal.II 9.4 tutorial) | 1 | {sys.argv[5]} | {t35:.1f} | {1000*t35/steps:.1f} | 1 |")
-print(f"| valvefsi | 1 | {sys.argv[6]} | {t1:.1f} | {1000*t1/steps:.1f} | {t35/t1:.2f} |")
-print(f"| valvefsi | 2 | {sys.argv[6]} | {t2:.1f} | {1000*t2/steps:.1f} | {t35/t2:.2f} |")
-PY
+echo "| step-35 (deal.II 9.4 tutorial) | 1 | $cells35 | $t35 | $(python3 -c "print(f'{1000*$t35/$steps:.1f}')") | 1 |"
+for path in ${paths//,/ }; do
+  for np in 1 2; do
+    t=${tv[$path$np]}
+    python3 -c "print(f'| valvefsi, $path convection | $np | $cells | {$t:.1f} | {1000*$t/$steps:.1f} | {$t35/$t:.2f} |')"
+  done
+done
 echo
 echo "logs in $work"

@@ -369,6 +369,16 @@ namespace valvefsi
                             "Momentum ILU or AMG: rebuilt every this many steps and after mesh "
                             "changes, reused in between (GMRES still solves each step's matrix to "
                             "the tolerance).");
+          prm.declare_entry(
+            "right-hand side evaluation",
+            "matrix-free",
+            Selection("matrix-free|fe-values"),
+            "How the cell integrals of the per-step right-hand sides are evaluated: "
+            "matrix-free (sum factorization with FEEvaluation: the volume terms of the "
+            "explicit-convection momentum right-hand side and the divergence of the "
+            "projection; in the axisymmetric geometry and with the dynamic Smagorinsky model "
+            "the FEValues loops are used) or fe-values (FEValues loops throughout). Both "
+            "give the same vectors to rounding.");
           prm.leave_subsection();
 
           prm.enter_subsection("mesh adaptation");
@@ -700,6 +710,7 @@ namespace valvefsi
       s.momentum_preconditioner         = prm.get("momentum preconditioner");
       s.momentum_tolerance              = prm.get_double("momentum tolerance");
       s.pressure_tolerance              = prm.get_double("pressure tolerance");
+      s.rhs_evaluation                  = prm.get("right-hand side evaluation");
       s.max_iterations                  = prm.get_integer("maximum iterations");
       s.preconditioner_rebuild_interval = prm.get_integer("preconditioner rebuild interval");
       prm.leave_subsection();

@@ -38,6 +38,7 @@
 #include <set>
 #include <sstream>
 
+#include "matrix_free_terms.h"
 #include <dlfcn.h>
 #include <omp.h>
 
@@ -122,6 +123,8 @@ namespace valvefsi
     {
       // matrices and preconditioners refer to the DoF handlers: release them first
       momentum_preconditioner.reset();
+      matrix_free_terms.reset();
+      lifting_matrices.clear();
       point_searches.clear();
       cache.reset();
       dof_u.clear();
@@ -398,6 +401,8 @@ namespace valvefsi
       momentum_operator.clear();
       operator_valid = system_matrix_valid = explicit_rhs_valid = false;
       operator_apply_seconds                                    = -1;
+      matrix_free_terms.reset();
+      lifting_matrices.clear();
 
       for (auto *v : {&u_n, &u_nm1, &u_nm2, &u_trial})
         v->reinit(owned_u, relevant_u, communicator);

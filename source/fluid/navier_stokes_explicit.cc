@@ -26,6 +26,7 @@
 #include <set>
 #include <sstream>
 
+#include "matrix_free_terms.h"
 #include "momentum_terms.h"
 
 namespace valvefsi
@@ -142,13 +143,36 @@ namespace valvefsi
             constraints_u.distribute_local_to_global(cell_matrix, dofs, op);
           }
       op.compress(VectorOperation::add);
-      operator_a0    = a0;
-      operator_dt    = dt;
+      operator_a0 = a0;
+      operator_dt = dt;
+      lifting_matrices.clear();
       operator_valid = true;
       ++operator_assemblies;
       scope.stop();
       if (operator_apply_seconds < 0)
         time_operator_application(op);
+    }
+
+    template <int dim>
+    internal::MatrixFreeTerms<dim> *
+    NavierStokes<dim>::matrix_free_evaluator()
+    {
+      if (parameters.solver.rhs_evaluation != "matrix-free" || axisymmetric())
+        return nullptr;
+      if (!matrix_free_terms ||
+          !matrix_free_terms->matches(constraints_u, constraints_p, constraints_phi))
+        {
+          TimerOutput::Scope scope(timer_output, "matrix-free setup");
+          matrix_free_terms =
+            std::make_unique<internal::MatrixFreeTerms<dim>>(mapping,
+                                                             dof_u,
+                                                             dof_p,
+                                                             constraints_u,
+                                                             constraints_p,
+                                                             constraints_phi,
+                                                             parameters.velocity_degree);
+        }
+      return matrix_free_terms.get();
     }
 
     template <int dim>
@@ -210,79 +234,104 @@ namespace valvefsi
       std::vector<Tensor<1, dim>> un_face(face_quadrature.size()),
         unm1_face(face_quadrature.size());
 
+      // matrix-free: the volume terms by sum factorization (after this loop); the loop visits
+      // only the cells with open faces or inhomogeneous Dirichlet values
+      internal::MatrixFreeTerms<dim> *matrix_free = dynamic ? nullptr : matrix_free_evaluator();
       for (const auto &cell : dof_u.active_cell_iterators())
         if (cell->is_locally_owned())
           {
-            fe.reinit(cell);
-            fe_pressure.reinit(same_cell(cell, dof_p));
-            fe[velocity].get_function_values(u_n, un);
-            fe[velocity].get_function_values(u_nm1, unm1);
-            fe[velocity].get_function_gradients(u_n, grad_n);
-            fe[velocity].get_function_gradients(u_nm1, grad_nm1);
-            fe_pressure.get_function_values(p_n, pn);
-            fe_pressure.get_function_values(phi_n, phin);
-            fe_pressure.get_function_values(phi_nm1, phinm1);
-            body_force->vector_value_list(fe.get_quadrature_points(), force);
-            const double inv_h = degree / cell->diameter();
-            // (C_s Delta)^2
-            const double c_delta2 = smagorinsky ? internal::subgrid_length_squared(parameters,
-                                                                                   fe,
-                                                                                   cell->measure(),
-                                                                                   un,
-                                                                                   unm1,
-                                                                                   grad_n,
-                                                                                   grad_nm1,
-                                                                                   e0,
-                                                                                   e1)
-                                                : 0.;
-
-            cell_rhs         = 0;
-            double cell_nu_t = 0;
-            for (unsigned int q = 0; q < nq; ++q)
-              {
-                const Point<dim>    &x      = fe.quadrature_point(q);
-                const Tensor<1, dim> u_star = e0 * un[q] + e1 * unm1[q];
-                const Tensor<2, dim> g_star = e0 * grad_n[q] + e1 * grad_nm1[q];
-                const double         inv_r  = axisymmetric ? 1. / x[1] : 0.;
-                const double         hoop   = u_star[axisymmetric ? 1 : 0] * inv_r; // u*_r / r
-                // convective form (u*.grad) u*: explicit, the skew-symmetric form's
-                // (div u*) u* / 2 conserves no energy either, and it feeds the pointwise
-                // divergence of the Taylor-Hood velocity back into the momentum (the ABC
-                // flow blew up after 27 instead of 77 steps with it)
-                const Tensor<1, dim> convection = g_star * u_star;
-                const double         p_sharp    = pn[q] + b1 * phin[q] + b2 * phinm1[q];
-                Tensor<1, dim>       f;
-                for (unsigned int d = 0; d < dim; ++d)
-                  f[d] = force[q][d];
-                const Tensor<1, dim> load = f + (-a1 * un[q] - a2 * unm1[q]) / dt - convection;
-                const double         JxW  = fe.JxW(q) * volume_weight(x);
-                max_cfl                   = std::max(max_cfl, dt * u_star.norm() * inv_h);
-                double nu_t               = 0;
-                if (smagorinsky)
-                  {
-                    const auto S = symmetrize(g_star);
-                    nu_t         = c_delta2 * std::sqrt(2. * (S * S + hoop * hoop));
-                    cell_nu_t    = std::max(cell_nu_t, nu_t);
-                  }
-                for (unsigned int i = 0; i < n; ++i)
-                  {
-                    const unsigned int    c  = component[i];
-                    const double          vi = fe.shape_value(i, q);
-                    const Tensor<1, dim> &gi = fe.shape_grad(i, q);
-                    double                r  = load[c] * vi + p_sharp * gi[c];
-                    if (nu_t > 0)
-                      r -= nu_t * (g_star[c] * gi);
-                    cell_rhs(i) += r * JxW;
-                  }
-                if (axisymmetric)
-                  // the radial component: p# v_r / r and the explicit eddy hoop term
-                  for (const unsigned int i : same_component[1])
-                    cell_rhs(i) +=
-                      (p_sharp - nu_t * u_star[1] * inv_r) * fe.shape_value(i, q) * inv_r * JxW;
-              }
-            max_eddy      = std::max(max_eddy, cell_nu_t);
-            max_diffusion = std::max(max_diffusion, dt * cell_nu_t * inv_h * inv_h);
+            cell->get_dof_indices(dofs);
+            const bool inhomogeneous =
+              std::any_of(dofs.begin(), dofs.end(), [&](const types::global_dof_index i) {
+                return constraints_u.is_inhomogeneously_constrained(i);
+              });
+            bool open_face = false;
             if (cell->at_boundary())
+              for (const auto f : cell->face_indices())
+                if (cell->face(f)->at_boundary())
+                  {
+                    const types::boundary_id id = cell->face(f)->boundary_id();
+                    open_face =
+                      open_face ||
+                      (open.count(id) > 0 &&
+                       (is_pressure_boundary(id) || (beta > 0 && has_backflow_stabilization(id))));
+                  }
+            if (matrix_free != nullptr && !inhomogeneous && !open_face)
+              continue;
+            cell_rhs = 0;
+            if (matrix_free == nullptr)
+              {
+                fe.reinit(cell);
+                fe_pressure.reinit(same_cell(cell, dof_p));
+                fe[velocity].get_function_values(u_n, un);
+                fe[velocity].get_function_values(u_nm1, unm1);
+                fe[velocity].get_function_gradients(u_n, grad_n);
+                fe[velocity].get_function_gradients(u_nm1, grad_nm1);
+                fe_pressure.get_function_values(p_n, pn);
+                fe_pressure.get_function_values(phi_n, phin);
+                fe_pressure.get_function_values(phi_nm1, phinm1);
+                body_force->vector_value_list(fe.get_quadrature_points(), force);
+                const double inv_h = degree / cell->diameter();
+                // (C_s Delta)^2
+                const double c_delta2 = smagorinsky
+                                          ? internal::subgrid_length_squared(parameters,
+                                                                             fe,
+                                                                             cell->measure(),
+                                                                             un,
+                                                                             unm1,
+                                                                             grad_n,
+                                                                             grad_nm1,
+                                                                             e0,
+                                                                             e1)
+                                          : 0.;
+
+                double cell_nu_t = 0;
+                for (unsigned int q = 0; q < nq; ++q)
+                  {
+                    const Point<dim>    &x      = fe.quadrature_point(q);
+                    const Tensor<1, dim> u_star = e0 * un[q] + e1 * unm1[q];
+                    const Tensor<2, dim> g_star = e0 * grad_n[q] + e1 * grad_nm1[q];
+                    const double         inv_r  = axisymmetric ? 1. / x[1] : 0.;
+                    const double         hoop   = u_star[axisymmetric ? 1 : 0] * inv_r; // u*_r / r
+                    // convective form (u*.grad) u*: explicit, the skew-symmetric form's
+                    // (div u*) u* / 2 conserves no energy either, and it feeds the pointwise
+                    // divergence of the Taylor-Hood velocity back into the momentum (the ABC
+                    // flow blew up after 27 instead of 77 steps with it)
+                    const Tensor<1, dim> convection = g_star * u_star;
+                    const double         p_sharp    = pn[q] + b1 * phin[q] + b2 * phinm1[q];
+                    Tensor<1, dim>       f;
+                    for (unsigned int d = 0; d < dim; ++d)
+                      f[d] = force[q][d];
+                    const Tensor<1, dim> load = f + (-a1 * un[q] - a2 * unm1[q]) / dt - convection;
+                    const double         JxW  = fe.JxW(q) * volume_weight(x);
+                    max_cfl                   = std::max(max_cfl, dt * u_star.norm() * inv_h);
+                    double nu_t               = 0;
+                    if (smagorinsky)
+                      {
+                        const auto S = symmetrize(g_star);
+                        nu_t         = c_delta2 * std::sqrt(2. * (S * S + hoop * hoop));
+                        cell_nu_t    = std::max(cell_nu_t, nu_t);
+                      }
+                    for (unsigned int i = 0; i < n; ++i)
+                      {
+                        const unsigned int    c  = component[i];
+                        const double          vi = fe.shape_value(i, q);
+                        const Tensor<1, dim> &gi = fe.shape_grad(i, q);
+                        double                r  = load[c] * vi + p_sharp * gi[c];
+                        if (nu_t > 0)
+                          r -= nu_t * (g_star[c] * gi);
+                        cell_rhs(i) += r * JxW;
+                      }
+                    if (axisymmetric)
+                      // the radial component: p# v_r / r and the explicit eddy hoop term
+                      for (const unsigned int i : same_component[1])
+                        cell_rhs(i) +=
+                          (p_sharp - nu_t * u_star[1] * inv_r) * fe.shape_value(i, q) * inv_r * JxW;
+                  }
+                max_eddy      = std::max(max_eddy, cell_nu_t);
+                max_diffusion = std::max(max_diffusion, dt * cell_nu_t * inv_h * inv_h);
+              }
+            if (open_face)
               for (const auto f : cell->face_indices())
                 if (cell->face(f)->at_boundary() && open.count(cell->face(f)->boundary_id()) > 0)
                   {
@@ -318,25 +367,49 @@ namespace valvefsi
                           cell_rhs(i) += traction[component[i]] * fe_face.shape_value(i, q) * JxW;
                       }
                   }
-            cell->get_dof_indices(dofs);
-            if (std::any_of(dofs.begin(), dofs.end(), [&](const types::global_dof_index i) {
-                  return constraints_u.is_inhomogeneously_constrained(i);
-                }))
+            if (inhomogeneous)
               {
-                local_operator(fe,
-                               component,
-                               same_component,
-                               a0 / dt,
-                               parameters.viscosity,
-                               axisymmetric,
-                               parameters.grad_div,
-                               cell_matrix);
-                constraints_u.distribute_local_to_global(cell_rhs, dofs, rhs, cell_matrix);
+                auto cached = lifting_matrices.find(cell->active_cell_index());
+                if (cached == lifting_matrices.end())
+                  {
+                    fe.reinit(cell);
+                    local_operator(fe,
+                                   component,
+                                   same_component,
+                                   a0 / dt,
+                                   parameters.viscosity,
+                                   axisymmetric,
+                                   parameters.grad_div,
+                                   cell_matrix);
+                    cached = lifting_matrices.emplace(cell->active_cell_index(), cell_matrix).first;
+                  }
+                constraints_u.distribute_local_to_global(cell_rhs, dofs, rhs, cached->second);
               }
             else
               constraints_u.distribute_local_to_global(cell_rhs, dofs, rhs);
           }
       rhs.compress(VectorOperation::add);
+      if (matrix_free != nullptr)
+        {
+          internal::ExplicitMomentumCoefficients<dim> k;
+          k.dt                   = dt;
+          k.a1                   = a1;
+          k.a2                   = a2;
+          k.b1                   = b1;
+          k.b2                   = b2;
+          k.e0                   = e0;
+          k.e1                   = e1;
+          k.smagorinsky_constant = smagorinsky ? parameters.turbulence.smagorinsky_constant : 0.;
+          k.body_force =
+            dynamic_cast<const Functions::ZeroFunction<dim> *>(body_force.get()) != nullptr
+              ? nullptr
+              : body_force.get();
+          const internal::ExplicitMomentumBounds bounds =
+            matrix_free->add_explicit_momentum_rhs(u_n, u_nm1, p_n, phi_n, phi_nm1, k, rhs);
+          max_cfl       = bounds.cfl;
+          max_diffusion = bounds.diffusion;
+          max_eddy      = bounds.eddy_viscosity;
+        }
       if (smagorinsky)
         {
           last_eddy_viscosity    = Utilities::MPI::max(max_eddy, communicator);
@@ -432,7 +505,8 @@ namespace valvefsi
   template void NavierStokes<dim>::assemble_constant_momentum_operator(double, double); \
   template std::pair<double, double> NavierStokes<dim>::assemble_explicit_momentum_rhs( \
     TrilinosWrappers::MPI::Vector &);                                                   \
-  template void NavierStokes<dim>::solve_explicit_momentum(StepStatistics &);
+  template void NavierStokes<dim>::solve_explicit_momentum(StepStatistics &);           \
+  template internal::MatrixFreeTerms<dim> *NavierStokes<dim>::matrix_free_evaluator();
     VALVEFSI_INSTANTIATE(2)
     VALVEFSI_INSTANTIATE(3)
 #undef VALVEFSI_INSTANTIATE

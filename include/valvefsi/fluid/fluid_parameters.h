@@ -122,6 +122,9 @@ namespace valvefsi
       double       pressure_tolerance              = 1e-10;
       unsigned int max_iterations                  = 2000;
       unsigned int preconditioner_rebuild_interval = 10;
+      // matrix-free: sum factorization for the explicit momentum and the projection
+      // right-hand sides (Cartesian geometries); fe-values: FEValues cell loops for all
+      std::string rhs_evaluation = "matrix-free";
     };
 
     struct AdaptationParameters

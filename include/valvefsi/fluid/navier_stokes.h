@@ -18,6 +18,7 @@
 #include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/grid/grid_tools_cache.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
@@ -28,6 +29,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace valvefsi
@@ -61,6 +63,11 @@ namespace valvefsi
 
     template <int dim>
     class PointEvaluation;
+    namespace internal
+    {
+      template <int dim>
+      class MatrixFreeTerms;
+    }
 
     /// A field of the output on the fluid's mesh with a DoF handler of its own.
     template <int dim>
@@ -380,6 +387,16 @@ namespace valvefsi
       dealii::TrilinosWrappers::MPI::Vector explicit_rhs;
       bool                                  explicit_rhs_valid = false;
       double                                explicit_rhs_cfl   = 0;
+      // local operator matrices of the cells with inhomogeneous Dirichlet values (they lift
+      // those values into the explicit right-hand side), by active cell index; valid as long
+      // as the constant operator
+      std::unordered_map<unsigned int, dealii::FullMatrix<double>> lifting_matrices;
+      // matrix-free right-hand sides (made on first use, dropped when the mesh changes)
+      std::unique_ptr<internal::MatrixFreeTerms<dim>> matrix_free_terms;
+      /// The matrix-free evaluator for this step's right-hand sides, or nullptr where the
+      /// FEValues loops are used ('right-hand side evaluation = fe-values', axisymmetric).
+      internal::MatrixFreeTerms<dim> *
+      matrix_free_evaluator();
       void
       assemble_constant_momentum_operator(double a0, double dt);
       /// The explicit right-hand side; returns the largest CFL number dt |u*| degree / diameter
