@@ -110,7 +110,9 @@ def run(exe, text, name, ranks):
     except OSError:
         pass
     if result.returncode != 0:
-        summary["failed"] = result.stdout.strip().splitlines()[-1][:120]
+        lines = result.stdout.strip().splitlines()
+        failed = [l for l in lines if "failed" in l and "valvefsi" in l]
+        summary["failed"] = (failed[0] if failed else lines[-1])[:200]
     return summary
 
 

@@ -6,12 +6,15 @@
 # Usage: doc/benchmarks/step35_comparison.sh [build directory of valvefsi] [number of steps]
 #        [paths: comma-separated implicit (Oseen matrix per step, GMRES + ILU) and/or explicit
 #        (IMEX convection, constant operator, CG + Jacobi, matrix-free right-hand sides);
-#        default both]
+#        default both] [explicit time step divisor: the explicit path runs with dt = 5e-3 / N to
+#        the same end time, default 4: at 5e-3 its CFL number at the cylinder reaches 1.4 in the
+#        impulsive start and the run stops at the CFL check]
 set -e
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../../build}
 steps=${2:-400}
 paths=${3:-implicit,explicit}
+divisor=${4:-4}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 src=/usr/share/doc/libdeal.ii-doc/examples/step-35
 if [ ! -f $src/step-35.cc ]; then
@@ -38,7 +41,7 @@ subsection fluid
     set initial refinement = 3
   end
   subsection time stepping
-    set time step = 5e-3
+    set time step = $3
     set end time = $end_time
     set convection = $1
   end
@@ -61,8 +64,8 @@ subsection fluid
 end
 PRM
 }
-write_scene implicit ilu
-write_scene explicit jacobi
+write_scene implicit ilu 5e-3
+write_scene explicit jacobi $(python3 -c "print(5e-3 / $divisor)")
 
 echo "step-35 (serial), $steps steps:"
 start=$(date +%s.%N)
@@ -86,10 +89,11 @@ first=${paths%%,*}
 dofs=$(grep "DoFs" $work/valvefsi_${first}_1.log | sed 's/.*: //')
 cells=$(grep "mesh:" $work/valvefsi_${first}_1.log | sed "s/.*, //; s/ cells//")
 echo
-echo "nsbench2.inp, 3 refinements, Re 100, dt = 5e-3, $steps steps, Q2/Q1 ($dofs), whole runs"
+echo "nsbench2.inp, 3 refinements, Re 100, t = 0..$end_time ($steps steps of 5e-3; the explicit path"
+echo "$divisor times as many), Q2/Q1 ($dofs), whole runs"
 echo "(setup, all steps, no field output), $(date -u +%Y-%m-%d), $(nproc --all) cores:"
 echo
-echo "| code | MPI ranks | cells | wall [s] | per step [ms] | speed-up vs step-35 |"
+echo "| code | MPI ranks | cells | wall [s] | per 5e-3 of simulated time [ms] | speed-up vs step-35 |"
 echo "|---|---|---|---|---|---|"
 echo "| step-35 (deal.II 9.4 tutorial) | 1 | $cells35 | $t35 | $(python3 -c "print(f'{1000*$t35/$steps:.1f}')") | 1 |"
 for path in ${paths//,/ }; do
