@@ -9,6 +9,7 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_solver.h>
 #include <deal.II/numerics/vector_tools.h>
@@ -422,7 +423,10 @@ namespace valvefsi
         {
           if (symmetric)
             {
-              TrilinosWrappers::SolverCG cg(control);
+              // deal.II's CG on the Trilinos matrix: AztecOO's set-up computes the matrix's
+              // infinity norm twice per solve (two passes over the matrix, more than the
+              // whole CG of a step near a steady state needs)
+              SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
               cg.solve(matrix, u, rhs, *momentum_preconditioner);
             }
           else
