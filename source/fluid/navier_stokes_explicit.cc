@@ -38,20 +38,21 @@ namespace valvefsi
     namespace
     {
       /// The local matrix of a0/dt M + nu K (component-wise; the axisymmetric hoop term on the
-      /// radial component) on the cell @p fe was reinitialized for.
+      /// radial component; grad-div stabilization) on the cell @p fe was reinitialized for.
       template <int dim>
       void
       local_operator(const FEValues<dim>                          &fe,
                      const std::vector<unsigned int>              &component,
                      const std::vector<std::vector<unsigned int>> &same_component,
                      const double                                  mass_factor,
-                     const double                                  nu,
-                     const bool                                    axisymmetric,
-                     const double                                  grad_div,
+                     const FluidParameters                        &parameters,
                      FullMatrix<double>                           &cell_matrix)
       {
-        cell_matrix           = 0;
-        const unsigned int  n = fe.get_fe().n_dofs_per_cell();
+        const double nu           = parameters.viscosity;
+        const double grad_div     = parameters.grad_div;
+        const bool   axisymmetric = dim == 2 && parameters.axisymmetric();
+        cell_matrix               = 0;
+        const unsigned int  n     = fe.get_fe().n_dofs_per_cell();
         std::vector<double> divergence(grad_div > 0 ? n : 0);
         for (unsigned int q = 0; q < fe.n_quadrature_points; ++q)
           {
@@ -131,14 +132,7 @@ namespace valvefsi
         if (cell->is_locally_owned())
           {
             fe.reinit(cell);
-            local_operator(fe,
-                           component,
-                           same_component,
-                           a0 / dt,
-                           parameters.viscosity,
-                           axisymmetric(),
-                           parameters.grad_div,
-                           cell_matrix);
+            local_operator(fe, component, same_component, a0 / dt, parameters, cell_matrix);
             cell->get_dof_indices(dofs);
             constraints_u.distribute_local_to_global(cell_matrix, dofs, op);
           }
@@ -373,14 +367,7 @@ namespace valvefsi
                 if (cached == lifting_matrices.end())
                   {
                     fe.reinit(cell);
-                    local_operator(fe,
-                                   component,
-                                   same_component,
-                                   a0 / dt,
-                                   parameters.viscosity,
-                                   axisymmetric,
-                                   parameters.grad_div,
-                                   cell_matrix);
+                    local_operator(fe, component, same_component, a0 / dt, parameters, cell_matrix);
                     cached = lifting_matrices.emplace(cell->active_cell_index(), cell_matrix).first;
                   }
                 constraints_u.distribute_local_to_global(cell_rhs, dofs, rhs, cached->second);
