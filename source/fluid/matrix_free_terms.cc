@@ -191,8 +191,8 @@ namespace valvefsi
             q_phi_old.reinit(batch);
             // plain reads: the vectors hold their constrained (Dirichlet, hanging) values, which
             // read_dof_values would overwrite with the homogeneous constraints
-            for (auto *v : {&v_n, &v_nm1})
-              v->read_dof_values_plain(v == &v_n ? d->un : d->unm1);
+            v_n.read_dof_values_plain(d->un);
+            v_nm1.read_dof_values_plain(d->unm1);
             v_n.evaluate(EvaluationFlags::values | EvaluationFlags::gradients);
             v_nm1.evaluate(EvaluationFlags::values | EvaluationFlags::gradients);
             q_p.read_dof_values_plain(d->pn);

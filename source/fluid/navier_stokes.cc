@@ -124,7 +124,6 @@ namespace valvefsi
       // matrices and preconditioners refer to the DoF handlers: release them first
       momentum_preconditioner.reset();
       matrix_free_terms.reset();
-      lifting_matrices.clear();
       point_searches.clear();
       cache.reset();
       dof_u.clear();

@@ -487,9 +487,10 @@ namespace valvefsi
       const bool                           axisymmetric = this->axisymmetric();
       Vector<double>                       local_phi(n), local_div(n);
       std::vector<types::global_dof_index> dofs(n);
-      internal::MatrixFreeTerms<dim>      *matrix_free = matrix_free_evaluator();
+      // matrix-free: the same integrals by sum factorization, after the forcing terms
+      internal::MatrixFreeTerms<dim> *matrix_free = matrix_free_evaluator();
       for (const auto &cell : dof_p.active_cell_iterators())
-        if (cell->is_locally_owned() && matrix_free == nullptr)
+        if (matrix_free == nullptr && cell->is_locally_owned())
           {
             fe.reinit(cell);
             const auto ucell = same_cell(cell, dof_u);
