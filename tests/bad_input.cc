@@ -212,6 +212,14 @@ main()
   check("axis in a cartesian scene", "fluid_axis_cartesian.prm", 2, "set geometry = axisymmetric");
   write("fluid_axis_off_axis.prm", axisymmetric("set no slip = 0, 2\n    set axis = 1"));
   check("axis boundary off the axis", "fluid_axis_off_axis.prm", 2, "off the axis y = 0");
+  write("fluid_axisymmetric_multigrid.prm",
+        axisymmetric("set no slip = 0, 1, 2") +
+          "subsection fluid\n  subsection linear solvers\n"
+          "    set pressure preconditioner = multigrid\n  end\nend\n");
+  check("pressure multigrid in the axisymmetric geometry",
+        "fluid_axisymmetric_multigrid.prm",
+        2,
+        "not available with 'geometry = axisymmetric'");
   write("fluid_axis_open.prm", axisymmetric("set no slip = 0, 1\n    set traction free = 2"));
   check("open boundary on the axis", "fluid_axis_open.prm", 2, "lies on the axis y = 0");
   // tensor grid: malformed segments, an obstacle off the grid lines

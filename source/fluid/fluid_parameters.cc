@@ -359,9 +359,22 @@ namespace valvefsi
           prm.declare_entry("pressure tolerance",
                             "1e-10",
                             Double(0),
-                            "Relative residual of the "
-                            "pressure Poisson (CG + "
-                            "ML AMG).");
+                            "Relative residual of the pressure Poisson (CG).");
+          prm.declare_entry(
+            "pressure preconditioner",
+            "amg",
+            Selection("amg|multigrid"),
+            "Preconditioner of the pressure Poisson CG: amg (Trilinos ML on the assembled "
+            "matrix) or multigrid (geometric multigrid over the levels of the mesh: "
+            "matrix-free Laplace operators on every level, Chebyshev smoothing, CG on the "
+            "coarse mesh; linear pressure, i.e. velocity degree 2, Cartesian geometries). "
+            "Without an open boundary the multigrid solves the singular problem instead of "
+            "pinning one pressure DoF.");
+          prm.declare_entry("pressure smoother degree",
+                            "5",
+                            Integer(1, 20),
+                            "Multigrid: degree of the Chebyshev smoother on each level "
+                            "(matrix-vector products per smoothing step).");
           prm.declare_entry("maximum iterations", "2000", Integer(1), "Per linear solve.");
           prm.declare_entry("preconditioner rebuild interval",
                             "10",
@@ -707,9 +720,19 @@ namespace valvefsi
 
       auto &s = f.solver;
       prm.enter_subsection("linear solvers");
-      s.momentum_preconditioner         = prm.get("momentum preconditioner");
-      s.momentum_tolerance              = prm.get_double("momentum tolerance");
-      s.pressure_tolerance              = prm.get_double("pressure tolerance");
+      s.momentum_preconditioner  = prm.get("momentum preconditioner");
+      s.momentum_tolerance       = prm.get_double("momentum tolerance");
+      s.pressure_tolerance       = prm.get_double("pressure tolerance");
+      s.pressure_preconditioner  = prm.get("pressure preconditioner");
+      s.pressure_smoother_degree = prm.get_integer("pressure smoother degree");
+      if (s.pressure_preconditioner == "multigrid" && f.axisymmetric())
+        throw InputError("parameter 'fluid/linear solvers/pressure preconditioner = multigrid': "
+                         "not available with 'geometry = axisymmetric' (the radial weight); use "
+                         "amg");
+      if (s.pressure_preconditioner == "multigrid" && f.velocity_degree != 2)
+        throw InputError("parameter 'fluid/linear solvers/pressure preconditioner = multigrid': "
+                         "implemented for linear pressure elements, i.e. velocity degree 2 (here " +
+                         std::to_string(f.velocity_degree) + "); use amg");
       s.rhs_evaluation                  = prm.get("right-hand side evaluation");
       s.max_iterations                  = prm.get_integer("maximum iterations");
       s.preconditioner_rebuild_interval = prm.get_integer("preconditioner rebuild interval");

@@ -39,6 +39,7 @@
 #include <sstream>
 
 #include "matrix_free_terms.h"
+#include "pressure_multigrid.h"
 #include <dlfcn.h>
 #include <omp.h>
 
@@ -74,7 +75,10 @@ namespace valvefsi
       , triangulation(communicator,
                       typename Triangulation<dim>::MeshSmoothing(
                         Triangulation<dim>::smoothing_on_refinement |
-                        Triangulation<dim>::smoothing_on_coarsening))
+                        Triangulation<dim>::smoothing_on_coarsening),
+                      parameters.solver.pressure_preconditioner == "multigrid"
+                        ? parallel::distributed::Triangulation<dim>::construct_multigrid_hierarchy
+                        : parallel::distributed::Triangulation<dim>::default_setting)
       , mapping(parameters.mapping_degree)
       , fe_u(FE_Q<dim>(parameters.velocity_degree), dim)
       , fe_p(parameters.velocity_degree - 1)
@@ -124,6 +128,7 @@ namespace valvefsi
       // matrices and preconditioners refer to the DoF handlers: release them first
       momentum_preconditioner.reset();
       matrix_free_terms.reset();
+      pressure_multigrid.reset();
       point_searches.clear();
       cache.reset();
       dof_u.clear();
@@ -314,11 +319,15 @@ namespace valvefsi
     NavierStokes<dim>::setup_dofs()
     {
       TimerOutput::Scope scope(timer_output, "setup");
+      pressure_multigrid.reset(); // it refers to the DoFs of the old mesh
       mapping.initialize(MappingQ<dim>(parameters.mapping_degree), triangulation);
       dof_u.reinit(triangulation);
       dof_u.distribute_dofs(fe_u);
       dof_p.reinit(triangulation);
       dof_p.distribute_dofs(fe_p);
+      const bool multigrid = parameters.solver.pressure_preconditioner == "multigrid";
+      if (multigrid)
+        dof_p.distribute_mg_dofs();
       owned_u = dof_u.locally_owned_dofs();
       owned_p = dof_p.locally_owned_dofs();
       DoFTools::extract_locally_relevant_dofs(dof_u, relevant_u);
@@ -348,10 +357,10 @@ namespace valvefsi
         for (const auto id : v.ids)
           VectorTools::interpolate_boundary_values(mapping, dof_p, id, zero, constraints_phi);
       pure_neumann_pressure = b.traction_free.empty() && b.pressure.empty();
-      if (pure_neumann_pressure)
+      if (pure_neumann_pressure && !multigrid)
         {
           // the pressure increment is defined up to a constant: pin the lowest unconstrained DoF
-          // of all ranks
+          // of all ranks (the multigrid solves the singular problem instead)
           types::global_dof_index pin = numbers::invalid_dof_index;
           for (const auto i : owned_p)
             if (!constraints_phi.is_constrained(i))
@@ -606,10 +615,7 @@ namespace valvefsi
                             false,
                             false);
       if (rhs.l2_norm() > 0)
-        {
-          TrilinosWrappers::SolverCG cg(control);
-          cg.solve(phi_laplace, d_h, rhs, phi_amg);
-        }
+        solve_pressure_laplacian(d_h, rhs, control);
       constraints_phi.distribute(d_h);
       d += d_h;
       p += d;
@@ -655,13 +661,51 @@ namespace valvefsi
       phi_laplace.compress(VectorOperation::add);
       p_mass.compress(VectorOperation::add);
 
+      mass_jacobi.initialize(p_mass);
+      if (parameters.solver.pressure_preconditioner == "multigrid")
+        {
+          std::set<types::boundary_id> open(parameters.boundaries.traction_free.begin(),
+                                            parameters.boundaries.traction_free.end());
+          for (const auto &v : parameters.boundaries.pressure)
+            open.insert(v.ids.begin(), v.ids.end());
+          pressure_multigrid = std::make_unique<internal::PressureMultigrid<dim>>(
+            mapping,
+            dof_p,
+            constraints_phi,
+            open,
+            phi_laplace,
+            parameters.solver.pressure_smoother_degree);
+          pcout << "  pressure multigrid: " << pressure_multigrid->n_levels() << " levels, "
+                << pressure_multigrid->n_coarse_dofs() << " DoFs on the coarse level"
+                << (pressure_multigrid->singular() ? " (singular: no open boundary)" : "")
+                << std::endl;
+          return;
+        }
       TrilinosWrappers::PreconditionAMG::AdditionalData amg;
       amg.elliptic              = true;
       amg.higher_order_elements = parameters.velocity_degree > 2;
       amg.smoother_sweeps       = 2;
       amg.aggregation_threshold = 0.02;
       phi_amg.initialize(phi_laplace, amg);
-      mass_jacobi.initialize(p_mass);
+    }
+
+    template <int dim>
+    void
+    NavierStokes<dim>::solve_pressure_laplacian(TrilinosWrappers::MPI::Vector &x,
+                                                TrilinosWrappers::MPI::Vector &rhs,
+                                                SolverControl                 &control)
+    {
+      if (pressure_multigrid)
+        {
+          pressure_multigrid->make_consistent(rhs);
+          SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+          cg.solve(phi_laplace, x, rhs, *pressure_multigrid);
+        }
+      else
+        {
+          TrilinosWrappers::SolverCG cg(control);
+          cg.solve(phi_laplace, x, rhs, phi_amg);
+        }
     }
 
     template <int dim>

@@ -565,8 +565,7 @@ namespace valvefsi
                                 false);
           try
             {
-              TrilinosWrappers::SolverCG cg(control);
-              cg.solve(phi_laplace, phi, rhs_phi, phi_amg);
+              solve_pressure_laplacian(phi, rhs_phi, control);
             }
           catch (const std::exception &)
             {

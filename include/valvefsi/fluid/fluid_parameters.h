@@ -117,9 +117,13 @@ namespace valvefsi
 
     struct SolverParameters
     {
-      std::string  momentum_preconditioner         = "ilu"; // ilu | amg | jacobi
-      double       momentum_tolerance              = 1e-10;
-      double       pressure_tolerance              = 1e-10;
+      std::string momentum_preconditioner = "ilu"; // ilu | amg | jacobi
+      double      momentum_tolerance      = 1e-10;
+      double      pressure_tolerance      = 1e-10;
+      // pressure Poisson: amg (ML on the assembled matrix) | multigrid (geometric, matrix-free
+      // level operators, Chebyshev smoothing of this degree)
+      std::string  pressure_preconditioner         = "amg";
+      unsigned int pressure_smoother_degree        = 5;
       unsigned int max_iterations                  = 2000;
       unsigned int preconditioner_rebuild_interval = 10;
       // matrix-free: sum factorization for the explicit momentum and the projection

@@ -19,6 +19,7 @@
 #include <deal.II/grid/grid_tools_cache.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
@@ -67,7 +68,9 @@ namespace valvefsi
     {
       template <int dim>
       class MatrixFreeTerms;
-    }
+      template <int dim>
+      class PressureMultigrid;
+    } // namespace internal
 
     /// A field of the output on the fluid's mesh with a DoF handler of its own.
     template <int dim>
@@ -438,6 +441,13 @@ namespace valvefsi
       make_velocity_constraints(double t, dealii::AffineConstraints<double> &c) const;
       void
       assemble_pressure_matrices();
+      /// CG for the pressure-increment Laplacian (phi_laplace) with AMG or the geometric
+      /// multigrid ('pressure preconditioner'); @p rhs is made consistent when the problem is
+      /// singular (multigrid without open boundaries).
+      void
+      solve_pressure_laplacian(dealii::TrilinosWrappers::MPI::Vector &x,
+                               dealii::TrilinosWrappers::MPI::Vector &rhs,
+                               dealii::SolverControl                 &control);
       void
       assemble_and_solve_momentum(StepStatistics &stats);
       void
@@ -469,6 +479,7 @@ namespace valvefsi
       dealii::TrilinosWrappers::SparseMatrix momentum_matrix, phi_laplace, p_mass;
       std::unique_ptr<dealii::TrilinosWrappers::PreconditionBase> momentum_preconditioner;
       dealii::TrilinosWrappers::PreconditionAMG                   phi_amg;
+      std::unique_ptr<internal::PressureMultigrid<dim>>           pressure_multigrid;
       dealii::TrilinosWrappers::PreconditionJacobi                mass_jacobi;
       unsigned int                                                steps_since_amg = 0;
 
