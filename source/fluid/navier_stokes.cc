@@ -38,6 +38,7 @@
 #include <set>
 #include <sstream>
 
+#include "layout_copy.h"
 #include "matrix_free_terms.h"
 #include "pressure_multigrid.h"
 #include <dlfcn.h>
@@ -414,6 +415,7 @@ namespace valvefsi
 
       for (auto *v : {&u_n, &u_nm1, &u_nm2, &u_trial})
         v->reinit(owned_u, relevant_u, communicator);
+      velocity_layout = std::make_unique<internal::LayoutCopy>();
       for (auto *v : {&p_n, &phi_n, &phi_nm1, &p_trial, &phi_trial})
         v->reinit(owned_p, relevant_p, communicator);
       step_prepared = step_solved = false;

@@ -20,6 +20,7 @@
 #include <set>
 #include <sstream>
 
+#include "layout_copy.h"
 #include "matrix_free_terms.h"
 #include "momentum_terms.h"
 
@@ -387,23 +388,25 @@ namespace valvefsi
       // initial guess: the extrapolated velocity; for the CG solve of the explicit-convection
       // operator third order once three levels exist (3 u^n - 3 u^{n-1} + u^{n-2}: an error
       // O(dt^3) instead of O(dt^2), 7 % fewer iterations on DFG 3D-1Z; GMRES keeps 2u^n - u^{n-1})
+      // (the ghosted levels' owned parts copied locally: an assignment would build an
+      // Epetra_Import each time, layout_copy.h)
       TrilinosWrappers::MPI::Vector u(owned_u, communicator);
       if (bdf2)
         {
           const bool                    third = symmetric && step >= 2;
           TrilinosWrappers::MPI::Vector old(owned_u, communicator);
-          u = u_n;
+          internal::LayoutCopy::owned_part(u_n, u);
           u *= third ? 3.0 : 2.0;
-          old = u_nm1;
+          internal::LayoutCopy::owned_part(u_nm1, old);
           u.add(third ? -3.0 : -1.0, old);
           if (third)
             {
-              old = u_nm2;
+              internal::LayoutCopy::owned_part(u_nm2, old);
               u += old;
             }
         }
       else
-        u = u_n;
+        internal::LayoutCopy::owned_part(u_n, u);
       constraints_u.set_zero(u);
       const double rhs_norm = rhs.l2_norm();
       if (rhs_norm == 0)
@@ -450,17 +453,16 @@ namespace valvefsi
         }
       stats.momentum_iterations = control.last_step();
       stats.momentum_residual   = control.last_value();
-      constraints_u.distribute(u);
+      velocity_layout->distribute_and_ghost(constraints_u, u, u_trial);
 
       // change for steady-state detection
       {
         TrilinosWrappers::MPI::Vector change(owned_u, communicator);
-        change = u_n;
+        internal::LayoutCopy::owned_part(u_n, change);
         change -= u;
         const double umax     = u.linfty_norm();
         trial_relative_change = umax > 0 ? change.linfty_norm() / (dt * umax) : 0;
       }
-      u_trial = u;
     }
 
     template <int dim>
@@ -613,8 +615,8 @@ namespace valvefsi
                                     const double                         at_time) const
     {
       TrilinosWrappers::MPI::Vector u(owned_u, communicator), p(owned_p, communicator);
-      u              = u_ghosted;
-      p              = p_ghosted;
+      internal::LayoutCopy::owned_part(u_ghosted, u);
+      internal::LayoutCopy::owned_part(p_ghosted, p);
       const double a = u.l2_norm(), b = p.l2_norm();
       if (!std::isfinite(a) || !std::isfinite(b))
         throw SolverError("the solution is not finite (NaN or Inf) after step " +

@@ -70,6 +70,7 @@ namespace valvefsi
       class MatrixFreeTerms;
       template <int dim>
       class PressureMultigrid;
+      class LayoutCopy;
     } // namespace internal
 
     /// A field of the output on the fluid's mesh with a DoF handler of its own.
@@ -480,8 +481,10 @@ namespace valvefsi
       std::unique_ptr<dealii::TrilinosWrappers::PreconditionBase> momentum_preconditioner;
       dealii::TrilinosWrappers::PreconditionAMG                   phi_amg;
       std::unique_ptr<internal::PressureMultigrid<dim>>           pressure_multigrid;
-      dealii::TrilinosWrappers::PreconditionJacobi                mass_jacobi;
-      unsigned int                                                steps_since_amg = 0;
+      // owned <-> ghosted copies of velocity vectors with a cached importer (made per mesh)
+      std::unique_ptr<internal::LayoutCopy>        velocity_layout;
+      dealii::TrilinosWrappers::PreconditionJacobi mass_jacobi;
+      unsigned int                                 steps_since_amg = 0;
 
       // time levels (ghosted): u~^n, u~^{n-1}, u~^{n-2} (force monitor), p^n, phi^n, phi^{n-1};
       // psi = c phi is the
