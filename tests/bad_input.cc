@@ -338,6 +338,11 @@ main()
          "    subsection platelet activation\n      set models = linear\n"
          "      set inflow boundaries = 0\n    end\n");
     check("activation inflow through a wall", "hemo_wall.prm", 2, "boundary id 0 has no");
+    hemo("hemo_fct_q2.prm",
+         "    subsection platelet activation\n      set models = linear\n"
+         "      set inflow boundaries = 3\n      set degree = 2\n      set scheme = fct\n"
+         "    end\n");
+    check("flux-corrected activation with Q2 fields", "hemo_fct_q2.prm", 2, "needs 'degree' = 1");
     hemo("hemo_threshold.prm", "    set shear stress thresholds = 1, -2\n");
     check("negative shear stress threshold", "hemo_threshold.prm", 2, "thresholds");
     write("hemo_adapt.prm",

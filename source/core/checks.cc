@@ -34,7 +34,14 @@ namespace valvefsi
               c.reduction = r;
               c.column    = c.column.substr(r.size() + 1, c.column.size() - r.size() - 2);
             }
-        c.expected  = parse_double(parts[1], key);
+        std::string expected = parts[1];
+        if (expected.rfind(">=", 0) == 0 || expected.rfind("<=", 0) == 0)
+          {
+            c.bound  = expected[0] == '>' ? 1 : -1;
+            expected = expected.substr(2);
+            expected.erase(0, expected.find_first_not_of(' '));
+          }
+        c.expected  = parse_double(expected, key);
         c.tolerance = parse_double(parts[2], key);
         checks.push_back(c);
       }
@@ -106,8 +113,12 @@ namespace valvefsi
     r.computed  = v;
     r.expected  = c.expected;
     r.tolerance = c.tolerance;
-    r.error     = c.expected != 0 ? std::abs(v - c.expected) / std::abs(c.expected) : std::abs(v);
-    r.ok        = std::isfinite(v) && r.error <= c.tolerance;
+    r.bound     = c.bound;
+    if (c.bound != 0)
+      r.error = std::max(0., c.bound * (c.expected - v)); // how far the bound is exceeded
+    else
+      r.error = c.expected != 0 ? std::abs(v - c.expected) / std::abs(c.expected) : std::abs(v);
+    r.ok = std::isfinite(v) && r.error <= c.tolerance;
     return r;
   }
 
@@ -129,10 +140,16 @@ namespace valvefsi
       {
         const auto         r = evaluate_check(c, history, start_time, strouhal_scale);
         std::ostringstream line;
-        line << "check " << r.name << ": computed " << format(r.computed) << ", reference "
-             << format(r.expected) << (r.expected != 0 ? ", relative" : ", absolute") << " error "
-             << std::scientific << std::setprecision(3) << r.error << std::defaultfloat
-             << " (tolerance " << r.tolerance << ") " << (r.ok ? "ok" : "FAILED") << "\n";
+        if (r.bound != 0)
+          line << "check " << r.name << ": computed " << format(r.computed) << ", bound "
+               << (r.bound > 0 ? ">= " : "<= ") << format(r.expected) << ", exceeded by "
+               << std::scientific;
+        else
+          line << "check " << r.name << ": computed " << format(r.computed) << ", reference "
+               << format(r.expected) << (r.expected != 0 ? ", relative" : ", absolute") << " error "
+               << std::scientific;
+        line << std::setprecision(3) << r.error << std::defaultfloat << " (tolerance "
+             << r.tolerance << ") " << (r.ok ? "ok" : "FAILED") << "\n";
         out << "  " << line.str();
         if (summary)
           *summary << line.str();

@@ -13,10 +13,12 @@
 #include <valvefsi/fluid/navier_stokes.h>
 #include <valvefsi/fluid/shear_stress.h>
 
+#include <deal.II/base/partitioner.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
@@ -241,9 +243,11 @@ namespace valvefsi
             }
           steps_since_reset = 0;
         }
-      const unsigned int n_s  = scalar_names_.size();
-      const bool         bdf2 = steps_since_reset > 0 && std::abs(dt - last_dt) < 1e-12 * dt;
-      const double       c0   = bdf2 ? 1.5 / dt : 1. / dt;
+      const unsigned int n_s = scalar_names_.size();
+      const bool         fct = parameters.fct;
+      // (the low-order scheme of 'fct' is positive with backward Euler only)
+      const bool   bdf2 = !fct && steps_since_reset > 0 && std::abs(dt - last_dt) < 1e-12 * dt;
+      const double c0   = bdf2 ? 1.5 / dt : 1. / dt;
       // tau_h at t^{n+1}; its value at t^n is phi[n_s]
       // (only the loading-rate term needs the projected stress)
       if (n_s > 2)
@@ -281,9 +285,17 @@ namespace valvefsi
       // old values per scalar at the quadrature points: phi^n, phi^{n-1}
       std::vector<std::vector<double>> now(n_s + 2, std::vector<double>(nq)),
         before(n_s + 2, std::vector<double>(nq));
-      std::vector<Tensor<1, dim>>                grad_tau(nq);
-      std::vector<double>                        source(n_s);
-      FullMatrix<double>                         cell_matrix(nd, nd);
+      std::vector<Tensor<1, dim>> grad_tau(nq);
+      std::vector<double>         source(n_s);
+      FullMatrix<double>          cell_matrix(nd, nd), cell_mass(nd, nd);
+      Vector<double>              local_old(nd);
+      if (fct)
+        {
+          fct_element_matrices.resize(2 * nd * nd *
+                                      s.get_triangulation().n_locally_owned_active_cells());
+          std::fill(fct_element_matrices.begin(), fct_element_matrices.end(), 0.);
+        }
+      std::size_t                                fct_cell = 0;
       std::vector<Vector<double>>                cell_rhs(n_s, Vector<double>(nd));
       std::vector<types::global_dof_index>       indices(nd);
       std::vector<TrilinosWrappers::MPI::Vector> rhs(
@@ -305,6 +317,7 @@ namespace valvefsi
               fs.get_function_gradients(phi[n_s], grad_tau);
             const double h = cell->diameter() / std::sqrt(double(dim)) / fe.degree;
             cell_matrix    = 0;
+            cell_mass      = 0;
             for (auto &r : cell_rhs)
               r = 0;
             for (unsigned int q = 0; q < nq; ++q)
@@ -314,8 +327,9 @@ namespace valvefsi
                 const double      tau   = tau_q[q];
                 const double      un    = u[q].norm();
                 const double      D     = parameters.diffusivity;
-                const double      delta = 1. / std::sqrt(4. * c0 * c0 + 4. * un * un / (h * h) +
-                                                    144. * D * D / (h * h * h * h));
+                const double      delta = fct ? 0.
+                                              : 1. / std::sqrt(4. * c0 * c0 + 4. * un * un / (h * h) +
+                                                          144. * D * D / (h * h * h * h));
                 // the explicit sources, from phi extrapolated to t^{n+1}
                 const auto extrapolated = [&](const unsigned int k) {
                   return bdf2 ? 2. * now[k][q] - before[k][q] : now[k][q];
@@ -346,6 +360,24 @@ namespace valvefsi
                           std::abs((now[n_s][q] - now[n_s + 1][q]) / dt + u[q] * grad_tau[q]);
                       }
                     source[1] = (1. - pas) * growth;
+                  }
+                if (fct)
+                  {
+                    // the Galerkin operator and the consistent mass, kept apart
+                    for (unsigned int i = 0; i < nd; ++i)
+                      {
+                        const double w = fs.shape_value(i, q);
+                        for (unsigned int j = 0; j < nd; ++j)
+                          {
+                            cell_matrix(i, j) += ((u[q] * fs.shape_grad(j, q)) * w +
+                                                  D * (fs.shape_grad(j, q) * fs.shape_grad(i, q))) *
+                                                 dV;
+                            cell_mass(i, j) += fs.shape_value(j, q) * w * dV;
+                          }
+                        for (unsigned int k = 0; k < n_s; ++k)
+                          cell_rhs[k](i) += source[k] * w * dV;
+                      }
+                    continue;
                   }
                 for (unsigned int i = 0; i < nd; ++i)
                   {
@@ -385,6 +417,47 @@ namespace valvefsi
                             un * fsf.shape_value(j, q) * fsf.shape_value(i, q) * dS;
                     }
                 }
+            if (fct)
+              {
+                // discrete upwinding (Kuzmin & Turek 2002), element by element: the smallest
+                // symmetric diffusion D^e with zero row sums that leaves no positive
+                // off-diagonal entry; with the lumped mass and backward Euler the matrix is
+                // then an M-matrix and the fields stay non-negative
+                double *const d_e = &fct_element_matrices[2 * nd * nd * fct_cell];
+                double *const m_e = d_e + nd * nd;
+                for (unsigned int i = 0; i < nd; ++i)
+                  for (unsigned int j = i + 1; j < nd; ++j)
+                    {
+                      const double d = std::max({0., cell_matrix(i, j), cell_matrix(j, i)});
+                      d_e[i * nd + j] -= d;
+                      d_e[j * nd + i] -= d;
+                      d_e[i * nd + i] += d;
+                      d_e[j * nd + j] += d;
+                    }
+                for (unsigned int i = 0; i < nd; ++i)
+                  {
+                    double lumped = 0;
+                    for (unsigned int j = 0; j < nd; ++j)
+                      {
+                        cell_matrix(i, j) += d_e[i * nd + j];
+                        m_e[i * nd + j] = cell_mass(i, j);
+                        lumped += cell_mass(i, j);
+                      }
+                    cell_matrix(i, i) += lumped / dt;
+                  }
+                for (unsigned int k = 0; k < n_s; ++k)
+                  {
+                    cell->get_dof_values(phi[k], local_old);
+                    for (unsigned int i = 0; i < nd; ++i)
+                      {
+                        double lumped = 0;
+                        for (unsigned int j = 0; j < nd; ++j)
+                          lumped += m_e[i * nd + j];
+                        cell_rhs[k](i) += lumped * local_old(i) / dt;
+                      }
+                  }
+                ++fct_cell;
+              }
             cell->get_dof_indices(indices);
             constraints.distribute_local_to_global(cell_matrix, indices, matrix);
             for (unsigned int k = 0; k < n_s; ++k)
@@ -414,6 +487,8 @@ namespace valvefsi
                                 std::to_string(control.last_value()) + ")");
             }
           constraints.distribute(solution);
+          if (fct)
+            correct_low_order(s, k, solution, dt);
           phi_old[k] = phi[k];
           phi[k]     = solution;
         }
@@ -433,6 +508,155 @@ namespace valvefsi
       last_dt   = dt;
       last_time = s.time();
       seconds += timer.wall_time();
+    }
+
+    /// Linearised flux-corrected transport (Kuzmin 2009) with Zalesak's limiter. The Galerkin
+    /// scheme, written in the form of the low-order one, is  M_L du/dt + (K + D) u = s + f
+    /// with f = (M_L - M) du/dt + D u. Element by element, f splits into antisymmetric fluxes
+    /// between node pairs,  f_ij = m_ij (du_i/dt - du_j/dt) - d_ij (u_i - u_j)  (m_ij, d_ij the
+    /// entries of the element's M^e and D^e; d_ij <= 0). They are evaluated with u = u^L, the
+    /// low-order solution, and du/dt = (u^n - u^{n-1}) / dt: the last step's rate vanishes in a
+    /// steady state, where the low-order rate (u^L - u^n) / dt would leave a mass-matrix
+    /// residual (3-13 % in the Poiseuille test). Each flux is scaled by alpha_ij in [0, 1]
+    /// so that no node leaves the range of u^L over the cells around it, and
+    /// u = u^L + dt M_L^{-1} sum alpha_ij f_ij. (Prelimiting, dropping the fluxes that point
+    /// down the gradient of u^L, moved the Poiseuille box integral from -0.6 % to -2.3 %.)
+    /// (Scaling a whole element's contribution by one factor, as Loehner et al. 1987 do, was
+    /// slightly more accurate on the Poiseuille test, but that factor switches between 0 and 1
+    /// with the sign of the element's share at an extremum node however small the share is;
+    /// the pair factors vanish with their flux.)
+    template <int dim>
+    void
+    ActivationTransport<dim>::correct_low_order(const NavierStokes<dim>       &s,
+                                                const unsigned int             k,
+                                                TrilinosWrappers::MPI::Vector &u,
+                                                const double                   dt)
+    {
+      using Vec = LinearAlgebra::distributed::Vector<double>;
+      const auto partitioner =
+        std::make_shared<Utilities::MPI::Partitioner>(owned, relevant, s.get_communicator());
+      Vec low(partitioner), lumped(partitioner), upper(partitioner), lower(partitioner),
+        plus(partitioner), minus(partitioner), correction(partitioner);
+      for (const auto i : owned)
+        low(i) = u[i];
+      low.update_ghost_values();
+      const unsigned int                   nd = fe.n_dofs_per_cell();
+      std::vector<types::global_dof_index> indices(nd);
+      Vector<double>                       ul(nd), un(nd), uo(nd), p_plus(nd), p_minus(nd);
+      FullMatrix<double>                   flux(nd, nd);
+      for (const auto i : relevant)
+        {
+          upper(i) = -std::numeric_limits<double>::max();
+          lower(i) = std::numeric_limits<double>::max();
+        }
+      // the fluxes f_ij (i < j; f_ji = -f_ij) of cell number c
+      const auto fluxes = [&](const typename DoFHandler<dim>::active_cell_iterator &cell,
+                              const std::size_t                                     c) {
+        cell->get_dof_indices(indices);
+        cell->get_dof_values(low, ul);
+        cell->get_dof_values(phi[k], un);
+        cell->get_dof_values(phi_old[k], uo);
+        const double *d_e = &fct_element_matrices[2 * nd * nd * c], *m_e = d_e + nd * nd;
+        for (unsigned int i = 0; i < nd; ++i)
+          for (unsigned int j = i + 1; j < nd; ++j)
+            {
+              flux(i, j) = m_e[i * nd + j] * ((un(i) - uo(i)) - (un(j) - uo(j))) / dt -
+                           d_e[i * nd + j] * (ul(i) - ul(j));
+            }
+      };
+      // pass 1: the sums of positive and negative fluxes into each node, the lumped mass and
+      // the local bounds
+      std::size_t c = 0;
+      for (const auto &cell : dof.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fluxes(cell, c);
+            const double  *m_e = &fct_element_matrices[2 * nd * nd * c] + nd * nd;
+            Vector<double> m(nd);
+            p_plus  = 0;
+            p_minus = 0;
+            for (unsigned int i = 0; i < nd; ++i)
+              {
+                for (unsigned int j = 0; j < nd; ++j)
+                  m(i) += m_e[i * nd + j];
+                for (unsigned int j = i + 1; j < nd; ++j)
+                  {
+                    const double f = flux(i, j);
+                    p_plus(i) += std::max(f, 0.);
+                    p_minus(i) += std::min(f, 0.);
+                    p_plus(j) += std::max(-f, 0.);
+                    p_minus(j) += std::min(-f, 0.);
+                  }
+              }
+            constraints.distribute_local_to_global(m, indices, lumped);
+            constraints.distribute_local_to_global(p_plus, indices, plus);
+            constraints.distribute_local_to_global(p_minus, indices, minus);
+            const double hi = *std::max_element(ul.begin(), ul.end()),
+                         lo = *std::min_element(ul.begin(), ul.end());
+            for (const auto i : indices)
+              {
+                upper(i) = std::max(upper(i), hi);
+                lower(i) = std::min(lower(i), lo);
+              }
+            ++c;
+          }
+      lumped.compress(VectorOperation::add);
+      plus.compress(VectorOperation::add);
+      minus.compress(VectorOperation::add);
+      upper.compress(VectorOperation::max);
+      lower.compress(VectorOperation::min);
+      // the nodal factors R+ (into plus) and R- (into minus)
+      for (const auto i : owned)
+        {
+          const double m = lumped(i), q_plus = m * (upper(i) - low(i)) / dt,
+                       q_minus = m * (lower(i) - low(i)) / dt;
+          plus(i)              = plus(i) > 0 ? std::min(1., q_plus / plus(i)) : 1.;
+          minus(i)             = minus(i) < 0 ? std::min(1., q_minus / minus(i)) : 1.;
+        }
+      plus.update_ghost_values();
+      minus.update_ghost_values();
+      // a node's factor; a hanging node's fluxes go to its masters, so theirs count
+      const auto factor = [&](const Vec &r, const types::global_dof_index i) {
+        if (const auto *entries = constraints.get_constraint_entries(i))
+          {
+            double a = 1;
+            for (const auto &e : *entries)
+              a = std::min(a, r(e.first));
+            return a;
+          }
+        return r(i);
+      };
+      // pass 2: each flux scaled by the smaller factor of its two nodes
+      c = 0;
+      Vector<double> part(nd);
+      for (const auto &cell : dof.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fluxes(cell, c);
+            part = 0;
+            for (unsigned int i = 0; i < nd; ++i)
+              for (unsigned int j = i + 1; j < nd; ++j)
+                {
+                  const double f = flux(i, j);
+                  if (f == 0)
+                    continue;
+                  const double alpha =
+                    f > 0 ? std::min(factor(plus, indices[i]), factor(minus, indices[j]))
+                          : std::min(factor(minus, indices[i]), factor(plus, indices[j]));
+                  part(i) += alpha * f;
+                  part(j) -= alpha * f;
+                  alpha_sum += alpha;
+                  alpha_cells += 1;
+                }
+            constraints.distribute_local_to_global(part, indices, correction);
+            ++c;
+          }
+      correction.compress(VectorOperation::add);
+      for (const auto i : owned)
+        if (!constraints.is_constrained(i) && lumped(i) > 0)
+          u[i] = low(i) + dt * correction(i) / lumped(i);
+      u.compress(VectorOperation::insert);
+      constraints.distribute(u);
     }
 
     template <int dim>

@@ -453,7 +453,8 @@ namespace valvefsi
                             "column's oscillation (mean crossings from 'start time' on) times "
                             "reference length / reference velocity of subsection monitors; the "
                             "final value otherwise. Relative tolerance (absolute if expected = 0). "
-                            "A failed check exits with status 4.");
+                            "An expected value '>= b' or '<= b' is a bound, with an absolute "
+                            "tolerance. A failed check exits with status 4.");
           prm.declare_entry("start time",
                             "0",
                             Double(0),

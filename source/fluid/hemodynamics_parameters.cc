@@ -89,6 +89,16 @@ namespace valvefsi
                         "1",
                         Integer(1, 2),
                         "Polynomial degree of the (continuous) activation fields.");
+      prm.declare_entry(
+        "scheme",
+        "supg",
+        Selection("supg|fct"),
+        "Discretisation of the transport (doc/theory/hemodynamics.md): 'supg' "
+        "(streamline-upwind Petrov-Galerkin, BDF2; second order, but the fields may undershoot "
+        "0 near walls and stagnant regions) or 'fct' (flux-corrected transport: a low-order "
+        "scheme with lumped mass, discrete upwinding and backward Euler that keeps the fields "
+        "non-negative, corrected towards the Galerkin scheme as far as the local bounds of "
+        "the low-order solution allow; degree 1 only).");
       prm.enter_subsection("soares");
       prm.declare_entry("C",
                         "1.4854e-7",
@@ -192,6 +202,14 @@ namespace valvefsi
       h.diffusivity  = prm.get_double("diffusivity");
       h.reset_period = prm.get_double("reset period");
       h.degree       = prm.get_integer("degree");
+      h.fct          = prm.get("scheme") == "fct";
+      if (h.fct && h.degree != 1)
+        throw InputError("parameter '" + ap +
+                         "scheme' = fct needs 'degree' = 1 (Q2 shape functions change sign, so "
+                         "the nodal integrals of the source, and on the axis of the "
+                         "axisymmetric geometry the lumped mass, are not positive); here "
+                         "degree = " +
+                         std::to_string(h.degree));
       prm.enter_subsection("soares");
       h.soares.C     = prm.get_double("C");
       h.soares.alpha = prm.get_double("alpha");

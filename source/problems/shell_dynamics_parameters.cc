@@ -147,7 +147,8 @@ namespace valvefsi
                           "(the syntax of fluid/checks/values): the final value, or "
                           "'max(column)' / 'min(column)' over the rows from 'values start "
                           "time' on, or 'strouhal(column)': the frequency (Hz) of the column's "
-                          "oscillation. Relative tolerance (absolute if expected = 0). A failed "
+                          "oscillation. Relative tolerance (absolute if expected = 0; an expected "
+                          "'>= b' or '<= b' is a bound with an absolute tolerance). A failed "
                           "check exits with status 4.");
         prm.declare_entry("values start time",
                           "0",

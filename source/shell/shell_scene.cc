@@ -333,15 +333,17 @@ namespace valvefsi
       prm.enter_subsection("shell");
       declare_body_parameters(prm);
       prm.enter_subsection("checks");
-      prm.declare_entry("values",
-                        "",
-                        Anything(),
-                        "Checks of monitor.csv columns, 'column : expected : tolerance ; ...' (the "
-                        "syntax of fluid/checks/values and time integration/checks/values), e.g. "
-                        "'tip_uz : 6.366 : 0.005': the value after the last load step, or "
-                        "'max(column)' / 'min(column)' over all steps. Relative tolerance "
-                        "(absolute if expected = 0). A failed check exits with status 4. Used by "
-                        "benchmark scenes and tests.");
+      prm.declare_entry(
+        "values",
+        "",
+        Anything(),
+        "Checks of monitor.csv columns, 'column : expected : tolerance ; ...' (the "
+        "syntax of fluid/checks/values and time integration/checks/values), e.g. "
+        "'tip_uz : 6.366 : 0.005': the value after the last load step, or "
+        "'max(column)' / 'min(column)' over all steps. Relative tolerance "
+        "(absolute if expected = 0; an expected '>= b' or '<= b' is a bound with an "
+        "absolute tolerance). A failed check exits with status 4. Used by "
+        "benchmark scenes and tests.");
       prm.declare_entry("final values",
                         "",
                         Anything(),

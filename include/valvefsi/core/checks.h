@@ -1,7 +1,8 @@
 // Accuracy checks of a scene on its monitor columns: the final value, the maximum or minimum
 // over a time window, or the Strouhal number of an oscillating column, against an expected value
 // with a tolerance. One syntax for every problem: 'column : expected : tolerance' with column
-// optionally written 'max(column)', 'min(column)' or 'strouhal(column)'.
+// optionally written 'max(column)', 'min(column)' or 'strouhal(column)'; an expected value
+// written '>= b' or '<= b' is a bound, met within the (absolute) tolerance.
 #ifndef valvefsi_core_checks_h
 #define valvefsi_core_checks_h
 
@@ -17,7 +18,8 @@ namespace valvefsi
     std::string column;
     std::string reduction = "final"; // final | max | min | strouhal
     double      expected  = 0;
-    double      tolerance = 0; // relative, absolute if expected == 0
+    double      tolerance = 0; // relative, absolute if expected == 0 or a bound
+    int         bound     = 0; // +1: computed >= expected, -1: computed <= expected, 0: equal
 
     /// 'column' or 'reduction(column)'
     std::string
@@ -47,7 +49,8 @@ namespace valvefsi
   {
     std::string name;
     double      computed = 0, expected = 0, error = 0, tolerance = 0;
-    bool        ok = false;
+    int         bound = 0;
+    bool        ok    = false;
   };
 
   /// Evaluates @p check on the rows with time >= @p start_time (max, min, strouhal) or on the

@@ -93,6 +93,13 @@ namespace valvefsi
       {
         return assembly_seconds;
       }
+      /// 'fct': the mean of the limiter's factors over all nonzero antidiffusive fluxes, fields
+      /// and steps (1: the Galerkin scheme, 0: the low-order one); else -1.
+      double
+      mean_correction_factor() const
+      {
+        return alpha_cells > 0 ? alpha_sum / alpha_cells : -1.;
+      }
 
     private:
       typename dealii::DoFHandler<dim>::active_cell_iterator
@@ -103,6 +110,18 @@ namespace valvefsi
                                                               std::vector<dealii::Tensor<1, dim>>                          &u,
                                                               std::vector<double>                                          &tau) const;
       mutable std::vector<dealii::Tensor<2, dim>> grad_scratch;
+      // flux-corrected transport: limits the antidiffusive fluxes towards
+      // the Galerkin scheme and adds them to the low-order solution @p u (owned layout) of
+      // scalar @p k
+      void
+      correct_low_order(const NavierStokes<dim>               &solver,
+                        unsigned int                           k,
+                        dealii::TrilinosWrappers::MPI::Vector &u,
+                        double                                 dt);
+      // per locally owned cell (in iteration order): the discrete diffusion D^e, then the
+      // consistent mass M^e (both dofs_per_cell^2, row-major)
+      std::vector<double> fct_element_matrices;
+      double              alpha_sum = 0, alpha_cells = 0;
       void
                                              project_shear_stress(const NavierStokes<dim>               &solver,
                                                                   dealii::TrilinosWrappers::MPI::Vector &tau_h) const;

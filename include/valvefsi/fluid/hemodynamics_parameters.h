@@ -57,6 +57,7 @@ namespace valvefsi
       double                    diffusivity  = 0;   // [m^2/s]
       double                    reset_period = 0;   // 0: never reset
       unsigned int              degree       = 1;
+      bool                      fct          = false; // flux-corrected transport (else SUPG)
       SoaresConstants           soares;
       bool
       activation_enabled() const

@@ -80,6 +80,9 @@ namespace valvefsi
             << transport.dof_handler().n_dofs() << " DoFs each, " << std::setprecision(3)
             << transport.wall_time() << " s in " << s.step_number() << " steps (rank 0; assembly "
             << transport.assembly_time() << " s)";
+        if (transport.mean_correction_factor() >= 0)
+          out << "; flux correction: mean limiter factor " << std::setprecision(4)
+              << transport.mean_correction_factor() << " (1: Galerkin, 0: low order)";
         return out.str();
       }
       void
