@@ -91,7 +91,12 @@ def with_path(text, path, old):
 
 
 def run(exe, text, name, ranks):
-    out = os.path.join("/tmp", "fluid_3d_speed", name)
+    """Runs a scene in /tmp/fluid_3d_speed/name: its summary.txt as a dict ('failed' if so)."""
+    return run_scene(exe, text, os.path.join("/tmp", "fluid_3d_speed", name), ranks)[0]
+
+
+def run_scene(exe, text, out, ranks):
+    """The summary of a run in the directory out, and the run's standard output."""
     shutil.rmtree(out, ignore_errors=True)
     os.makedirs(out)
     prm = os.path.join(out, "scene.prm")
@@ -113,7 +118,7 @@ def run(exe, text, name, ranks):
         lines = result.stdout.strip().splitlines()
         failed = [l for l in lines if "failed" in l and "valvefsi" in l]
         summary["failed"] = (failed[0] if failed else lines[-1])[:200]
-    return summary
+    return summary, result.stdout
 
 
 def first_run_wall(exe, text, name, ranks, steps):

@@ -23,8 +23,6 @@ Cases (the scenes of fluid_3d_speed.py at other refinements):
 import argparse
 import os
 import re
-import shutil
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -72,33 +70,15 @@ def settings(preconditioner, tolerance, degree):
 
 
 def run(text, name, ranks):
-    out = os.path.join("/tmp", "pressure_multigrid", name)
-    shutil.rmtree(out, ignore_errors=True)
-    os.makedirs(out)
-    prm = os.path.join(out, "scene.prm")
-    with open(prm, "w") as f:
-        f.write(text.replace("set problem   = fluid",
-                             "set problem   = fluid\nset output directory = " + out, 1))
     exe = os.path.join(ROOT, "build", "valvefsi")
-    command = ["mpirun", "-np", str(ranks), exe, prm] if ranks > 1 else [exe, prm]
-    result = subprocess.run(command, env=speed.ENV, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
-    summary = {}
-    try:
-        with open(os.path.join(out, "summary.txt")) as f:
-            for line in f:
-                key, _, value = line.rstrip("\n").rpartition(" ")
-                summary[key] = value
-    except OSError:
-        pass
-    m = re.search(r"\| projection solves\s*\|\s*(\d+)\s*\|\s*([0-9.e+-]+)s", result.stdout)
+    summary, stdout = speed.run_scene(exe, text, os.path.join("/tmp", "pressure_multigrid", name),
+                                      ranks)
+    m = re.search(r"\| projection solves\s*\|\s*(\d+)\s*\|\s*([0-9.e+-]+)s", stdout)
     if m:
         summary["projection seconds"] = str(float(m.group(2)) / int(m.group(1)))
-    m = re.search(r"pressure multigrid: (\d+) levels", result.stdout)
+    m = re.search(r"pressure multigrid: (\d+) levels", stdout)
     if m:
         summary["levels"] = m.group(1)
-    if result.returncode != 0:
-        summary["failed"] = result.stdout.strip().splitlines()[-1][:200]
     return summary
 
 

@@ -125,6 +125,9 @@ namespace valvefsi
       last_time         = s.time();
       last_dt           = 0;
       pas.reinit(owned, relevant, s.get_communicator());
+      if (parameters.fct)
+        fct_partitioner =
+          std::make_shared<Utilities::MPI::Partitioner>(owned, relevant, s.get_communicator());
       mass.clear();
       if (scalar_names_.size() > 2)
         project_shear_stress(s, phi[scalar_names_.size()]);
@@ -288,12 +291,13 @@ namespace valvefsi
       std::vector<Tensor<1, dim>> grad_tau(nq);
       std::vector<double>         source(n_s);
       FullMatrix<double>          cell_matrix(nd, nd), cell_mass(nd, nd);
-      Vector<double>              local_old(nd);
+      Vector<double>              local_old(nd), cell_lumped(nd);
       if (fct)
         {
           fct_element_matrices.resize(2 * nd * nd *
                                       s.get_triangulation().n_locally_owned_active_cells());
           std::fill(fct_element_matrices.begin(), fct_element_matrices.end(), 0.);
+          fct_lumped_mass.reinit(fct_partitioner);
         }
       std::size_t                                fct_cell = 0;
       std::vector<Vector<double>>                cell_rhs(n_s, Vector<double>(nd));
@@ -444,17 +448,13 @@ namespace valvefsi
                         lumped += cell_mass(i, j);
                       }
                     cell_matrix(i, i) += lumped / dt;
+                    cell_lumped(i) = lumped;
                   }
                 for (unsigned int k = 0; k < n_s; ++k)
                   {
                     cell->get_dof_values(phi[k], local_old);
                     for (unsigned int i = 0; i < nd; ++i)
-                      {
-                        double lumped = 0;
-                        for (unsigned int j = 0; j < nd; ++j)
-                          lumped += m_e[i * nd + j];
-                        cell_rhs[k](i) += lumped * local_old(i) / dt;
-                      }
+                      cell_rhs[k](i) += cell_lumped(i) * local_old(i) / dt;
                   }
                 ++fct_cell;
               }
@@ -462,8 +462,12 @@ namespace valvefsi
             constraints.distribute_local_to_global(cell_matrix, indices, matrix);
             for (unsigned int k = 0; k < n_s; ++k)
               constraints.distribute_local_to_global(cell_rhs[k], indices, rhs[k]);
+            if (fct)
+              constraints.distribute_local_to_global(cell_lumped, indices, fct_lumped_mass);
           }
       matrix.compress(VectorOperation::add);
+      if (fct)
+        fct_lumped_mass.compress(VectorOperation::add);
       assembly_seconds += timer.wall_time();
       TrilinosWrappers::PreconditionILU ilu;
       ilu.initialize(matrix);
@@ -488,7 +492,7 @@ namespace valvefsi
             }
           constraints.distribute(solution);
           if (fct)
-            correct_low_order(s, k, solution, dt);
+            correct_low_order(k, solution, dt);
           phi_old[k] = phi[k];
           phi[k]     = solution;
         }
@@ -527,16 +531,15 @@ namespace valvefsi
     /// the pair factors vanish with their flux.)
     template <int dim>
     void
-    ActivationTransport<dim>::correct_low_order(const NavierStokes<dim>       &s,
-                                                const unsigned int             k,
+    ActivationTransport<dim>::correct_low_order(const unsigned int             k,
                                                 TrilinosWrappers::MPI::Vector &u,
                                                 const double                   dt)
     {
-      using Vec = LinearAlgebra::distributed::Vector<double>;
-      const auto partitioner =
-        std::make_shared<Utilities::MPI::Partitioner>(owned, relevant, s.get_communicator());
-      Vec low(partitioner), lumped(partitioner), upper(partitioner), lower(partitioner),
-        plus(partitioner), minus(partitioner), correction(partitioner);
+      using Vec          = LinearAlgebra::distributed::Vector<double>;
+      const auto &layout = fct_partitioner;
+      Vec         low(layout), upper(layout), lower(layout), plus(layout), minus(layout),
+        correction(layout);
+      const Vec &lumped = fct_lumped_mass;
       for (const auto i : owned)
         low(i) = u[i];
       low.update_ghost_values();
@@ -564,31 +567,23 @@ namespace valvefsi
                            d_e[i * nd + j] * (ul(i) - ul(j));
             }
       };
-      // pass 1: the sums of positive and negative fluxes into each node, the lumped mass and
-      // the local bounds
+      // pass 1: the sums of positive and negative fluxes into each node and the local bounds
       std::size_t c = 0;
       for (const auto &cell : dof.active_cell_iterators())
         if (cell->is_locally_owned())
           {
             fluxes(cell, c);
-            const double  *m_e = &fct_element_matrices[2 * nd * nd * c] + nd * nd;
-            Vector<double> m(nd);
             p_plus  = 0;
             p_minus = 0;
             for (unsigned int i = 0; i < nd; ++i)
-              {
-                for (unsigned int j = 0; j < nd; ++j)
-                  m(i) += m_e[i * nd + j];
-                for (unsigned int j = i + 1; j < nd; ++j)
-                  {
-                    const double f = flux(i, j);
-                    p_plus(i) += std::max(f, 0.);
-                    p_minus(i) += std::min(f, 0.);
-                    p_plus(j) += std::max(-f, 0.);
-                    p_minus(j) += std::min(-f, 0.);
-                  }
-              }
-            constraints.distribute_local_to_global(m, indices, lumped);
+              for (unsigned int j = i + 1; j < nd; ++j)
+                {
+                  const double f = flux(i, j);
+                  p_plus(i) += std::max(f, 0.);
+                  p_minus(i) += std::min(f, 0.);
+                  p_plus(j) += std::max(-f, 0.);
+                  p_minus(j) += std::min(-f, 0.);
+                }
             constraints.distribute_local_to_global(p_plus, indices, plus);
             constraints.distribute_local_to_global(p_minus, indices, minus);
             const double hi = *std::max_element(ul.begin(), ul.end()),
@@ -600,7 +595,6 @@ namespace valvefsi
               }
             ++c;
           }
-      lumped.compress(VectorOperation::add);
       plus.compress(VectorOperation::add);
       minus.compress(VectorOperation::add);
       upper.compress(VectorOperation::max);

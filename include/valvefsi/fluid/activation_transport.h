@@ -5,11 +5,13 @@
 
 #include <valvefsi/fluid/hemodynamics_parameters.h>
 
+#include <deal.II/base/partitioner.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
@@ -114,14 +116,15 @@ namespace valvefsi
       // the Galerkin scheme and adds them to the low-order solution @p u (owned layout) of
       // scalar @p k
       void
-      correct_low_order(const NavierStokes<dim>               &solver,
-                        unsigned int                           k,
-                        dealii::TrilinosWrappers::MPI::Vector &u,
-                        double                                 dt);
+      correct_low_order(unsigned int k, dealii::TrilinosWrappers::MPI::Vector &u, double dt);
       // per locally owned cell (in iteration order): the discrete diffusion D^e, then the
       // consistent mass M^e (both dofs_per_cell^2, row-major)
       std::vector<double> fct_element_matrices;
-      double              alpha_sum = 0, alpha_cells = 0;
+      // the ghosted layout of the fields for the limiter's vectors (made per mesh), and the
+      // lumped mass (assembled with the low-order matrix, shared by all fields)
+      std::shared_ptr<const dealii::Utilities::MPI::Partitioner> fct_partitioner;
+      dealii::LinearAlgebra::distributed::Vector<double>         fct_lumped_mass;
+      double                                                     alpha_sum = 0, alpha_cells = 0;
       void
                                              project_shear_stress(const NavierStokes<dim>               &solver,
                                                                   dealii::TrilinosWrappers::MPI::Vector &tau_h) const;
