@@ -6,7 +6,8 @@
 //   an inflow and no-slip walls;
 // - the Womersley pipe slice: a curved wall (mapping of degree 2 on every level), periodic
 //   along the axis (periodic level constraints, which deal.II's transfer does not handle by
-//   itself) and no open boundary (the singular problem, solved without pinning a DoF).
+//   itself) and no open boundary (the singular problem, solved without pinning a DoF);
+// - a fully periodic box of one coarse cell (the smallest, singular coarse levels).
 // Both preconditioners solve the same CG to 1e-12, so after a few steps the velocity and the
 // pressure must agree to 1e-8 of their size. The multigrid's iterations per step must stay
 // small and nearly flat when the pipe is refined (refinements 2 and 3), where AMG's grow
@@ -61,6 +62,28 @@ namespace
            "subsection boundary conditions\n set periodic = 1 : 2 : x\n set no slip = 0\nend\n"
            "subsection exact solution\n set built-in = womersley\n set radius = 1\n"
            " set amplitude = 6.283185307\n set angular frequency = 6.283185307\nend\n";
+  }
+
+  /// The ABC flow in a fully periodic box of one coarse cell: every level is singular and the
+  /// coarse ones have 1 and 8 free DoFs (the Chebyshev eigenvalue estimate by CG broke down
+  /// there on one rank, NaN, before the small levels got power iteration)
+  std::string
+  box()
+  {
+    return "subsection mesh\n set type = hyper rectangle\n set lower corner = 0, 0, 0\n"
+           " set upper corner = 6.283185307179586, 6.283185307179586, 6.283185307179586\n"
+           " set initial refinement = 3\nend\n"
+           "set kinematic viscosity = 0.01\n"
+           "subsection time stepping\n set time step = 0.0125\n set end time = 0.05\n"
+           " set convection = explicit\nend\n"
+           "subsection boundary conditions\n set periodic = 0 : 1 : x ; 2 : 3 : y ; 4 : 5 : z\n"
+           "end\n"
+           "subsection exact solution\n"
+           " set velocity = (sin(z)+cos(y))*exp(-nu*t); (sin(x)+cos(z))*exp(-nu*t); "
+           "(sin(y)+cos(x))*exp(-nu*t)\n"
+           " set pressure = -0.5*((sin(z)+cos(y))^2+(sin(x)+cos(z))^2+(sin(y)+cos(x))^2)"
+           "*exp(-2*nu*t)\n"
+           " set constants = nu = 0.01\nend\n";
   }
 
   State
@@ -154,5 +177,10 @@ main(int argc, char **argv)
                    "multigrid iterations bounded on the pipe");
     VALVEFSI_CHECK(per_step3 <= 1.3 * per_step2, "multigrid iterations nearly flat");
     VALVEFSI_CHECK(per_step3 < amg3_per, "multigrid needs fewer iterations than AMG");
+  }
+  {
+    const State mg  = run(box(), "multigrid", false);
+    const State amg = run(box(), "amg", false);
+    compare("periodic box of one coarse cell", mg, amg);
   }
 }

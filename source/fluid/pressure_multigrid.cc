@@ -5,7 +5,8 @@
 // Dirichlet and periodicity constraints), the matrix-free transfer between levels (local
 // smoothing: refinement edges are handled by the interface operators), and a Chebyshev
 // smoother of the Jacobi-preconditioned operator that damps the upper part of the spectrum
-// (smoothing range 15, eigenvalue estimate by 12 CG steps). The coarse level gets one V-cycle
+// (smoothing range 15, eigenvalue estimate by 12 CG steps; by 40 steps of power iteration on
+// levels of fewer than 1000 free DoFs). The coarse level gets one V-cycle
 // of Trilinos ML on its assembled matrix, so that the whole V-cycle is a fixed symmetric
 // operator for the outer CG.
 #include "pressure_multigrid.h"
@@ -388,7 +389,8 @@ namespace valvefsi
           d->mg_constrained.make_zero_boundary_constraints(dof, dirichlet);
 
         d->operators.resize(0, n_levels - 1);
-        std::vector<bool> coarse_free;
+        std::vector<bool>                    coarse_free;
+        std::vector<types::global_dof_index> level_free(n_levels, 0);
         for (unsigned int level = 0; level < n_levels; ++level)
           {
             const IndexSet relevant = DoFTools::extract_locally_relevant_level_dofs(dof, level);
@@ -399,6 +401,12 @@ namespace valvefsi
             level_constraints.merge(d->mg_constrained.get_level_constraints(level),
                                     AffineConstraints<double>::left_object_wins);
             level_constraints.close();
+            {
+              types::global_dof_index n_free = 0;
+              for (const auto i : dof.locally_owned_mg_dofs(level))
+                n_free += level_constraints.is_constrained(i) ? 0 : 1;
+              level_free[level] = Utilities::MPI::sum(n_free, d->communicator);
+            }
 
             typename MatrixFree<dim, double>::AdditionalData additional;
             additional.tasks_parallel_scheme = MatrixFree<dim, double>::AdditionalData::none;
@@ -435,6 +443,17 @@ namespace valvefsi
             smoother_data[level].smoothing_range     = 15.;
             smoother_data[level].degree              = smoother_degree;
             smoother_data[level].eig_cg_n_iterations = 12;
+            // on a level with few free DoFs the Lanczos (CG) estimate can converge exactly
+            // within its 12 steps and then break down on the part of its start vector in the
+            // operator's null space (periodic slaves, the constant of a singular level): NaN
+            // (a fully periodic box of one coarse cell on one rank). Power iteration cannot
+            // break down, and on such a level 40 of its steps cost nothing.
+            if (level_free[level] < 1000)
+              {
+                smoother_data[level].eigenvalue_algorithm =
+                  Data::Smoother::AdditionalData::EigenvalueAlgorithm::power_iteration;
+                smoother_data[level].eig_cg_n_iterations = 40;
+              }
             smoother_data[level].preconditioner = d->operators[level].get_matrix_diagonal_inverse();
           }
         d->smoother.initialize(d->operators, smoother_data);
