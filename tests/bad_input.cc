@@ -343,6 +343,20 @@ main()
          "      set inflow boundaries = 3\n      set degree = 2\n      set scheme = fct\n"
          "    end\n");
     check("flux-corrected activation with Q2 fields", "hemo_fct_q2.prm", 2, "needs 'degree' = 1");
+    // Lagrangian particles: a malformed seed line, seeds all outside the fluid
+    hemo("hemo_seed_line.prm",
+         "    subsection platelet activation\n      set models = linear\n"
+         "      set inflow boundaries = 3\n      subsection particles\n"
+         "        set seed line = 0, 0 : 1, 1\n      end\n    end\n");
+    check("malformed particle seed line",
+          "hemo_seed_line.prm",
+          2,
+          "expected 'x0, y0 : x1, y1 : n'");
+    hemo("hemo_seed_outside.prm",
+         "    subsection platelet activation\n      set models = linear\n"
+         "      set inflow boundaries = 3\n      subsection particles\n"
+         "        set seed line = 5, 5 : 6, 6 : 4\n      end\n    end\n");
+    check("particle seeds outside the fluid", "hemo_seed_outside.prm", 2, "no seed point lies");
     hemo("hemo_threshold.prm", "    set shear stress thresholds = 1, -2\n");
     check("negative shear stress threshold", "hemo_threshold.prm", 2, "thresholds");
     write("hemo_adapt.prm",

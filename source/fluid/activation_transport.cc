@@ -35,11 +35,6 @@ namespace valvefsi
   {
     using namespace dealii;
 
-    namespace
-    {
-      constexpr double dyn_per_pa = 10.; // 1 Pa = 10 dyn/cm^2
-    }
-
     /// Reinitialises @p fu on the velocity's cell of @p cell; the velocity and the scalar
     /// shear stress at the points @p x (the cell's quadrature points) into @p u and @p tau.
     template <int dim>
@@ -342,28 +337,21 @@ namespace valvefsi
                 source[0] = tau;
                 if (n_s > 1)
                   {
-                    const double psi   = std::max(extrapolated(1), 0.);
-                    const double pas   = std::min(std::pow(psi, sc.beta), 1.);
-                    const double tau_d = dyn_per_pa * tau;
-                    const double sh_d  = dyn_per_pa * std::max(extrapolated(0), 0.);
-                    double       growth =
-                      std::pow(sc.C, 1. / sc.beta) * std::pow(tau_d, sc.alpha / sc.beta) +
-                      sc.S_r * sh_d * psi / sc.beta;
+                    const double psi     = std::max(extrapolated(1), 0.);
+                    double       loading = -1;
                     if (n_s > 2)
                       {
                         // the mean loading rate Q / A; the age is at least a step (where
                         // blood enters, both vanish and their noise would rule the ratio)
                         const double age = std::max(extrapolated(2), dt);
-                        const double R   = dyn_per_pa * std::max(extrapolated(3), 0.) / age;
-                        growth += sc.delta / sc.beta * std::pow(sc.C_r, 1. / sc.delta) *
-                                  std::pow(R, sc.gamma / sc.delta) *
-                                  std::pow(psi, 1. - sc.beta / sc.delta);
-                        source[2] = 1.;
+                        loading          = std::max(extrapolated(3), 0.) / age;
+                        source[2]        = 1.;
                         // D tau / Dt of the projected stress
                         source[3] =
                           std::abs((now[n_s][q] - now[n_s + 1][q]) / dt + u[q] * grad_tau[q]);
                       }
-                    source[1] = (1. - pas) * growth;
+                    source[1] =
+                      soares_psi_rate(sc, tau, std::max(extrapolated(0), 0.), psi, loading);
                   }
                 if (fct)
                   {

@@ -122,6 +122,25 @@ namespace valvefsi
       prm.declare_entry("loading rate gamma", "0.5720", Double(0), "Exponent gamma.");
       prm.declare_entry("loading rate delta", "1.5125", Double(0), "Exponent delta (> 0).");
       prm.leave_subsection();
+      prm.enter_subsection("particles");
+      prm.declare_entry(
+        "seed line",
+        "",
+        Anything(),
+        "Lagrangian platelets as a cross-check of the transported fields: 'x0, y0[, z0] : "
+        "x1, y1[, z1] : n' releases n particles at the midpoints of n equal pieces of the "
+        "segment (e.g. across the inflow, just inside it). Each is carried along its path "
+        "line (Heun's method with the fluid's velocity at both ends of the step) and "
+        "integrates the models of 'models' along it; columns particles_alive, "
+        "particles_exited and per model particles_<model>_mean (over the particles in the "
+        "flow), particles_<model>_field (the transported field at their positions, averaged "
+        "the same way) and particles_<model>_exit_mean; particles_<step>.csv with the fields. "
+        "Empty: none.");
+      prm.declare_entry("release interval",
+                        "0",
+                        Double(0),
+                        "Time [s] between releases from the seed line; 0: one release at t = 0.");
+      prm.leave_subsection();
       prm.leave_subsection();
       prm.leave_subsection();
     }
@@ -221,6 +240,34 @@ namespace valvefsi
       if (!(h.soares.C > 0) || !(h.soares.alpha > 0) || !(h.soares.beta > 0) ||
           !(h.soares.delta > 0))
         throw InputError("parameter '" + ap + "soares': C, alpha, beta and delta must be > 0");
+      prm.leave_subsection();
+      prm.enter_subsection("particles");
+      const std::string line = prm.get("seed line");
+      if (!line.empty())
+        {
+          const std::string key   = ap + "particles/seed line";
+          const auto        parts = split(line, ':');
+          if (parts.size() != 3)
+            throw InputError("parameter '" + key + "': expected 'x0, y0" +
+                             (dim == 3 ? std::string(", z0") : std::string()) + " : x1, y1" +
+                             (dim == 3 ? std::string(", z1") : std::string()) + " : n', got '" +
+                             line + "'");
+          h.particles.seed_start = parse_numbers(parts[0], key);
+          h.particles.seed_end   = parse_numbers(parts[1], key);
+          const auto n           = parse_numbers(parts[2], key);
+          if (h.particles.seed_start.size() != dim || h.particles.seed_end.size() != dim)
+            throw InputError("parameter '" + key + "': the end points need " + std::to_string(dim) +
+                             " coordinates each, got '" + line + "'");
+          if (n.size() != 1 || !(n[0] >= 1) || n[0] != std::floor(n[0]) || n[0] > 1e6)
+            throw InputError("parameter '" + key +
+                             "': the number of particles must be an integer in [1, 10^6], got '" +
+                             parts[2] + "'");
+          h.particles.seeds = static_cast<unsigned int>(n[0]);
+          if (h.activation_models.empty())
+            throw InputError("parameter '" + key + "': the particles integrate the models of '" +
+                             ap + "models', which is empty");
+        }
+      h.particles.release_interval = prm.get_double("release interval");
       prm.leave_subsection();
       prm.leave_subsection();
       prm.leave_subsection();

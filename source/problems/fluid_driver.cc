@@ -94,6 +94,8 @@ namespace valvefsi
               solver.make_grid();
               if (immersed)
                 immersed->prepare_mesh(solver);
+              for (const auto &pp : postprocessors)
+                pp->check_mesh(solver.get_triangulation());
             }
           // the extension's columns (e.g. a shell's monitor points) exist once it has been
           // initialised in run(): checked there

@@ -4,6 +4,8 @@
 #ifndef valvefsi_fluid_hemodynamics_parameters_h
 #define valvefsi_fluid_hemodynamics_parameters_h
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,46 @@ namespace valvefsi
       double C_r = 1.3889e-4, gamma = 0.5720, delta = 1.5125; // loading rate
     };
 
+    /**
+     * d psi/dt of the Soares model for psi = PAS^(1/beta) (doc/theory/hemodynamics.md):
+     * (1 - PAS) [C^(1/b) tau^(a/b) + S_r SH psi / b + (d/b) C_r^(1/d) R^(g/d) psi^(1-b/d)] with
+     * the stress @p tau [Pa], the stress accumulation @p sh [Pa s], @p psi >= 0 and the mean
+     * loading rate @p loading [Pa/s] (negative: the loading-rate term is left out); the
+     * stresses are converted to dyn/cm^2 here. The Eulerian transport and the Lagrangian
+     * particles share this function.
+     */
+    inline double
+    soares_psi_rate(const SoaresConstants &c,
+                    const double           tau,
+                    const double           sh,
+                    const double           psi,
+                    const double           loading)
+    {
+      constexpr double dyn_per_pa = 10.; // 1 Pa = 10 dyn/cm^2
+      const double     pas        = std::min(std::pow(psi, c.beta), 1.);
+      double growth = std::pow(c.C, 1. / c.beta) * std::pow(dyn_per_pa * tau, c.alpha / c.beta) +
+                      c.S_r * (dyn_per_pa * sh) * psi / c.beta;
+      if (loading >= 0)
+        growth += c.delta / c.beta * std::pow(c.C_r, 1. / c.delta) *
+                  std::pow(dyn_per_pa * loading, c.gamma / c.delta) *
+                  std::pow(psi, 1. - c.beta / c.delta);
+      return (1. - pas) * growth;
+    }
+
+    /// Lagrangian platelets of 'fluid/hemodynamics/platelet activation/particles': seeded on a
+    /// segment, carried along path lines, the activation models integrated along each path.
+    struct ParticleParameters
+    {
+      std::vector<double> seed_start, seed_end; // the segment (dim coordinates each)
+      unsigned int        seeds            = 0; // 0: no particles
+      double              release_interval = 0; // [s]; 0: one release at t = 0
+      bool
+      enabled() const
+      {
+        return seeds > 0;
+      }
+    };
+
     struct HemodynamicsParameters
     {
       // scalar shear stress (postprocessor 'shear stress')
@@ -59,6 +101,7 @@ namespace valvefsi
       unsigned int              degree       = 1;
       bool                      fct          = false; // flux-corrected transport (else SUPG)
       SoaresConstants           soares;
+      ParticleParameters        particles;
       bool
       activation_enabled() const
       {

@@ -73,6 +73,11 @@ namespace valvefsi
     public:
       virtual ~Postprocessor() = default;
 
+      /// Called once the coarse mesh exists, before anything is written (no DoFs, no mapping
+      /// yet): checks of the inputs against the mesh, throwing InputError.
+      virtual void
+      check_mesh(const dealii::Triangulation<dim> &)
+      {}
       /// Called once the solver has its mesh (before the first row): load tables, check points.
       virtual void
       initialize(const NavierStokes<dim> &)

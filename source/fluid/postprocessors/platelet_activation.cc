@@ -1,12 +1,15 @@
 // Postprocessor "platelet activation": the activation fields of
 // 'fluid/hemodynamics/platelet activation/models', advanced after every fluid step, with their
-// integrals over the domain and the regions, and their extremes, in the monitor.
+// integrals over the domain and the regions, and their extremes, in the monitor; with
+// 'particles/seed line' also Lagrangian platelets as a cross-check (platelet_particles.h).
 #include <valvefsi/core/exceptions.h>
 
 #include <valvefsi/fluid/activation_transport.h>
+#include <valvefsi/fluid/platelet_particles.h>
 #include <valvefsi/fluid/postprocessor.h>
 
 #include <iomanip>
+#include <memory>
 #include <sstream>
 
 namespace valvefsi
@@ -20,21 +23,35 @@ namespace valvefsi
       explicit PlateletActivationPostprocessor(const FluidParameters &p)
         : regions(p.hemodynamics.activation_regions)
         , transport(p.hemodynamics, p.density * p.viscosity)
-      {}
+      {
+        if (p.hemodynamics.particles.enabled())
+          particles =
+            std::make_unique<PlateletParticles<dim>>(p.hemodynamics, p.density * p.viscosity);
+      }
       static bool
       implied(const FluidParameters &p)
       {
         return p.hemodynamics.activation_enabled();
       }
       void
+      check_mesh(const dealii::Triangulation<dim> &mesh) override
+      {
+        if (particles)
+          particles->check_seeds(mesh);
+      }
+      void
       initialize(const NavierStokes<dim> &s) override
       {
         transport.initialize(s);
+        if (particles)
+          particles->initialize(s);
       }
       void
       after_step(const NavierStokes<dim> &s) override
       {
         transport.advance(s);
+        if (particles)
+          particles->advance(s);
       }
       std::vector<std::string>
       columns() const override
@@ -48,6 +65,9 @@ namespace valvefsi
             c.push_back(name + "_min");
             c.push_back(name + "_max");
           }
+        if (particles)
+          for (const auto &name : PlateletParticles<dim>::columns(transport.names()))
+            c.push_back(name);
         return c;
       }
       void
@@ -57,6 +77,24 @@ namespace valvefsi
       {
         const auto values = transport.statistics(s);
         row.insert(row.end(), values.begin(), values.end());
+        if (particles)
+          {
+            const auto p = particles->statistics(transport);
+            row.insert(row.end(), p.begin(), p.end());
+          }
+      }
+      void
+      write_files(const NavierStokes<dim> &s,
+                  const std::string       &directory,
+                  const bool               is_root) const override
+      {
+        if (particles)
+          {
+            std::ostringstream name;
+            name << directory << "/particles_" << std::setw(6) << std::setfill('0')
+                 << s.step_number() << ".csv";
+            particles->write_csv(name.str(), is_root);
+          }
       }
       std::vector<DofField<dim>>
       dof_fields() const override
@@ -94,8 +132,9 @@ namespace valvefsi
       }
 
     private:
-      const std::vector<Region> regions;
-      ActivationTransport<dim>  transport;
+      const std::vector<Region>               regions;
+      ActivationTransport<dim>                transport;
+      std::unique_ptr<PlateletParticles<dim>> particles;
     };
 
     VALVEFSI_REGISTER_FLUID_POSTPROCESSOR(
@@ -105,6 +144,7 @@ namespace valvefsi
       "'fluid/hemodynamics/platelet activation/models'",
       "fields activation_linear [Pa s] and activation_soares (PAS in [0, 1]) transported with "
       "the flow; columns <field>_total (int dV), <field>_<region> per region of "
-      "'fluid/hemodynamics/platelet activation/regions', <field>_min and _max.")
+      "'fluid/hemodynamics/platelet activation/regions', <field>_min and _max; with "
+      "'particles/seed line' Lagrangian platelets and their columns particles_*.")
   } // namespace fluid
 } // namespace valvefsi
