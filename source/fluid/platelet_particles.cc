@@ -43,47 +43,58 @@ namespace valvefsi
     PlateletParticles<dim>::evaluate(const NavierStokes<dim>       &s,
                                      const std::vector<Point<dim>> &points,
                                      std::vector<Tensor<1, dim>>   &u,
-                                     std::vector<double>           &tau,
+                                     std::vector<double>           *tau,
                                      std::vector<bool>             &found)
     {
       search.reinit(points, s.get_triangulation(), s.get_mapping());
       u.assign(points.size(), Tensor<1, dim>());
-      tau.assign(points.size(), 0.);
       found.assign(points.size(), false);
+      if (tau)
+        tau->assign(points.size(), 0.);
       if (points.empty())
         return;
       const auto values =
         VectorTools::point_values<dim>(search.search(), s.velocity_dof_handler(), s.velocity());
+      for (unsigned int i = 0; i < points.size(); ++i)
+        if ((found[i] = search.point_found(i)))
+          for (unsigned int c = 0; c < dim; ++c)
+            u[i][c] = values[i][c];
+      if (!tau)
+        return;
       const auto gradients =
         VectorTools::point_gradients<dim>(search.search(), s.velocity_dof_handler(), s.velocity());
       for (unsigned int i = 0; i < points.size(); ++i)
-        {
-          found[i] = search.point_found(i);
-          if (!found[i])
-            continue;
-          Tensor<2, dim> G;
-          for (unsigned int c = 0; c < dim; ++c)
-            {
-              u[i][c] = values[i][c];
+        if (found[i])
+          {
+            Tensor<2, dim> G;
+            for (unsigned int c = 0; c < dim; ++c)
               for (unsigned int d = 0; d < dim; ++d)
                 G[c][d] = gradients[i][c][d];
-            }
-          tau[i] = viscous_shear_stress(gradient_3d(G, points[i], u[i][1], s.axisymmetric()), mu);
-        }
+            (*tau)[i] =
+              viscous_shear_stress(gradient_3d(G, points[i], u[i][1], s.axisymmetric()), mu);
+          }
+    }
+
+    template <int dim>
+    std::vector<Point<dim>>
+    PlateletParticles<dim>::seed_points() const
+    {
+      const auto             &pp = parameters.particles;
+      std::vector<Point<dim>> x(pp.seeds);
+      for (unsigned int i = 0; i < pp.seeds; ++i)
+        for (unsigned int d = 0; d < dim; ++d)
+          x[i][d] = pp.seed_start[d] + (i + 0.5) / pp.seeds * (pp.seed_end[d] - pp.seed_start[d]);
+      return x;
     }
 
     template <int dim>
     void
     PlateletParticles<dim>::check_seeds(const Triangulation<dim> &mesh) const
     {
-      const auto          &pp = parameters.particles;
       const MappingQ1<dim> q1;
       int                  inside = 0;
-      for (unsigned int i = 0; i < pp.seeds && inside == 0; ++i)
+      for (const auto &x : seed_points())
         {
-          Point<dim> x;
-          for (unsigned int d = 0; d < dim; ++d)
-            x[d] = pp.seed_start[d] + (i + 0.5) / pp.seeds * (pp.seed_end[d] - pp.seed_start[d]);
           try
             {
               const auto found = GridTools::find_active_cell_around_point(q1, mesh, x);
@@ -92,6 +103,8 @@ namespace valvefsi
             }
           catch (const ExceptionBase &)
             {}
+          if (inside)
+            break;
         }
       if (Utilities::MPI::max(inside, mesh.get_communicator()) == 0)
         throw InputError("fluid/hemodynamics/platelet activation/particles/seed line: no seed "
@@ -100,59 +113,45 @@ namespace valvefsi
 
     template <int dim>
     void
-    PlateletParticles<dim>::release(const NavierStokes<dim> &s, const double time)
+    PlateletParticles<dim>::add_released(const std::vector<Point<dim>>     &seeds,
+                                         const unsigned int                 first,
+                                         const std::vector<Tensor<1, dim>> &u,
+                                         const std::vector<double>         &tau,
+                                         const std::vector<bool>           &found,
+                                         const double                       time)
     {
-      const auto &pp = parameters.particles;
-      Point<dim>  a, b;
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          a[d] = pp.seed_start[d];
-          b[d] = pp.seed_end[d];
-        }
-      std::vector<Point<dim>> points;
-      for (const auto &p : particles)
-        points.push_back(p.x);
-      for (unsigned int i = 0; i < pp.seeds; ++i)
-        points.push_back(a + (i + 0.5) / pp.seeds * (b - a));
-      std::vector<Tensor<1, dim>> u;
-      std::vector<double>         tau;
-      std::vector<bool>           found;
-      evaluate(s, points, u, tau, found);
-      unsigned int outside = 0;
-      for (unsigned int i = particles.size(); i < points.size(); ++i)
-        if (!found[i])
-          ++outside;
-      if (outside == pp.seeds)
-        throw InputError("fluid/hemodynamics/platelet activation/particles/seed line: no seed "
-                         "point lies inside the fluid mesh");
-      // seeds outside the mesh (e.g. an end on a curved wall) are dropped; the search then
-      // has to be redone for the kept points
-      std::vector<Point<dim>> kept;
-      for (unsigned int i = 0; i < points.size(); ++i)
-        if (i < particles.size())
-          kept.push_back(points[i]);
-        else if (found[i])
+      // seeds outside the mesh (e.g. an end on a curved wall) are dropped
+      for (unsigned int j = 0; j < seeds.size(); ++j)
+        if (found[first + j])
           {
             Particle p;
-            p.x        = points[i];
-            p.u        = u[i];
-            p.tau      = tau[i];
+            p.x        = seeds[j];
+            p.u        = u[first + j];
+            p.tau      = tau[first + j];
             p.released = time;
             p.id       = next_id++;
             particles.push_back(p);
-            kept.push_back(points[i]);
+            search_index.push_back(first + j);
           }
-      if (kept.size() != points.size())
-        search.reinit(kept, s.get_triangulation(), s.get_mapping());
     }
 
     template <int dim>
     void
     PlateletParticles<dim>::initialize(const NavierStokes<dim> &s)
     {
-      last_time    = s.time();
-      next_release = s.time() + parameters.particles.release_interval;
-      release(s, s.time());
+      last_time                         = s.time();
+      next_release                      = s.time() + parameters.particles.release_interval;
+      const auto                  seeds = seed_points();
+      std::vector<Tensor<1, dim>> u;
+      std::vector<double>         tau;
+      std::vector<bool>           found;
+      evaluate(s, seeds, u, &tau, found);
+      particles.clear();
+      search_index.clear();
+      add_released(seeds, 0, u, tau, found, s.time());
+      if (particles.empty())
+        throw InputError("fluid/hemodynamics/platelet activation/particles/seed line: no seed "
+                         "point lies inside the fluid mesh");
     }
 
     template <int dim>
@@ -167,24 +166,33 @@ namespace valvefsi
       if (T > 0 && std::floor(t / T + 1e-9) > std::floor(last_time / T + 1e-9))
         for (auto &p : particles)
           p.sh = p.psi = p.age = p.loading = 0;
+      const bool releasing =
+        parameters.particles.release_interval > 0 && t >= next_release - 1e-9 * dt;
+      if (releasing)
+        while (next_release <= t + 1e-9 * dt)
+          next_release += parameters.particles.release_interval;
 
-      // predictor: x* = x + dt u^n(x)
-      std::vector<Point<dim>> points(particles.size());
-      for (unsigned int i = 0; i < particles.size(); ++i)
+      // predictor: x* = x + dt u^n(x) (velocities only)
+      const unsigned int      n = particles.size();
+      std::vector<Point<dim>> points(n);
+      for (unsigned int i = 0; i < n; ++i)
         points[i] = particles[i].x + dt * particles[i].u;
       std::vector<Tensor<1, dim>> u_star, u_new;
-      std::vector<double>         tau_star, tau_new;
+      std::vector<double>         tau_new;
       std::vector<bool>           found_star, found_new;
-      evaluate(s, points, u_star, tau_star, found_star);
-      // corrector: x^{n+1} = x + dt/2 [u^n(x) + u^{n+1}(x*)]
-      for (unsigned int i = 0; i < particles.size(); ++i)
+      evaluate(s, points, u_star, nullptr, found_star);
+      // corrector: x^{n+1} = x + dt/2 [u^n(x) + u^{n+1}(x*)], with the new seeds in the same
+      // search; the search then stays that of the particles' positions (search_index)
+      for (unsigned int i = 0; i < n; ++i)
         points[i] = particles[i].x + 0.5 * dt * (particles[i].u + u_star[i]);
-      evaluate(s, points, u_new, tau_new, found_new);
+      const auto seeds = releasing ? seed_points() : std::vector<Point<dim>>();
+      points.insert(points.end(), seeds.begin(), seeds.end());
+      evaluate(s, points, u_new, &tau_new, found_new);
 
-      const auto             &sc = parameters.soares;
-      std::vector<Particle>   kept;
-      std::vector<Point<dim>> kept_points;
-      for (unsigned int i = 0; i < particles.size(); ++i)
+      const auto               &sc = parameters.soares;
+      std::vector<Particle>     kept;
+      std::vector<unsigned int> kept_index;
+      for (unsigned int i = 0; i < n; ++i)
         {
           Particle &p = particles[i];
           if (!found_star[i] || !found_new[i])
@@ -214,19 +222,12 @@ namespace valvefsi
           p.u       = u_new[i];
           p.tau     = tau_new[i];
           kept.push_back(p);
-          kept_points.push_back(p.x);
+          kept_index.push_back(i);
         }
-      const bool any_left = kept.size() != particles.size();
-      particles           = std::move(kept);
-      last_time           = t;
-      if (parameters.particles.release_interval > 0 && t >= next_release - 1e-9 * dt)
-        {
-          while (next_release <= t + 1e-9 * dt)
-            next_release += parameters.particles.release_interval;
-          release(s, t); // searches all positions again
-        }
-      else if (any_left)
-        search.reinit(kept_points, s.get_triangulation(), s.get_mapping());
+      particles    = std::move(kept);
+      search_index = std::move(kept_index);
+      last_time    = t;
+      add_released(seeds, n, u_new, tau_new, found_new, t);
     }
 
     template <int dim>
@@ -263,9 +264,10 @@ namespace valvefsi
           for (unsigned int i = 0; i < particles.size(); ++i)
             {
               own += is_soares ? pas(particles[i].psi) : particles[i].sh;
-              if (search.point_found(i))
+              const unsigned int j = search_index[i];
+              if (search.point_found(j))
                 {
-                  field += is_soares ? pas(values[i]) : values[i];
+                  field += is_soares ? pas(values[j]) : values[j];
                   ++found;
                 }
             }

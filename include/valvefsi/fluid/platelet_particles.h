@@ -81,15 +81,25 @@ namespace valvefsi
         double                 released = 0; // time of release
         unsigned int           id       = 0;
       };
-      /// u and tau at @p points from the solver's current velocity; found[i] false outside.
+      /// u (and, unless @p tau is null, tau) at @p points from the solver's current velocity;
+      /// found[i] false outside. The search then holds these points.
       void
       evaluate(const NavierStokes<dim>               &solver,
                const std::vector<dealii::Point<dim>> &points,
                std::vector<dealii::Tensor<1, dim>>   &u,
-               std::vector<double>                   &tau,
+               std::vector<double>                   *tau,
                std::vector<bool>                     &found);
+      /// The release points: midpoints of the seed segment's pieces.
+      std::vector<dealii::Point<dim>>
+      seed_points() const;
+      /// Appends the seeds found in the mesh, their values at index first + j of the arrays.
       void
-      release(const NavierStokes<dim> &solver, double time);
+      add_released(const std::vector<dealii::Point<dim>>     &seeds,
+                   unsigned int                               first,
+                   const std::vector<dealii::Tensor<1, dim>> &u,
+                   const std::vector<double>                 &tau,
+                   const std::vector<bool>                   &found,
+                   double                                     time);
       double
       pas(double psi) const;
 
@@ -97,7 +107,8 @@ namespace valvefsi
       const double                 mu;
       const bool                   soares, loading_rate;
       std::vector<Particle>        particles;
-      PointEvaluation<dim>         search; // at the positions of 'particles'
+      PointEvaluation<dim>         search;       // holds the particles' positions
+      std::vector<unsigned int>    search_index; // particle i is point search_index[i] there
       double                       last_time = 0, next_release = 0;
       unsigned int                 next_id = 0;
       // those that left: count and the sums of their values per model
